@@ -1,0 +1,267 @@
+//! Control procedures: the parametric curves φ_R(t), θ₀(t) of the paper's two takeoffs, the propeller-pitch
+//! schedule, and the constraints on the design parameters.
+
+use serde::{Deserialize, Serialize};
+
+/// The two takeoffs of the paper (§3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scenario {
+    /// Run along the runway with the pre-rotated rotor: φ_R = F1 min(t / D1, 1), θ₀ = F2.
+    Classic,
+    /// Rotor energy lifts the aircraft: φ_R = 0 until D1 then a ramp to F1 over D2; θ₀ = F2 until D3 then a ramp
+    /// to F3 over D4.
+    Jump,
+}
+
+impl Scenario {
+    /// Names of the design parameters, in the order of a parameter vector.
+    pub fn parameter_names(self) -> &'static [&'static str] {
+        match self {
+            Scenario::Classic => &["D1", "F1", "F2"],
+            Scenario::Jump => &["D1", "D2", "D3", "D4", "F1", "F2", "F3"],
+        }
+    }
+
+    /// Unit of a design parameter: D are durations [s], F angles [deg].
+    pub fn unit(name: &str) -> &'static str {
+        if name.starts_with('D') { "s" } else { "deg" }
+    }
+}
+
+/// A piecewise-linear function of time, constant beyond its first and last points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Schedule {
+    points: Vec<(f64, f64)>,
+}
+
+impl Schedule {
+    /// `points` are (time, value) with strictly increasing times; at least one point.
+    pub fn new(points: Vec<(f64, f64)>) -> Option<Schedule> {
+        let increasing = points.windows(2).all(|w| w[1].0 > w[0].0);
+        (!points.is_empty() && increasing).then_some(Schedule { points })
+    }
+
+    pub fn value(&self, t: f64) -> f64 {
+        let p = &self.points;
+        let k = p.partition_point(|q| q.0 <= t);
+        if k == 0 {
+            p[0].1
+        } else if k == p.len() {
+            p[k - 1].1
+        } else {
+            let (t0, v0) = p[k - 1];
+            let (t1, v1) = p[k];
+            v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+        }
+    }
+}
+
+/// Limits of the controls (preset `[limits]`): λ₁, λ₂, φ_Rmax, θ₀max of the paper.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// λ₁: largest rate of change of φ_R [deg/s].
+    pub phi_r_rate_deg_s: f64,
+    /// λ₂: largest rate of change of θ₀ [deg/s] (jump takeoff).
+    pub theta0_rate_deg_s: f64,
+    pub phi_r_max_deg: f64,
+    pub theta0_max_deg: f64,
+}
+
+/// The control settings at one instant [rad].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Controls {
+    pub phi_r: f64,
+    pub theta0: f64,
+    pub theta_p: f64,
+}
+
+/// A procedure: the scenario's curves for one parameter vector, and the propeller-pitch schedule [deg].
+#[derive(Debug, Clone)]
+pub struct Procedure {
+    pub scenario: Scenario,
+    /// Parameter values in the order of `Scenario::parameter_names` (D in s, F in deg).
+    pub values: Vec<f64>,
+    pub prop_pitch: Schedule,
+}
+
+/// Fraction of a linear ramp that starts at `start` and lasts `duration`.
+fn ramp(t: f64, start: f64, duration: f64) -> f64 {
+    ((t - start) / duration).clamp(0.0, 1.0)
+}
+
+impl Procedure {
+    pub fn controls(&self, t: f64) -> Controls {
+        let v = &self.values;
+        let (phi_r, theta0) = match self.scenario {
+            Scenario::Classic => (v[1] * ramp(t, 0.0, v[0]), v[2]),
+            Scenario::Jump => (
+                v[4] * ramp(t, v[0], v[1]),
+                v[5] + (v[6] - v[5]) * ramp(t, v[2], v[3]),
+            ),
+        };
+        Controls {
+            phi_r: phi_r.to_radians(),
+            theta0: theta0.to_radians(),
+            theta_p: self.prop_pitch.value(t).to_radians(),
+        }
+    }
+}
+
+/// A linear inequality on the parameter vector, a · x ≤ b, with what it means.
+#[derive(Debug, Clone, Serialize)]
+pub struct LinearConstraint {
+    pub name: String,
+    pub coefficients: Vec<f64>,
+    pub bound: f64,
+}
+
+impl LinearConstraint {
+    /// a · x - b: negative or zero when the constraint holds.
+    pub fn slack(&self, x: &[f64]) -> f64 {
+        self.coefficients
+            .iter()
+            .zip(x)
+            .map(|(a, x)| a * x)
+            .sum::<f64>()
+            - self.bound
+    }
+}
+
+/// The paper's constraints (2)-(5) and (7)-(11) that couple parameters or cap them, as linear inequalities.
+/// The simple lower bounds (D1 > 1 and so on) are the parameters' boxes in the preset.
+pub fn constraints(scenario: Scenario, limits: &Limits) -> Vec<LinearConstraint> {
+    let n = scenario.parameter_names().len();
+    let index = |name: &str| {
+        scenario
+            .parameter_names()
+            .iter()
+            .position(|p| *p == name)
+            .expect("known name")
+    };
+    let mut out = Vec::new();
+    let mut add = |name: String, terms: &[(&str, f64)], bound: f64| {
+        let mut a = vec![0.0; n];
+        for &(p, c) in terms {
+            a[index(p)] += c;
+        }
+        out.push(LinearConstraint {
+            name,
+            coefficients: a,
+            bound,
+        });
+    };
+    let l1 = limits.phi_r_rate_deg_s;
+    let ramp = match scenario {
+        Scenario::Classic => "D1",
+        Scenario::Jump => "D2",
+    };
+    add(
+        format!("F1/{ramp} <= lambda1"),
+        &[("F1", 1.0), (ramp, -l1)],
+        0.0,
+    );
+    add(
+        format!("-F1/{ramp} <= lambda1"),
+        &[("F1", -1.0), (ramp, -l1)],
+        0.0,
+    );
+    add(
+        "F1 <= phi_r_max".into(),
+        &[("F1", 1.0)],
+        limits.phi_r_max_deg,
+    );
+    add(
+        "F2 <= theta0_max".into(),
+        &[("F2", 1.0)],
+        limits.theta0_max_deg,
+    );
+    if scenario == Scenario::Jump {
+        let l2 = limits.theta0_rate_deg_s;
+        add(
+            "(F2-F3)/D4 <= lambda2".into(),
+            &[("F2", 1.0), ("F3", -1.0), ("D4", -l2)],
+            0.0,
+        );
+        add(
+            "(F3-F2)/D4 <= lambda2".into(),
+            &[("F2", -1.0), ("F3", 1.0), ("D4", -l2)],
+            0.0,
+        );
+        add(
+            "F3 <= theta0_max".into(),
+            &[("F3", 1.0)],
+            limits.theta0_max_deg,
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> Limits {
+        Limits {
+            phi_r_rate_deg_s: 10.0,
+            theta0_rate_deg_s: 5.0,
+            phi_r_max_deg: 20.0,
+            theta0_max_deg: 10.0,
+        }
+    }
+
+    #[test]
+    fn classic_curves_follow_the_paper() {
+        let p = Procedure {
+            scenario: Scenario::Classic,
+            values: vec![4.0, 12.0, 2.0],
+            prop_pitch: Schedule::new(vec![(0.0, 18.0)]).unwrap(),
+        };
+        assert!((p.controls(2.0).phi_r.to_degrees() - 6.0).abs() < 1e-12);
+        assert!((p.controls(9.0).phi_r.to_degrees() - 12.0).abs() < 1e-12);
+        assert!((p.controls(9.0).theta0.to_degrees() - 2.0).abs() < 1e-12);
+        assert!((p.controls(50.0).theta_p.to_degrees() - 18.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn jump_curves_hold_then_ramp() {
+        let p = Procedure {
+            scenario: Scenario::Jump,
+            values: vec![1.0, 2.0, 0.5, 3.0, 10.0, 9.0, 3.0],
+            prop_pitch: Schedule::new(vec![(0.0, 0.0), (1.0, 18.0)]).unwrap(),
+        };
+        let deg = |t: f64| {
+            let c = p.controls(t);
+            (
+                c.phi_r.to_degrees(),
+                c.theta0.to_degrees(),
+                c.theta_p.to_degrees(),
+            )
+        };
+        assert_eq!(deg(0.5).0, 0.0);
+        assert!((deg(2.0).0 - 5.0).abs() < 1e-12);
+        assert!((deg(0.4).1 - 9.0).abs() < 1e-12);
+        assert!((deg(2.0).1 - 6.0).abs() < 1e-12);
+        assert!((deg(0.5).2 - 9.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rate_constraint_is_violated_exactly_past_lambda() {
+        let c = constraints(Scenario::Classic, &limits());
+        let rate = &c[0];
+        assert!(rate.slack(&[2.0, 19.9, 1.0]) < 0.0);
+        assert!(rate.slack(&[2.0, 20.1, 1.0]) > 0.0);
+        let jump = constraints(Scenario::Jump, &limits());
+        let l2 = jump.iter().find(|c| c.name.starts_with("(F2-F3)")).unwrap();
+        // F2 - F3 = 6 over D4 = 1 s exceeds λ₂ = 5 deg/s.
+        assert!(l2.slack(&[0.0, 1.0, 0.0, 1.0, 5.0, 9.0, 3.0]) > 0.0);
+        assert!(l2.slack(&[0.0, 1.0, 0.0, 2.0, 5.0, 9.0, 3.0]) < 0.0);
+    }
+
+    #[test]
+    fn schedules_reject_unordered_points() {
+        assert!(Schedule::new(vec![]).is_none());
+        assert!(Schedule::new(vec![(1.0, 0.0), (1.0, 2.0)]).is_none());
+    }
+}

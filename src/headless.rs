@@ -1,0 +1,209 @@
+//! The headless commands of the command-line contract (DESIGN.md): simulate, rotor, trim.
+
+use crate::error::{Error, Result};
+use crate::model::Aircraft;
+use crate::model::rotor::RotorCondition;
+use crate::output::{self, prepare_dir, write_atomic, write_json};
+use crate::study::{self, Evaluation, Study, trim};
+use serde_json::{Map, Value, json};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Aerodynamics backend of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Fidelity {
+    /// Blade element theory with momentum inflow (fast).
+    Bet,
+    /// Unsteady flow solver with a Virtual Blade Model.
+    Cfd,
+}
+
+impl Fidelity {
+    /// Only the BET backend exists in this build; asking for the flow solver is an input error, not a silent
+    /// fallback.
+    pub fn require_available(self) -> Result<()> {
+        match self {
+            Fidelity::Bet => Ok(()),
+            Fidelity::Cfd => Err(Error::input(
+                "--fidelity cfd: the flow solver is not available in this build yet; use --fidelity bet",
+            )),
+        }
+    }
+}
+
+/// Parses `NAME=VALUE` (the `--set` option).
+pub fn parse_assignment(s: &str) -> std::result::Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=VALUE, got `{s}`"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{value}` is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("`{value}` is not a finite number"));
+    }
+    Ok((name.trim().to_string(), v))
+}
+
+/// Parses `LO:HI:STEP` (the `--speeds` option).
+pub fn parse_range(s: &str) -> std::result::Result<(f64, f64, f64), String> {
+    let parts: Vec<&str> = s.split(':').collect();
+    let nums: Vec<f64> = parts.iter().filter_map(|p| p.trim().parse().ok()).collect();
+    if parts.len() != 3 || nums.len() != 3 || nums.iter().any(|v| !v.is_finite()) {
+        return Err(format!("expected LO:HI:STEP with three numbers, got `{s}`"));
+    }
+    let (lo, hi, step) = (nums[0], nums[1], nums[2]);
+    if !(step > 0.0 && hi >= lo && lo > 0.0) {
+        return Err(format!("`{s}`: needs 0 < LO <= HI and STEP > 0"));
+    }
+    Ok((lo, hi, step))
+}
+
+/// The summary.json object of a simulated procedure.
+pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Value {
+    let traj = &eval.trajectory;
+    let params: Map<String, Value> = study
+        .parameters
+        .iter()
+        .zip(&eval.params)
+        .map(|(p, v)| (p.name.clone(), json!(v)))
+        .collect();
+    let constraints: Vec<Value> = eval
+        .constraint_slack
+        .iter()
+        .map(|(name, slack)| json!({"constraint": name, "slack": slack, "holds": *slack <= 1e-12}))
+        .collect();
+    json!({
+        "study": study.name,
+        "scenario": study.scenario,
+        "aircraft": study.aircraft.name,
+        "objective_m": eval.objective_m,
+        "target_distance_m": study.sim.target_distance_m,
+        "target_time_s": traj.target.map(|c| c.t),
+        "liftoff_time_s": traj.liftoff.map(|c| c.t),
+        "liftoff_distance_m": traj.liftoff.map(|c| c.x),
+        "max_rotor_rpm": traj.max_rotor_rpm(),
+        "min_rotor_rpm": traj.min_rotor_rpm(),
+        "final_time_s": traj.final_time(),
+        "fidelity": match fidelity { Fidelity::Bet => "bet", Fidelity::Cfd => "cfd" },
+        "params": params,
+        "feasible": eval.feasible,
+        "constraints": constraints,
+    })
+}
+
+/// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv.
+pub fn simulate(
+    preset: &Path,
+    out: &Path,
+    overrides: &[(String, f64)],
+    fidelity: Fidelity,
+) -> Result<Evaluation> {
+    fidelity.require_available()?;
+    let mut study = Study::load(preset)?;
+    study.set_parameters(overrides)?;
+    prepare_dir(out)?;
+    let eval = study.evaluate(&study.parameter_values())?;
+    write_atomic(
+        &out.join("trajectory.csv"),
+        output::trajectory_csv(&eval.trajectory).as_bytes(),
+    )?;
+    write_json(
+        &out.join("summary.json"),
+        &summary_json(&study, &eval, fidelity),
+    )?;
+    Ok(eval)
+}
+
+/// The aircraft of a preset: an aircraft preset itself, or the one a study preset names.
+pub fn load_any_aircraft(preset: &Path) -> Result<Aircraft> {
+    let text = std::fs::read_to_string(preset)
+        .map_err(|e| Error::in_file(preset, None, format!("cannot read preset: {e}")))?;
+    let is_study = text
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("scenario"));
+    if is_study {
+        Ok(Study::load(preset)?.aircraft)
+    } else {
+        study::load_aircraft(preset)
+    }
+}
+
+/// The rotor held at one condition (`rotor` command).
+pub struct RotorQuery {
+    pub rpm: f64,
+    pub collective_deg: f64,
+    pub shaft_deg: f64,
+    pub airspeed_mps: f64,
+    pub height_m: f64,
+}
+
+pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value> {
+    fidelity.require_available()?;
+    let checks = [
+        ("--rpm", q.rpm, 1.0, 2000.0),
+        ("--collective", q.collective_deg, -20.0, 30.0),
+        ("--shaft", q.shaft_deg, -45.0, 90.0),
+        ("--airspeed", q.airspeed_mps, 0.0, 150.0),
+        ("--height", q.height_m, 0.0, 1e5),
+    ];
+    for (flag, v, lo, hi) in checks {
+        if !(v >= lo && v <= hi) {
+            return Err(Error::input(format!("{flag} {v}: outside [{lo}, {hi}]")));
+        }
+    }
+    let ac = load_any_aircraft(preset)?;
+    let cond = RotorCondition {
+        omega: q.rpm * PI / 30.0,
+        collective: q.collective_deg.to_radians(),
+        shaft_tilt: q.shaft_deg.to_radians(),
+        velocity: [q.airspeed_mps, 0.0],
+        height: q.height_m,
+    };
+    let (l, _) = ac.rotor.steady(&cond);
+    Ok(json!({
+        "thrust_n": l.thrust,
+        "h_force_n": l.h_force,
+        "side_force_n": l.side_force,
+        "torque_nm": l.torque,
+        "induced_velocity_mps": l.induced_velocity,
+        "flap_a1_deg": l.flap_a1.to_degrees(),
+        "flap_b1_deg": l.flap_b1.to_degrees(),
+        "disc_area_m2": ac.rotor.disc_area(),
+        "air_density_kgm3": ac.air.density,
+    }))
+}
+
+/// `trim`: steady level autorotation over a speed range; writes trim.csv.
+pub fn trim(
+    preset: &Path,
+    out: &Path,
+    (lo, hi, step): (f64, f64, f64),
+) -> Result<Vec<trim::TrimPoint>> {
+    let ac = load_any_aircraft(preset)?;
+    let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
+    if n > 10_000 {
+        return Err(Error::input(format!(
+            "--speeds: {n} points is too many (at most 10000)"
+        )));
+    }
+    prepare_dir(out)?;
+    let speeds: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();
+    let points = trim::trim_sweep(&ac, &speeds)?;
+    let mut csv =
+        String::from("airspeed_mps,rotor_rpm,disc_aoa_deg,collective_deg,prop_thrust_n,power_kw\n");
+    for p in &points {
+        csv.push_str(&format!(
+            "{:.3},{:.3},{:.4},{:.3},{:.2},{:.4}\n",
+            p.airspeed_mps,
+            p.rotor_rpm,
+            p.disc_aoa_deg,
+            p.collective_deg,
+            p.prop_thrust_n,
+            p.power_kw
+        ));
+    }
+    write_atomic(&out.join("trim.csv"), csv.as_bytes())?;
+    Ok(points)
+}

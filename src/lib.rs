@@ -1,0 +1,15 @@
+//! gyrolab: simulate the takeoff of a light gyroplane and optimize how it is flown.
+//!
+//! Data flows one way: a preset becomes a [`study::Study`]; a parameter vector becomes a
+//! [`control::Procedure`]; the [`sim::Simulator`] flies it with the [`model`] and returns a trajectory; the
+//! headless commands write files from it.
+
+pub mod control;
+pub mod error;
+pub mod headless;
+pub mod model;
+pub mod output;
+pub mod sim;
+pub mod study;
+
+pub use error::{Error, Result};

@@ -1,0 +1,388 @@
+//! Airfoil section data: XFOIL polar files, their extension to ±180° and a fast lookup in (α, Re).
+//!
+//! XFOIL converges only up to about stall. Rotor blades see every angle (reverse flow on the retreating side, stall
+//! near the hub), so each polar is extended: Viterna & Corrigan's flat-plate model from the last converged point on
+//! either side up to 90°, and beyond 90° the reflected branch with 0.7 of the lift and a linear return to zero lift
+//! at ±180° (the usual AirfoilPrep construction). Each extended polar is sampled once on a uniform α grid so that a
+//! lookup costs two index computations and two linear interpolations.
+
+use crate::error::{Error, Result};
+use std::f64::consts::PI;
+use std::path::Path;
+
+/// Sampling step of the extended tables [rad] (0.25°), and its inverse (a multiply is cheaper than a divide in
+/// the innermost loop).
+const TABLE_STEP: f64 = PI / 720.0;
+const INV_TABLE_STEP: f64 = 720.0 / PI;
+const TABLE_LEN: usize = 1441;
+
+/// One polar as XFOIL writes it: points at a fixed Reynolds and Mach number.
+#[derive(Debug, Clone)]
+pub struct Polar {
+    pub reynolds: f64,
+    pub mach: f64,
+    /// (α [rad], c_l, c_d), sorted by α, one point per α.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+impl Polar {
+    /// Reads XFOIL's polar output format (the file `PACC` writes).
+    pub fn read(path: &Path) -> Result<Polar> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::in_file(path, None, format!("cannot read polar file: {e}")))?;
+        Polar::parse(&text, path)
+    }
+
+    pub fn parse(text: &str, path: &Path) -> Result<Polar> {
+        let bad = |line: usize, msg: &str| Error::in_file(path, Some(line), msg.to_string());
+        let mut reynolds = None;
+        let mut mach = None;
+        let mut in_table = false;
+        let mut points = Vec::new();
+        for (i, line) in text.lines().enumerate() {
+            let n = i + 1;
+            let trimmed = line.trim();
+            if !in_table {
+                if trimmed.starts_with("Mach =") {
+                    // " Mach =   0.200     Re =     1.000 e 6     Ncrit =   9.000"
+                    let after_mach = &trimmed["Mach =".len()..];
+                    let (m, rest) = after_mach
+                        .split_once("Re =")
+                        .ok_or_else(|| bad(n, "expected `Re =` after `Mach =`"))?;
+                    mach =
+                        Some(parse_num(m.trim()).ok_or_else(|| bad(n, "unreadable Mach number"))?);
+                    let re_text = rest.split("Ncrit").next().unwrap_or("");
+                    let re_text: String = re_text.split_whitespace().collect::<Vec<_>>().join("");
+                    reynolds = Some(
+                        parse_num(&re_text).ok_or_else(|| bad(n, "unreadable Reynolds number"))?,
+                    );
+                } else if trimmed.starts_with("------") {
+                    in_table = true;
+                }
+                continue;
+            }
+            if trimmed.is_empty() {
+                continue;
+            }
+            let cols: Vec<&str> = trimmed.split_whitespace().collect();
+            if cols.len() < 3 {
+                return Err(bad(n, "a polar row needs at least alpha, CL and CD"));
+            }
+            let num = |k: usize| {
+                cols[k]
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| bad(n, &format!("unreadable number `{}`", cols[k])))
+            };
+            let (alpha, cl, cd) = (num(0)?, num(1)?, num(2)?);
+            if cd <= 0.0 {
+                return Err(bad(n, "drag coefficient must be positive"));
+            }
+            points.push((alpha.to_radians(), cl, cd));
+        }
+        let reynolds = reynolds.ok_or_else(|| {
+            Error::in_file(
+                path,
+                None,
+                "not an XFOIL polar: no `Mach = ... Re = ...` line",
+            )
+        })?;
+        if !(reynolds > 0.0) {
+            return Err(Error::in_file(
+                path,
+                None,
+                "Reynolds number must be positive",
+            ));
+        }
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        points.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-9);
+        if points.len() < 4 {
+            return Err(Error::in_file(
+                path,
+                None,
+                "a polar needs at least 4 points",
+            ));
+        }
+        let (amin, amax) = (points[0].0, points[points.len() - 1].0);
+        if !(amin < 0.0 && amax > 0.0) {
+            return Err(Error::in_file(
+                path,
+                None,
+                "the polar must span negative and positive angles of attack",
+            ));
+        }
+        Ok(Polar {
+            reynolds,
+            mach: mach.unwrap_or(0.0),
+            points,
+        })
+    }
+
+    /// Linear interpolation in the converged data (α inside its range).
+    fn interpolate(&self, alpha: f64) -> (f64, f64) {
+        let p = &self.points;
+        let k = p.partition_point(|q| q.0 <= alpha).clamp(1, p.len() - 1);
+        let (a0, l0, d0) = p[k - 1];
+        let (a1, l1, d1) = p[k];
+        let s = (alpha - a0) / (a1 - a0);
+        (l0 + s * (l1 - l0), d0 + s * (d1 - d0))
+    }
+
+    /// c_l, c_d at any α in [-π, π]: the data inside its range, the extension outside.
+    pub fn extended(&self, alpha: f64, cd_max: f64) -> (f64, f64) {
+        let first = self.points[0];
+        let last = self.points[self.points.len() - 1];
+        let cd_min = self
+            .points
+            .iter()
+            .map(|p| p.2)
+            .fold(f64::INFINITY, f64::min);
+        if alpha > last.0 {
+            post_stall(alpha, last.0, last.1, last.2, cd_max, cd_min)
+        } else if alpha < first.0 {
+            // Mirror of the positive construction, built on the negative stall point.
+            let (cl, cd) = post_stall(-alpha, -first.0, -first.1, first.2, cd_max, cd_min);
+            (-cl, cd)
+        } else {
+            self.interpolate(alpha)
+        }
+    }
+}
+
+fn parse_num(s: &str) -> Option<f64> {
+    s.parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// Post-stall branch for α ∈ (α_s, π], continuous with the stall point (α_s, c_ls, c_ds).
+fn post_stall(alpha: f64, a_s: f64, cl_s: f64, cd_s: f64, cd_max: f64, cd_min: f64) -> (f64, f64) {
+    let (ss, cs) = a_s.sin_cos();
+    let a2 = (cl_s - cd_max * ss * cs) * ss / (cs * cs);
+    let b2 = (cd_s - cd_max * ss * ss) / cs;
+    let viterna = |a: f64| {
+        let (s, c) = a.sin_cos();
+        (
+            cd_max / 2.0 * (2.0 * a).sin() + a2 * c * c / s,
+            cd_max * s * s + b2 * c,
+        )
+    };
+    if alpha <= PI / 2.0 {
+        viterna(alpha)
+    } else if alpha <= PI - a_s {
+        let (cl, cd) = viterna(PI - alpha);
+        (-0.7 * cl, cd)
+    } else {
+        // Near ±180° the section flies backwards: thin-airfoil-like lift returning to zero, drag to its minimum.
+        let s = (PI - alpha) / a_s;
+        let (_, cd_edge) = viterna(a_s);
+        (-0.7 * cl_s * s, cd_min + (cd_edge - cd_min) * s)
+    }
+}
+
+/// An extended polar sampled on the uniform α grid.
+#[derive(Debug, Clone)]
+struct Table {
+    reynolds: f64,
+    /// 1 / (Re of the next table - Re of this one), for the interpolation weight.
+    inv_gap: f64,
+    /// (c_l, c_d) at every grid angle, side by side for locality.
+    coefficients: Vec<[f64; 2]>,
+}
+
+/// Section coefficients at one (α, Re), with the lift slope for Newton iterations.
+#[derive(Debug, Clone, Copy)]
+pub struct Coefficients {
+    pub cl: f64,
+    pub cd: f64,
+    /// dc_l/dα [1/rad] of the segment the lookup fell in.
+    pub cl_alpha: f64,
+}
+
+/// A section: its polars at several Reynolds numbers, extended and tabulated.
+#[derive(Debug, Clone)]
+pub struct Airfoil {
+    pub name: String,
+    pub polars: Vec<Polar>,
+    tables: Vec<Table>,
+}
+
+impl Airfoil {
+    /// Builds the section from XFOIL polars. `aspect_ratio` (blade span / chord) sets the flat-plate drag
+    /// c_d,max = 1.11 + 0.018 AR of Viterna's model (capped at the 2-D value 2.0).
+    pub fn from_polars(name: &str, mut polars: Vec<Polar>, aspect_ratio: f64) -> Result<Airfoil> {
+        if polars.is_empty() {
+            return Err(Error::input(format!("airfoil `{name}` has no polar")));
+        }
+        polars.sort_by(|a, b| a.reynolds.total_cmp(&b.reynolds));
+        for w in polars.windows(2) {
+            if w[0].reynolds == w[1].reynolds {
+                return Err(Error::input(format!(
+                    "airfoil `{name}` has two polars at Re = {:.3e}",
+                    w[0].reynolds
+                )));
+            }
+        }
+        let cd_max = (1.11 + 0.018 * aspect_ratio).min(2.0);
+        let tables = polars
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Table {
+                reynolds: p.reynolds,
+                inv_gap: polars
+                    .get(i + 1)
+                    .map_or(0.0, |next| 1.0 / (next.reynolds - p.reynolds)),
+                coefficients: (0..TABLE_LEN)
+                    .map(|k| {
+                        let (cl, cd) = p.extended(-PI + k as f64 * TABLE_STEP, cd_max);
+                        [cl, cd]
+                    })
+                    .collect(),
+            })
+            .collect();
+        Ok(Airfoil {
+            name: name.to_string(),
+            polars,
+            tables,
+        })
+    }
+
+    /// Reads every polar file and builds the section.
+    pub fn load(name: &str, files: &[impl AsRef<Path>], aspect_ratio: f64) -> Result<Airfoil> {
+        let polars = files
+            .iter()
+            .map(|f| Polar::read(f.as_ref()))
+            .collect::<Result<Vec<_>>>()?;
+        Airfoil::from_polars(name, polars, aspect_ratio)
+    }
+
+    /// c_l, c_d at angle of attack `alpha` [rad, any value] and Reynolds number `re` (clamped to the polars' range;
+    /// linear in Re between polars: a logarithm per lookup would cost more than the rest of it).
+    #[inline]
+    pub fn coefficients(&self, alpha: f64, re: f64) -> Coefficients {
+        let a = wrap_angle(alpha);
+        let pos = ((a + PI) * INV_TABLE_STEP).clamp(0.0, (TABLE_LEN - 1) as f64 - 1e-9);
+        let k = pos as usize;
+        let s = pos - k as f64;
+        let sample = |t: &Table| {
+            let ([l0, d0], [l1, d1]) = (t.coefficients[k], t.coefficients[k + 1]);
+            (
+                l0 + s * (l1 - l0),
+                d0 + s * (d1 - d0),
+                (l1 - l0) * INV_TABLE_STEP,
+            )
+        };
+        let t = &self.tables;
+        let j = t.partition_point(|x| x.reynolds <= re);
+        let (cl, cd, cl_alpha) = if j == 0 {
+            sample(&t[0])
+        } else if j == t.len() {
+            sample(&t[t.len() - 1])
+        } else {
+            let (a, b) = (&t[j - 1], &t[j]);
+            let w = (re - a.reynolds) * a.inv_gap;
+            let (la, da, sa) = sample(a);
+            let (lb, db, sb) = sample(b);
+            (la + w * (lb - la), da + w * (db - da), sa + w * (sb - sa))
+        };
+        Coefficients { cl, cd, cl_alpha }
+    }
+}
+
+/// Wraps an angle into [-π, π).
+#[inline]
+pub fn wrap_angle(a: f64) -> f64 {
+    if (-PI..PI).contains(&a) {
+        a
+    } else {
+        (a + PI).rem_euclid(2.0 * PI) - PI
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SAMPLE: &str = "
+       XFOIL         Version 6.99
+
+ Calculated polar for: TEST
+
+ 1 1 Reynolds number fixed          Mach number fixed
+
+ xtrf =   1.000 (top)        1.000 (bottom)
+ Mach =   0.200     Re =     1.000 e 6     Ncrit =   9.000
+
+   alpha    CL        CD       CDp       CM     Top_Xtr  Bot_Xtr
+  ------ -------- --------- --------- -------- -------- --------
+  -10.000  -1.0000   0.02000   0.00986  -0.0147   0.5447   1.0000
+   -5.000  -0.5500   0.01000   0.00249  -0.0147   0.5447   1.0000
+    0.000   0.0000   0.00800   0.00249  -0.0147   0.5447   1.0000
+    5.000   0.5500   0.01000   0.00249  -0.0147   0.5447   1.0000
+   12.000   1.2000   0.03000   0.00249  -0.0147   0.5447   1.0000
+";
+
+    fn sample_airfoil() -> Airfoil {
+        let p = Polar::parse(SAMPLE, Path::new("t.pol")).unwrap();
+        Airfoil::from_polars("t", vec![p], 20.0).unwrap()
+    }
+
+    #[test]
+    fn reads_xfoil_header_and_rows() {
+        let p = Polar::parse(SAMPLE, Path::new("t.pol")).unwrap();
+        assert_eq!(p.reynolds, 1.0e6);
+        assert_eq!(p.mach, 0.2);
+        assert_eq!(p.points.len(), 5);
+        assert!((p.points[4].0 - 12f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn extension_is_continuous_at_the_stall_points_and_at_180() {
+        let p = Polar::parse(SAMPLE, Path::new("t.pol")).unwrap();
+        let cd_max = 1.47;
+        for a_deg in [12.0_f64, -10.0] {
+            let a = a_deg.to_radians();
+            let inside = p.extended(a, cd_max);
+            let outside = p.extended(a + 1e-9 * a.signum(), cd_max);
+            assert!((inside.0 - outside.0).abs() < 1e-6 && (inside.1 - outside.1).abs() < 1e-6);
+        }
+        // Flat-plate limits: at 90° the drag is c_d,max and the lift is nearly zero; at 180° no lift.
+        let (cl90, cd90) = p.extended(PI / 2.0, cd_max);
+        assert!(
+            (cd90 - cd_max).abs() < 0.05 && cl90.abs() < 0.1,
+            "{cl90} {cd90}"
+        );
+        let (l_p, _) = p.extended(PI - 1e-9, cd_max);
+        let (l_m, _) = p.extended(-PI + 1e-9, cd_max);
+        assert!(l_p.abs() < 1e-6 && l_m.abs() < 1e-6);
+    }
+
+    #[test]
+    fn reverse_flow_lift_has_the_sign_of_a_plate_hit_from_behind() {
+        // A section pitched up by θ in flow from its trailing edge sits at α = θ - 180°: its lift (taken normal to
+        // the reversed flow) is positive, which pushes the blade down.
+        let a = sample_airfoil();
+        assert!(a.coefficients(5f64.to_radians() - PI, 1e6).cl > 0.0);
+        assert!(a.coefficients(PI - 5f64.to_radians(), 1e6).cl < 0.0);
+    }
+
+    #[test]
+    fn table_lookup_matches_the_data_and_wraps() {
+        let a = sample_airfoil();
+        let c = a.coefficients(5f64.to_radians(), 1e6);
+        assert!((c.cl - 0.55).abs() < 1e-9 && (c.cd - 0.01).abs() < 1e-9);
+        let wrapped = a.coefficients(5f64.to_radians() + 2.0 * PI, 1e6);
+        assert!((wrapped.cl - c.cl).abs() < 1e-9);
+        let mid = a.coefficients(2.6f64.to_radians(), 1e6);
+        assert!((mid.cl_alpha - 0.55 / 5f64.to_radians()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_rows_name_their_line() {
+        let text = SAMPLE.replace("0.5500   0.01000", "0.5500   abc");
+        let e = Polar::parse(&text, Path::new("t.pol"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("t.pol:14:"), "{e}");
+        assert!(Polar::parse("nothing here", Path::new("x.pol")).is_err());
+    }
+}

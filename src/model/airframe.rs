@@ -1,0 +1,70 @@
+//! Fuselage drag, the landing gear and the pre-rotator.
+
+use serde::Deserialize;
+
+/// Fuselage, tail and gear drag (aircraft preset `[airframe]`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirframeSpec {
+    /// Equivalent flat-plate drag area f = D / q [m²].
+    pub drag_area_m2: f64,
+}
+
+impl AirframeSpec {
+    /// Drag force (x, z) for the velocity (x, z) in still air [N].
+    pub fn drag(&self, density: f64, velocity: [f64; 2]) -> [f64; 2] {
+        let speed = velocity[0].hypot(velocity[1]);
+        let k = -0.5 * density * self.drag_area_m2 * speed;
+        [k * velocity[0], k * velocity[1]]
+    }
+}
+
+/// Landing gear: a vertical spring and damper at the wheels, rolling and braking friction (preset `[gear]`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GearSpec {
+    pub stiffness_n_per_m: f64,
+    pub damping_ns_per_m: f64,
+    pub rolling_friction: f64,
+    pub brake_friction: f64,
+}
+
+/// Speed below which friction fades linearly-smoothly to zero [m/s]: avoids a discontinuous sign at rest.
+const FRICTION_SPEED: f64 = 0.2;
+
+impl GearSpec {
+    /// Vertical ground reaction for the wheels' height `z` and vertical speed `vz` [N]. Never negative: the ground
+    /// pushes, it does not pull.
+    pub fn normal_force(&self, z: f64, vz: f64) -> f64 {
+        if z >= 0.0 {
+            return 0.0;
+        }
+        (-self.stiffness_n_per_m * z - self.damping_ns_per_m * vz).max(0.0)
+    }
+
+    /// Horizontal friction for the normal force and the ground speed [N].
+    pub fn friction(&self, normal: f64, vx: f64, brakes: bool) -> f64 {
+        let mu = if brakes {
+            self.brake_friction
+        } else {
+            self.rolling_friction
+        };
+        -mu * normal * (vx / FRICTION_SPEED).tanh()
+    }
+}
+
+/// The pre-rotator: an engine-driven clutch that spins the rotor up on the ground (preset `[prerotator]`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrerotatorSpec {
+    pub max_torque_nm: f64,
+}
+
+impl PrerotatorSpec {
+    /// Drive torque while engaged: a governor that holds `target` [rad/s], saturating at the maximum torque at a
+    /// 5 % speed deficit.
+    pub fn torque(&self, omega: f64, target: f64) -> f64 {
+        let gain = self.max_torque_nm / (0.05 * target.max(1.0));
+        (gain * (target - omega)).clamp(0.0, self.max_torque_nm)
+    }
+}

@@ -1,0 +1,34 @@
+//! The aircraft: airfoil tables, rotor, propeller, airframe and gear.
+
+pub mod airfoil;
+pub mod airframe;
+pub mod atmosphere;
+pub mod propeller;
+pub mod quadrature;
+pub mod rotor;
+
+use airframe::{AirframeSpec, GearSpec, PrerotatorSpec};
+use atmosphere::Air;
+use propeller::Propeller;
+use rotor::BetRotor;
+
+/// A complete aircraft, ready to fly.
+#[derive(Debug, Clone)]
+pub struct Aircraft {
+    pub name: String,
+    pub mass_kg: f64,
+    pub air: Air,
+    pub rotor: BetRotor,
+    pub propeller: Propeller,
+    pub airframe: AirframeSpec,
+    pub gear: GearSpec,
+    pub prerotator: PrerotatorSpec,
+    /// Collective of steady autorotating flight, used by `trim` [deg].
+    pub flight_collective_deg: f64,
+}
+
+impl Aircraft {
+    pub fn weight(&self) -> f64 {
+        self.mass_kg * atmosphere::GRAVITY
+    }
+}

@@ -1,0 +1,191 @@
+//! The propeller: a blade element at three-quarter radius coupled to axial momentum theory, calibrated so that
+//! full pitch gives the aircraft's static thrust, and capped by the engine's power.
+//!
+//! The blade element carries the dependence on pitch and airspeed (the section's angle of attack falls as the
+//! advance ratio grows, and it stalls at high pitch and low speed); the cap is the thrust for which the shaft power
+//! κ T (V + v) + P₀ (momentum theory with induced-power factor κ and the element's profile power) equals the
+//! engine's power. The propeller turns at constant speed and pushes along the fuselage axis (horizontal).
+
+use super::airfoil::Airfoil;
+use super::atmosphere::Air;
+use crate::error::{Error, Result};
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+/// Propeller and engine (aircraft preset `[propeller]`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerSpec {
+    pub blades: usize,
+    pub diameter_m: f64,
+    pub chord_m: f64,
+    pub rpm: f64,
+    /// Static thrust at full pitch [N] (the paper's 2943 N).
+    pub static_thrust_n: f64,
+    /// Blade pitch at three-quarter radius that gives the static thrust [deg].
+    pub full_pitch_deg: f64,
+    pub engine_power_kw: f64,
+    /// Induced power over ideal momentum power (1.1 to 1.2 for propellers).
+    pub induced_power_factor: f64,
+    pub polars: Vec<String>,
+    pub airfoil: String,
+}
+
+/// Propeller thrust and the power it takes.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PropellerLoads {
+    pub thrust: f64,
+    pub shaft_power: f64,
+    /// True when the engine's power, not the blade pitch, sets the thrust.
+    pub power_limited: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct Propeller {
+    pub spec: PropellerSpec,
+    airfoil: Airfoil,
+    air: Air,
+    /// Effective blade area N_b c (span) that makes full pitch give the static thrust [m²].
+    blade_area: f64,
+}
+
+/// The blade element's state at one induced velocity.
+struct Element {
+    thrust: f64,
+    profile_power: f64,
+}
+
+impl Propeller {
+    pub fn new(spec: PropellerSpec, airfoil: Airfoil, air: Air) -> Result<Propeller> {
+        let mut p = Propeller {
+            spec,
+            airfoil,
+            air,
+            blade_area: 1.0,
+        };
+        // Static calibration: at V = 0 momentum theory fixes v = sqrt(T / 2ρA) for the required thrust, and the
+        // element with unit area at that inflow gives the thrust per unit area.
+        let t = p.spec.static_thrust_n;
+        let v = (t / (2.0 * air.density * p.disc_area())).sqrt();
+        let unit = p.element(p.spec.full_pitch_deg.to_radians(), 0.0, v).thrust;
+        if !(unit > 0.0) {
+            return Err(Error::input(format!(
+                "propeller: full pitch {}° gives no thrust at the static inflow: the section is stalled or at \
+                 negative angle of attack",
+                p.spec.full_pitch_deg
+            )));
+        }
+        p.blade_area = t / unit;
+        Ok(p)
+    }
+
+    pub fn disc_area(&self) -> f64 {
+        PI * 0.25 * self.spec.diameter_m * self.spec.diameter_m
+    }
+
+    /// Effective blade area from the calibration, against the geometric N_b c R (a sanity figure).
+    pub fn calibration_ratio(&self) -> f64 {
+        self.blade_area / (self.spec.blades as f64 * self.spec.chord_m * 0.5 * self.spec.diameter_m)
+    }
+
+    fn omega(&self) -> f64 {
+        self.spec.rpm * PI / 30.0
+    }
+
+    fn element(&self, pitch: f64, airspeed: f64, induced: f64) -> Element {
+        let rho = self.air.density;
+        let r = 0.375 * self.spec.diameter_m;
+        let ut = self.omega() * r;
+        let up = airspeed + induced;
+        let w = ut.hypot(up);
+        let phi = up.atan2(ut);
+        let re = rho * w * self.spec.chord_m / self.air.viscosity;
+        let k = self.airfoil.coefficients(pitch - phi, re);
+        let q = 0.5 * rho * w * w * self.blade_area;
+        let (s, c) = phi.sin_cos();
+        Element {
+            thrust: q * (k.cl * c - k.cd * s),
+            profile_power: ut * q * k.cd * c,
+        }
+    }
+
+    /// Thrust and shaft power at blade pitch `pitch` [rad] and forward airspeed `airspeed` [m/s].
+    pub fn loads(&self, pitch: f64, airspeed: f64) -> PropellerLoads {
+        let rho = self.air.density;
+        let area = self.disc_area();
+        let v_axial = airspeed.max(0.0);
+        let momentum = |v: f64| 2.0 * rho * area * v * (v_axial + v);
+        // Induced velocity where the element's thrust meets momentum theory (Illinois regula falsi).
+        let g = |v: f64| self.element(pitch, v_axial, v).thrust - momentum(v);
+        let g0 = g(0.0);
+        let induced = if g0 <= 0.0 {
+            0.0
+        } else {
+            let (mut a, mut fa) = (0.0, g0);
+            let mut b = (g0 / (2.0 * rho * area)).sqrt().max(1.0);
+            let mut fb = g(b);
+            while fb > 0.0 {
+                a = b;
+                fa = fb;
+                b *= 2.0;
+                fb = g(b);
+            }
+            let mut side = 0;
+            for _ in 0..60 {
+                let m = (a * fb - b * fa) / (fb - fa);
+                let fm = g(m);
+                if fm > 0.0 {
+                    a = m;
+                    fa = fm;
+                    if side == 1 {
+                        fb /= 2.0;
+                    }
+                    side = 1;
+                } else {
+                    b = m;
+                    fb = fm;
+                    if side == -1 {
+                        fa /= 2.0;
+                    }
+                    side = -1;
+                }
+                if (b - a) < 1e-9 || fm == 0.0 {
+                    break;
+                }
+            }
+            0.5 * (a + b)
+        };
+        let e = self.element(pitch, v_axial, induced);
+        let p_max = self.spec.engine_power_kw * 1e3;
+        // Shaft power κ T (V + v(T)) + P₀, with v(T) = -V/2 + sqrt(V²/4 + T / 2ρA) (momentum theory).
+        let kappa = self.spec.induced_power_factor;
+        let induced_power = |t: f64| {
+            kappa * t * (0.5 * v_axial + (0.25 * v_axial * v_axial + t / (2.0 * rho * area)).sqrt())
+        };
+        let thrust = e.thrust.max(0.0);
+        let shaft_power = induced_power(thrust) + e.profile_power;
+        if shaft_power <= p_max {
+            return PropellerLoads {
+                thrust: e.thrust,
+                shaft_power,
+                power_limited: false,
+            };
+        }
+        // Power cap: the thrust whose shaft power is the engine's (monotone in T: bisection).
+        let available = (p_max - e.profile_power).max(0.0);
+        let (mut lo, mut hi) = (0.0, thrust);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if induced_power(mid) > available {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        PropellerLoads {
+            thrust: lo,
+            shaft_power: p_max,
+            power_limited: true,
+        }
+    }
+}

@@ -1,0 +1,346 @@
+//! The main rotor by blade element theory, integrated numerically over azimuth and radius.
+//!
+//! Two-bladed teetering rotor, rectangular untwisted blades, no cyclic. At every element the velocities come from
+//! the hub velocity in the disc frame, the rotor speed, the induced velocity and the teetering flap motion
+//! β(ψ) = -a₁ cos ψ - b₁ sin ψ; the section coefficients come from the airfoil tables at the element's angle of
+//! attack (any value: reverse flow and stall included) and Reynolds number. Lift and drag are resolved with the
+//! element's own inflow angle.
+//!
+//! A teetering rotor's flap natural frequency is exactly Ω, so inertia and centrifugal moments cancel for the
+//! first harmonic and the flap harmonics are those for which the first-harmonic aerodynamic flap moment vanishes:
+//! two equations in (a₁, b₁), solved by Newton's method with the Jacobian assembled in the same pass.
+//!
+//! Frames: earth x forward along the runway, z up. The shaft is tilted back by φ from the vertical; the disc frame
+//! has x_d forward in the disc plane and z_d along the shaft. Azimuth ψ = 0 points aft, the rotor turns
+//! counter-clockwise seen from above, so the advancing blade is on the right (ψ = 90°).
+
+use super::airfoil::Airfoil;
+use super::atmosphere::Air;
+use super::quadrature::gauss_legendre;
+use serde::Deserialize;
+use std::f64::consts::PI;
+
+/// Azimuth stations of the numerical integration (uniform: exact for trigonometric polynomials below this order).
+const AZIMUTH_STATIONS: usize = 16;
+/// Gauss stations over the lifting span and over the tip-loss zone.
+const LIFTING_STATIONS: usize = 8;
+const TIP_STATIONS: usize = 2;
+/// Newton iterations for the flap harmonics: a fixed count keeps the loads a smooth function of the inputs.
+const FLAP_ITERATIONS: usize = 3;
+
+/// Blade geometry and mass properties of the main rotor (aircraft preset `[rotor]`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorSpec {
+    pub blades: usize,
+    pub radius_m: f64,
+    pub chord_m: f64,
+    /// Radius where the aerofoil starts [m].
+    pub root_cutout_m: f64,
+    /// Prandtl/Wheatley tip-loss factor B: lift acts inboard of B R only.
+    pub tip_loss_factor: f64,
+    /// Polar moment of inertia of the rotor about the shaft [kg m²].
+    pub inertia_kgm2: f64,
+    /// Height of the hub above the wheels' contact point [m] (ground effect).
+    pub hub_height_m: f64,
+    /// XFOIL polar files of the blade section (relative to the aircraft preset).
+    pub polars: Vec<String>,
+    /// Name of the blade section.
+    pub airfoil: String,
+}
+
+/// The flight condition of the rotor at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct RotorCondition {
+    /// Rotor speed [rad/s].
+    pub omega: f64,
+    /// Blade collective pitch [rad].
+    pub collective: f64,
+    /// Shaft tilt back from the vertical [rad] (the fuselage is level).
+    pub shaft_tilt: f64,
+    /// Hub velocity over the ground, earth frame (x forward, z up) [m/s]; still air.
+    pub velocity: [f64; 2],
+    /// Hub height above the ground [m].
+    pub height: f64,
+}
+
+/// Time-averaged rotor loads at one instant.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RotorLoads {
+    /// Along the shaft, up [N].
+    pub thrust: f64,
+    /// In the disc plane, rearward [N].
+    pub h_force: f64,
+    /// In the disc plane, to the left [N].
+    pub side_force: f64,
+    /// Aerodynamic torque about the shaft, positive when it drives the rotor [N m].
+    pub torque: f64,
+    /// Longitudinal flap (positive: disc tilted back) and lateral flap [rad].
+    pub flap_a1: f64,
+    pub flap_b1: f64,
+    /// Induced velocity at the disc after ground effect [m/s].
+    pub induced_velocity: f64,
+    /// Rotor force in the earth frame (x, z) [N].
+    pub force: [f64; 2],
+    /// Flap moment left by the flap solve: |(⟨M cos ψ⟩, ⟨M sin ψ⟩)| of one blade over azimuth [N m].
+    pub flap_residual: f64,
+}
+
+/// The rotor model: geometry, section tables and the integration stations.
+#[derive(Debug, Clone)]
+pub struct BetRotor {
+    pub spec: RotorSpec,
+    pub airfoil: Airfoil,
+    air: Air,
+    /// (r, weight × N_b / N_ψ, lifting) for every radial station.
+    stations: Vec<(f64, f64, bool)>,
+    azimuth: Vec<(f64, f64)>,
+}
+
+/// Disc-frame kinematics shared by the load pass and the inflow equation.
+#[derive(Debug, Clone, Copy)]
+struct DiscVelocity {
+    /// Hub velocity in the disc plane, forward [m/s].
+    u: f64,
+    /// Hub velocity along the shaft, up [m/s] (air flows down through the disc when positive).
+    w: f64,
+    /// Airspeed [m/s].
+    speed: f64,
+}
+
+impl BetRotor {
+    pub fn new(spec: RotorSpec, airfoil: Airfoil, air: Air) -> BetRotor {
+        let n_b = spec.blades as f64;
+        let scale = n_b / AZIMUTH_STATIONS as f64;
+        let edge = spec.tip_loss_factor * spec.radius_m;
+        let mut stations: Vec<(f64, f64, bool)> =
+            gauss_legendre(LIFTING_STATIONS, spec.root_cutout_m, edge)
+                .into_iter()
+                .map(|(r, w)| (r, w * scale, true))
+                .collect();
+        if spec.tip_loss_factor < 1.0 {
+            stations.extend(
+                gauss_legendre(TIP_STATIONS, edge, spec.radius_m)
+                    .into_iter()
+                    .map(|(r, w)| (r, w * scale, false)),
+            );
+        }
+        let azimuth = (0..AZIMUTH_STATIONS)
+            .map(|k| (2.0 * PI * k as f64 / AZIMUTH_STATIONS as f64).sin_cos())
+            .collect();
+        BetRotor {
+            spec,
+            airfoil,
+            air,
+            stations,
+            azimuth,
+        }
+    }
+
+    pub fn disc_area(&self) -> f64 {
+        PI * self.spec.radius_m * self.spec.radius_m
+    }
+
+    pub fn air(&self) -> Air {
+        self.air
+    }
+
+    fn disc_velocity(c: &RotorCondition) -> DiscVelocity {
+        let (s, co) = c.shaft_tilt.sin_cos();
+        let [vx, vz] = c.velocity;
+        DiscVelocity {
+            u: vx * co + vz * s,
+            w: -vx * s + vz * co,
+            speed: vx.hypot(vz),
+        }
+    }
+
+    /// Cheeseman & Bennett's ground-effect factor on the induced velocity, forward-flight form:
+    /// v_IGE / v_OGE = 1 - (R / 4z)² / (1 + (V / v)²), with z clamped at R / 2 (the formula is singular at R / 4).
+    pub fn ground_factor(&self, height: f64, airspeed: f64, induced: f64) -> f64 {
+        let r = self.spec.radius_m;
+        let z = height.max(0.5 * r);
+        let g = (r / (4.0 * z)).powi(2);
+        let v2 = induced * induced;
+        1.0 - g * v2 / (v2 + airspeed * airspeed + 1e-12)
+    }
+
+    /// Glauert's momentum thrust for an (out-of-ground-effect) induced velocity `v`: 2 ρ A v V', with V' the
+    /// resultant speed of the flow through the disc.
+    fn momentum_thrust(&self, d: &DiscVelocity, v: f64) -> f64 {
+        2.0 * self.air.density * self.disc_area() * v * d.u.hypot(d.w + v)
+    }
+
+    /// Apparent mass of the air that the uniform inflow mode accelerates: (8/3) ρ R³ (Pitt & Peters).
+    fn apparent_mass(&self) -> f64 {
+        8.0 / 3.0 * self.air.density * self.spec.radius_m.powi(3)
+    }
+
+    /// Rate of the induced-velocity state: m_a dv/dt = T_BET - T_momentum(v) (Pitt-Peters uniform mode).
+    pub fn inflow_rate(&self, c: &RotorCondition, inflow: f64, loads: &RotorLoads) -> f64 {
+        let d = Self::disc_velocity(c);
+        (loads.thrust - self.momentum_thrust(&d, inflow)) / self.apparent_mass()
+    }
+
+    /// Loads for the induced-velocity state `inflow` (out of ground effect; the ground factor is applied here).
+    pub fn loads(&self, c: &RotorCondition, inflow: f64) -> RotorLoads {
+        let d = Self::disc_velocity(c);
+        let v_disc = inflow * self.ground_factor(c.height, d.speed, inflow);
+        let (mut a1, mut b1) = (0.0, 0.0);
+        for _ in 0..FLAP_ITERATIONS {
+            let pass = self.pass(c, &d, v_disc, a1, b1);
+            let [[j11, j12], [j21, j22]] = pass.jacobian;
+            let det = j11 * j22 - j12 * j21;
+            if det.abs() < 1e-30 || !det.is_finite() {
+                break;
+            }
+            let [r1, r2] = pass.flap_moment;
+            a1 -= (j22 * r1 - j12 * r2) / det;
+            b1 -= (-j21 * r1 + j11 * r2) / det;
+            // Teetering stops limit the flapping; keep Newton inside a physical range.
+            a1 = a1.clamp(-0.5, 0.5);
+            b1 = b1.clamp(-0.5, 0.5);
+        }
+        let pass = self.pass(c, &d, v_disc, a1, b1);
+        let (s, co) = c.shaft_tilt.sin_cos();
+        // Disc frame → earth frame: shaft axis (-sin φ, cos φ), forward disc axis (cos φ, sin φ).
+        let fx = -pass.thrust * s + pass.forward * co;
+        let fz = pass.thrust * co + pass.forward * s;
+        RotorLoads {
+            thrust: pass.thrust,
+            h_force: -pass.forward,
+            side_force: pass.side,
+            torque: pass.torque,
+            flap_a1: a1,
+            flap_b1: b1,
+            induced_velocity: v_disc,
+            force: [fx, fz],
+            flap_residual: pass.flap_moment[0].hypot(pass.flap_moment[1]) / self.spec.blades as f64,
+        }
+    }
+
+    /// Steady loads: the induced velocity in equilibrium with the blade-element thrust (the `rotor` command,
+    /// trim and the tests). Returns the loads and the out-of-ground-effect induced velocity.
+    pub fn steady(&self, c: &RotorCondition) -> (RotorLoads, f64) {
+        let d = Self::disc_velocity(c);
+        let residual = |v: f64| {
+            let l = self.loads(c, v);
+            (l.thrust - self.momentum_thrust(&d, v), l)
+        };
+        // Bracket the root from v = 0, then regula falsi (Illinois) to machine-level accuracy.
+        let (f0, l0) = residual(0.0);
+        if f0 == 0.0 {
+            return (l0, 0.0);
+        }
+        let dir = f0.signum();
+        let v_h = (f0.abs() / (2.0 * self.air.density * self.disc_area()))
+            .sqrt()
+            .max(0.1);
+        let (mut a, mut fa) = (0.0, f0);
+        let mut b = dir * v_h;
+        let (mut fb, _) = residual(b);
+        let mut expansions = 0;
+        while fb.signum() == fa.signum() && expansions < 60 {
+            a = b;
+            fa = fb;
+            b *= 2.0;
+            fb = residual(b).0;
+            expansions += 1;
+        }
+        let mut side = 0;
+        for _ in 0..100 {
+            let m = (a * fb - b * fa) / (fb - fa);
+            let (fm, _) = residual(m);
+            if fm.signum() == fb.signum() {
+                b = m;
+                fb = fm;
+                if side == -1 {
+                    fa /= 2.0;
+                }
+                side = -1;
+            } else {
+                a = m;
+                fa = fm;
+                if side == 1 {
+                    fb /= 2.0;
+                }
+                side = 1;
+            }
+            if (b - a).abs() < 1e-10 * (1.0 + a.abs()) || fm == 0.0 {
+                break;
+            }
+        }
+        let v = if fa.abs() < fb.abs() { a } else { b };
+        (self.loads(c, v), v)
+    }
+
+    /// One integration pass over the disc at given flap harmonics.
+    fn pass(&self, c: &RotorCondition, d: &DiscVelocity, v_disc: f64, a1: f64, b1: f64) -> Pass {
+        let rho = self.air.density;
+        let chord = self.spec.chord_m;
+        let half_rho_c = 0.5 * rho * chord;
+        let re_per_speed = rho * chord / self.air.viscosity;
+        let omega = c.omega;
+        let theta = c.collective;
+        let mut p = Pass::default();
+        for &(s_psi, c_psi) in &self.azimuth {
+            let beta = -a1 * c_psi - b1 * s_psi;
+            let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
+            let (s_b, c_b) = beta.sin_cos();
+            let up_base = (d.w + v_disc) * c_b + d.u * s_b * c_psi;
+            let ut_base = d.u * s_psi;
+            // ∂U_P/∂(a₁, b₁) without the small terms in β.
+            let dup_da1_u = -d.u * c_psi * c_psi;
+            let dup_db1_u = -d.u * c_psi * s_psi;
+            let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (0.0, 0.0, 0.0, 0.0);
+            let (mut dm_da1, mut dm_db1) = (0.0, 0.0);
+            for &(r, w, lifting) in &self.stations {
+                let ut = omega * r + ut_base;
+                let up = up_base + r * omega * beta_rate;
+                let speed = (ut * ut + up * up).sqrt();
+                let alpha = theta - up.atan2(ut);
+                let k = self.airfoil.coefficients(alpha, re_per_speed * speed);
+                let (cl, cl_a) = if lifting {
+                    (k.cl, k.cl_alpha)
+                } else {
+                    (0.0, 0.0)
+                };
+                let q = half_rho_c * speed;
+                let f_n = q * (cl * ut - k.cd * up);
+                let f_ret = q * (cl * up + k.cd * ut);
+                let inv = 1.0 / speed.max(1e-9);
+                let dfn_dup = half_rho_c
+                    * (-cl_a * ut * ut * inv + cl * ut * up * inv - k.cd * (speed + up * up * inv));
+                fn_sum += w * f_n;
+                fret_sum += w * f_ret;
+                q_sum += w * r * f_ret;
+                m_sum += w * r * f_n;
+                dm_da1 += w * r * dfn_dup * (dup_da1_u + r * omega * s_psi);
+                dm_db1 += w * r * dfn_dup * (dup_db1_u - r * omega * c_psi);
+            }
+            p.thrust += fn_sum * c_b;
+            p.forward += fn_sum * s_b * c_psi - fret_sum * s_psi;
+            p.side += fn_sum * s_b * s_psi + fret_sum * c_psi;
+            p.torque -= q_sum * c_b;
+            p.flap_moment[0] += m_sum * c_psi;
+            p.flap_moment[1] += m_sum * s_psi;
+            p.jacobian[0][0] += dm_da1 * c_psi;
+            p.jacobian[0][1] += dm_db1 * c_psi;
+            p.jacobian[1][0] += dm_da1 * s_psi;
+            p.jacobian[1][1] += dm_db1 * s_psi;
+        }
+        p
+    }
+}
+
+/// Sums of one pass over the disc (already multiplied by N_b / N_ψ).
+#[derive(Debug, Default)]
+struct Pass {
+    thrust: f64,
+    forward: f64,
+    side: f64,
+    torque: f64,
+    /// First-harmonic flap moment (cos ψ, sin ψ components).
+    flap_moment: [f64; 2],
+    jacobian: [[f64; 2]; 2],
+}

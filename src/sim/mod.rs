@@ -1,0 +1,331 @@
+//! Flight simulation: the 3-DOF longitudinal equations of motion with rotor speed and inflow as states,
+//! integrated by classical Runge-Kutta at a fixed step.
+//!
+//! Everything that could make H(X) jump in the parameters is kept continuous: the gear is a spring and damper
+//! (liftoff is the moment its force reaches zero, not a switch), friction fades smoothly through zero speed, the
+//! step never changes, and the target crossing and liftoff are located inside a step by cubic Hermite
+//! interpolation with the exact state derivatives at both ends.
+
+use crate::control::Procedure;
+use crate::error::{Error, Result};
+use crate::model::Aircraft;
+use crate::model::propeller::PropellerLoads;
+use crate::model::rotor::{RotorCondition, RotorLoads};
+use std::f64::consts::PI;
+
+/// The state vector: x, z (wheels' contact point of the unloaded gear) [m], vx, vz [m/s], rotor speed Ω [rad/s],
+/// induced-velocity state v [m/s].
+pub type State = [f64; 6];
+
+/// Rotor speed below which the rotor is taken as stopped and the run as failed [rpm].
+const ROTOR_STOPPED_RPM: f64 = 30.0;
+
+/// How the flight starts and what the run is for (from the study preset).
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub initial_rotor_rpm: f64,
+    /// The pre-rotator drives the rotor until this time [s].
+    pub prerotator_off_s: f64,
+    /// The brakes hold the aircraft until this time [s].
+    pub brakes_off_s: f64,
+    pub target_distance_m: f64,
+    pub time_step_s: f64,
+    pub max_time_s: f64,
+    /// How long to go on after the target crossing [s]; `None` stops at the crossing.
+    pub after_target_s: Option<f64>,
+    /// Aerodynamics off (rotor, propeller, drag): for energy checks.
+    pub aerodynamics: bool,
+}
+
+/// Everything recorded at one instant.
+#[derive(Debug, Clone, Copy)]
+pub struct Sample {
+    pub t: f64,
+    pub state: State,
+    /// φ_R, θ₀, θ_P [rad].
+    pub controls: crate::control::Controls,
+    pub rotor: RotorLoads,
+    pub propeller: PropellerLoads,
+    pub gear_force: f64,
+    pub drive_torque: f64,
+}
+
+impl Sample {
+    /// Altitude of the wheels' contact point above the runway: 0 while the gear is compressed.
+    pub fn height(&self) -> f64 {
+        self.state[1].max(0.0)
+    }
+    pub fn rotor_rpm(&self) -> f64 {
+        self.state[4] * 30.0 / PI
+    }
+    pub fn on_ground(&self) -> bool {
+        self.gear_force > 0.0
+    }
+    pub fn airspeed(&self) -> f64 {
+        self.state[2].hypot(self.state[3])
+    }
+}
+
+/// A point located inside a step: time, distance and height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    pub t: f64,
+    pub x: f64,
+    pub z: f64,
+}
+
+/// A finished flight.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    pub samples: Vec<Sample>,
+    /// First time the wheels leave the runway.
+    pub liftoff: Option<Crossing>,
+    /// Where x reaches the target distance.
+    pub target: Option<Crossing>,
+}
+
+impl Trajectory {
+    /// H at the target distance [m] (0 if the wheels are still on the runway there).
+    pub fn height_at_target(&self) -> Option<f64> {
+        self.target.map(|c| c.z.max(0.0))
+    }
+    pub fn max_rotor_rpm(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(Sample::rotor_rpm)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+    pub fn min_rotor_rpm(&self) -> f64 {
+        self.samples
+            .iter()
+            .map(Sample::rotor_rpm)
+            .fold(f64::INFINITY, f64::min)
+    }
+    pub fn final_time(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.t)
+    }
+}
+
+/// Integrates one aircraft flying one procedure.
+pub struct Simulator<'a> {
+    pub aircraft: &'a Aircraft,
+    pub scenario: &'a Scenario,
+    pub procedure: &'a Procedure,
+}
+
+impl Simulator<'_> {
+    pub fn initial_state(&self) -> State {
+        let omega = self.scenario.initial_rotor_rpm * PI / 30.0;
+        // Resting on the gear: the static compression carries the weight.
+        let z0 = -self.aircraft.weight() / self.aircraft.gear.stiffness_n_per_m;
+        let mut state = [0.0, z0, 0.0, 0.0, omega, 0.0];
+        if self.scenario.aerodynamics {
+            // Start the inflow in equilibrium with the rotor's thrust, so no spurious transient.
+            let controls = self.procedure.controls(0.0);
+            let (_, v) = self
+                .aircraft
+                .rotor
+                .steady(&self.rotor_condition(&state, &controls));
+            state[5] = v;
+        }
+        state
+    }
+
+    fn rotor_condition(&self, s: &State, c: &crate::control::Controls) -> RotorCondition {
+        RotorCondition {
+            omega: s[4],
+            collective: c.theta0,
+            shaft_tilt: c.phi_r,
+            velocity: [s[2], s[3]],
+            height: s[1].max(0.0) + self.aircraft.rotor.spec.hub_height_m,
+        }
+    }
+
+    /// State derivative and the sample of everything at (t, s).
+    pub fn derivative(&self, t: f64, s: &State) -> (State, Sample) {
+        let ac = self.aircraft;
+        let sc = self.scenario;
+        let controls = self.procedure.controls(t);
+        let cond = self.rotor_condition(s, &controls);
+        let (rotor, propeller, drag, inflow_rate) = if sc.aerodynamics {
+            let rotor = ac.rotor.loads(&cond, s[5]);
+            let propeller = ac.propeller.loads(controls.theta_p, s[2]);
+            let drag = ac.airframe.drag(ac.air.density, [s[2], s[3]]);
+            let rate = ac.rotor.inflow_rate(&cond, s[5], &rotor);
+            (rotor, propeller, drag, rate)
+        } else {
+            (
+                RotorLoads::default(),
+                PropellerLoads::default(),
+                [0.0; 2],
+                0.0,
+            )
+        };
+        let gear_force = ac.gear.normal_force(s[1], s[3]);
+        let friction = ac.gear.friction(gear_force, s[2], t < sc.brakes_off_s);
+        let drive_torque = if t < sc.prerotator_off_s {
+            ac.prerotator.torque(s[4], sc.initial_rotor_rpm * PI / 30.0)
+        } else {
+            0.0
+        };
+        let fx = rotor.force[0] + propeller.thrust + drag[0] + friction;
+        let fz = rotor.force[1] + drag[1] + gear_force - ac.weight();
+        let omega_rate = (rotor.torque + drive_torque) / ac.rotor.spec.inertia_kgm2;
+        let derivative = [
+            s[2],
+            s[3],
+            fx / ac.mass_kg,
+            fz / ac.mass_kg,
+            omega_rate,
+            inflow_rate,
+        ];
+        let sample = Sample {
+            t,
+            state: *s,
+            controls,
+            rotor,
+            propeller,
+            gear_force,
+            drive_torque,
+        };
+        (derivative, sample)
+    }
+
+    /// Flies the procedure from the scenario's start to the target distance (and beyond, as the scenario says).
+    pub fn run(&self) -> Result<Trajectory> {
+        self.run_observed(|_| {})
+    }
+
+    /// As `run`, handing every sample to `observe` as it is computed (progress, live plots).
+    pub fn run_observed(&self, mut observe: impl FnMut(&Sample)) -> Result<Trajectory> {
+        let sc = self.scenario;
+        let dt = sc.time_step_s;
+        let mut t = 0.0;
+        let mut y = self.initial_state();
+        let (mut f, mut sample) = self.derivative(t, &y);
+        let mut samples = vec![sample];
+        observe(&sample);
+        let mut liftoff = None;
+        let mut target = None;
+        let steps = (sc.max_time_s / dt).ceil() as usize;
+        for step in 1..=steps {
+            let k1 = f;
+            let k2 = self.derivative(t + 0.5 * dt, &axpy(&y, 0.5 * dt, &k1)).0;
+            let k3 = self.derivative(t + 0.5 * dt, &axpy(&y, 0.5 * dt, &k2)).0;
+            let k4 = self.derivative(t + dt, &axpy(&y, dt, &k3)).0;
+            let mut y1 = y;
+            for i in 0..6 {
+                y1[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+            let t1 = step as f64 * dt;
+            if let Some(i) = y1.iter().position(|v| !v.is_finite()) {
+                return Err(Error::run(format!(
+                    "the simulation diverged at t = {t1:.3} s (state {} is not finite); reduce \
+                     simulation.time_step_s (now {dt} s)",
+                    ["x", "z", "vx", "vz", "rotor speed", "inflow"][i]
+                )));
+            }
+            if y1[4] * 30.0 / PI < ROTOR_STOPPED_RPM {
+                return Err(Error::run(format!(
+                    "the rotor stopped at t = {t1:.2} s (below {ROTOR_STOPPED_RPM} rpm)"
+                )));
+            }
+            (f, sample) = self.derivative(t1, &y1);
+            if liftoff.is_none() && y[1] < 0.0 && y1[1] >= 0.0 {
+                // The wheels' height crosses zero upward: locate it with z' = vz.
+                let s = hermite_root(y[1], y[3], y1[1], f[1], dt, 0.0);
+                liftoff = Some(Crossing {
+                    t: t + s * dt,
+                    x: hermite(y[0], y[2], y1[0], y1[2], dt, s),
+                    z: 0.0,
+                });
+            }
+            if target.is_none() && y1[0] >= sc.target_distance_m {
+                let s = hermite_root(y[0], y[2], y1[0], y1[2], dt, sc.target_distance_m);
+                target = Some(Crossing {
+                    t: t + s * dt,
+                    x: sc.target_distance_m,
+                    z: hermite(y[1], y[3], y1[1], y1[3], dt, s),
+                });
+            }
+            samples.push(sample);
+            observe(&sample);
+            t = t1;
+            y = y1;
+            if let Some(c) = target {
+                match sc.after_target_s {
+                    None => break,
+                    Some(extra) if t >= c.t + extra => break,
+                    _ => {}
+                }
+            }
+        }
+        if target.is_none() {
+            return Err(Error::run(format!(
+                "the aircraft did not reach the target distance {} m within {} s (it got to x = {:.1} m)",
+                sc.target_distance_m, sc.max_time_s, y[0]
+            )));
+        }
+        Ok(Trajectory {
+            samples,
+            liftoff,
+            target,
+        })
+    }
+}
+
+fn axpy(y: &State, h: f64, k: &State) -> State {
+    let mut out = *y;
+    for i in 0..6 {
+        out[i] += h * k[i];
+    }
+    out
+}
+
+/// Cubic Hermite interpolation on a step of length `dt` at fraction `s`, from values and derivatives at both ends.
+fn hermite(p0: f64, d0: f64, p1: f64, d1: f64, dt: f64, s: f64) -> f64 {
+    let s2 = s * s;
+    let s3 = s2 * s;
+    (2.0 * s3 - 3.0 * s2 + 1.0) * p0
+        + (s3 - 2.0 * s2 + s) * dt * d0
+        + (-2.0 * s3 + 3.0 * s2) * p1
+        + (s3 - s2) * dt * d1
+}
+
+/// The fraction s ∈ [0, 1] of the step where the Hermite cubic takes `level` (bracketed by the end values):
+/// bisection refined by Newton, to round-off.
+fn hermite_root(p0: f64, d0: f64, p1: f64, d1: f64, dt: f64, level: f64) -> f64 {
+    let g = |s: f64| hermite(p0, d0, p1, d1, dt, s) - level;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let rising = g(1.0) >= g(0.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (g(mid) < 0.0) == rising {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_reproduces_cubics_and_finds_their_roots() {
+        // p(t) = t³ - 2t + 1 on [0.5, 1.5]: a cubic is interpolated exactly.
+        let p = |t: f64| t * t * t - 2.0 * t + 1.0;
+        let dp = |t: f64| 3.0 * t * t - 2.0;
+        let (t0, dt) = (0.5, 1.0);
+        for s in [0.0, 0.3, 0.77, 1.0] {
+            let h = hermite(p(t0), dp(t0), p(t0 + dt), dp(t0 + dt), dt, s);
+            assert!((h - p(t0 + s * dt)).abs() < 1e-12);
+        }
+        // Root of p = 0.5 between 0.5 and 1.5 (p(0.5) = 0.125, p(1.5) = 1.375, rising past the minimum).
+        let level = 0.5;
+        let s = hermite_root(p(1.0), dp(1.0), p(1.5), dp(1.5), 0.5, level);
+        assert!((p(1.0 + 0.5 * s) - level).abs() < 1e-12);
+    }
+}
