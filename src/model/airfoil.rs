@@ -43,9 +43,8 @@ impl Polar {
             let n = i + 1;
             let trimmed = line.trim();
             if !in_table {
-                if trimmed.starts_with("Mach =") {
+                if let Some(after_mach) = trimmed.strip_prefix("Mach =") {
                     // " Mach =   0.200     Re =     1.000 e 6     Ncrit =   9.000"
-                    let after_mach = &trimmed["Mach =".len()..];
                     let (m, rest) = after_mach
                         .split_once("Re =")
                         .ok_or_else(|| bad(n, "expected `Re =` after `Mach =`"))?;
@@ -88,7 +87,7 @@ impl Polar {
                 "not an XFOIL polar: no `Mach = ... Re = ...` line",
             )
         })?;
-        if !(reynolds > 0.0) {
+        if reynolds.is_nan() || reynolds <= 0.0 {
             return Err(Error::in_file(
                 path,
                 None,

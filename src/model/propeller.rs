@@ -68,7 +68,7 @@ impl Propeller {
         let t = p.spec.static_thrust_n;
         let v = (t / (2.0 * air.density * p.disc_area())).sqrt();
         let unit = p.element(p.spec.full_pitch_deg.to_radians(), 0.0, v).thrust;
-        if !(unit > 0.0) {
+        if unit.is_nan() || unit <= 0.0 {
             return Err(Error::input(format!(
                 "propeller: full pitch {}° gives no thrust at the static inflow: the section is stalled or at \
                  negative angle of attack",

@@ -26,7 +26,7 @@ const AZIMUTH_STATIONS: usize = 16;
 const LIFTING_STATIONS: usize = 8;
 const TIP_STATIONS: usize = 2;
 /// Newton iterations for the flap harmonics: a fixed count keeps the loads a smooth function of the inputs.
-const FLAP_ITERATIONS: usize = 3;
+const FLAP_ITERATIONS: usize = 2;
 
 /// Blade geometry and mass properties of the main rotor (aircraft preset `[rotor]`).
 #[derive(Debug, Clone, Deserialize)]
@@ -95,6 +95,8 @@ pub struct BetRotor {
     /// (r, weight × N_b / N_ψ, lifting) for every radial station.
     stations: Vec<(f64, f64, bool)>,
     azimuth: Vec<(f64, f64)>,
+    /// Zero-lift angle of the section [rad], for the linear-theory first guess of the flap solve.
+    zero_lift_angle: f64,
 }
 
 /// Disc-frame kinematics shared by the load pass and the inflow equation.
@@ -128,12 +130,17 @@ impl BetRotor {
         let azimuth = (0..AZIMUTH_STATIONS)
             .map(|k| (2.0 * PI * k as f64 / AZIMUTH_STATIONS as f64).sin_cos())
             .collect();
+        // At the Reynolds number of three-quarter radius at 350 rpm: the guess needs no more.
+        let re = air.density * 0.75 * spec.radius_m * 36.7 * spec.chord_m / air.viscosity;
+        let k = airfoil.coefficients(0.0, re);
+        let zero_lift_angle = -k.cl / k.cl_alpha.max(1.0);
         BetRotor {
             spec,
             airfoil,
             air,
             stations,
             azimuth,
+            zero_lift_angle,
         }
     }
 
@@ -186,7 +193,13 @@ impl BetRotor {
     pub fn loads(&self, c: &RotorCondition, inflow: f64) -> RotorLoads {
         let d = Self::disc_velocity(c);
         let v_disc = inflow * self.ground_factor(c.height, d.speed, inflow);
-        let (mut a1, mut b1) = (0.0, 0.0);
+        // First guess from linear theory, a₁ = 2μ (4/3 θ_eff - λ) / (1 - μ²/2), b₁ = 0 (no coning on a teetering
+        // rotor): Newton then converges in two steps.
+        let omega_r = (c.omega * self.spec.radius_m).max(1e-6);
+        let (mu, lambda) = (d.u / omega_r, (d.w + v_disc) / omega_r);
+        let guess = 2.0 * mu * (4.0 / 3.0 * (c.collective - self.zero_lift_angle) - lambda)
+            / (1.0 - 0.5 * mu * mu);
+        let (mut a1, mut b1) = (guess.clamp(-0.5, 0.5), 0.0);
         for _ in 0..FLAP_ITERATIONS {
             let pass = self.pass(c, &d, v_disc, a1, b1);
             let [[j11, j12], [j21, j22]] = pass.jacobian;

@@ -80,14 +80,20 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// First time the wheels leave the runway.
     pub liftoff: Option<Crossing>,
-    /// Where x reaches the target distance.
+    /// Where x reaches the target distance (`None` if the time limit came first).
     pub target: Option<Crossing>,
 }
 
 impl Trajectory {
     /// H at the target distance [m] (0 if the wheels are still on the runway there).
-    pub fn height_at_target(&self) -> Option<f64> {
-        self.target.map(|c| c.z.max(0.0))
+    pub fn height_at_target(&self) -> Result<f64> {
+        let last = self.samples.last().map_or(0.0, |s| s.state[0]);
+        self.target.map(|c| c.z.max(0.0)).ok_or_else(|| {
+            Error::run(format!(
+                "the aircraft did not reach the target distance within {:.1} s (it got to x = {last:.1} m)",
+                self.final_time()
+            ))
+        })
     }
     pub fn max_rotor_rpm(&self) -> f64 {
         self.samples
@@ -191,17 +197,18 @@ impl Simulator<'_> {
         (derivative, sample)
     }
 
-    /// Flies the procedure from the scenario's start to the target distance (and beyond, as the scenario says).
+    /// Flies the procedure from the scenario's start until the target distance (and beyond, as the scenario says)
+    /// or the time limit, whichever comes first.
     pub fn run(&self) -> Result<Trajectory> {
-        self.run_observed(|_| {})
+        self.run_from(self.initial_state(), |_| {})
     }
 
-    /// As `run`, handing every sample to `observe` as it is computed (progress, live plots).
-    pub fn run_observed(&self, mut observe: impl FnMut(&Sample)) -> Result<Trajectory> {
+    /// As `run` from the state `y0`, handing every sample to `observe` as it is computed (progress, live plots).
+    pub fn run_from(&self, y0: State, mut observe: impl FnMut(&Sample)) -> Result<Trajectory> {
         let sc = self.scenario;
         let dt = sc.time_step_s;
         let mut t = 0.0;
-        let mut y = self.initial_state();
+        let mut y = y0;
         let (mut f, mut sample) = self.derivative(t, &y);
         let mut samples = vec![sample];
         observe(&sample);
@@ -259,12 +266,6 @@ impl Simulator<'_> {
                     _ => {}
                 }
             }
-        }
-        if target.is_none() {
-            return Err(Error::run(format!(
-                "the aircraft did not reach the target distance {} m within {} s (it got to x = {:.1} m)",
-                sc.target_distance_m, sc.max_time_s, y[0]
-            )));
         }
         Ok(Trajectory {
             samples,

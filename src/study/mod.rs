@@ -225,7 +225,7 @@ impl Study {
             let unit = Scenario::unit(name);
             text.check_range(&format!("{key}.min"), p.min, span.0, span.1, unit)?;
             text.check_range(&format!("{key}.max"), p.max, span.0, span.1, unit)?;
-            if !(p.min < p.max) {
+            if p.min >= p.max {
                 return Err(text.error(
                     &key,
                     format!("empty or reversed box: min {} >= max {}", p.min, p.max),

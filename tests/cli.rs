@@ -1,0 +1,343 @@
+//! The command-line contract (DESIGN.md): files, fields, exit statuses, and clear messages for bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gyrolab-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn gyrolab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .current_dir(repo())
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The aircraft preset with its polar paths made absolute, so a variant can live in a scratch folder.
+fn aircraft_text() -> String {
+    let text = std::fs::read_to_string(repo().join("presets/aircraft/g600.toml")).unwrap();
+    text.replace("../../assets", &repo().join("assets").display().to_string())
+}
+
+/// The classic study preset pointing at `aircraft`.
+fn study_text(aircraft: &Path) -> String {
+    let text = std::fs::read_to_string(repo().join("presets/classic.toml")).unwrap();
+    text.replace(
+        "\"aircraft/g600.toml\"",
+        &format!("{:?}", aircraft.display().to_string()),
+    )
+}
+
+/// Writes a study whose aircraft preset is `aircraft` (text) and returns the study's path.
+fn write_study(dir: &Path, aircraft: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let ac = dir.join("aircraft.toml");
+    std::fs::write(&ac, aircraft).unwrap();
+    let study = dir.join("study.toml");
+    std::fs::write(&study, edit(study_text(&ac))).unwrap();
+    study
+}
+
+fn simulate(study: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "--headless",
+        "simulate",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    gyrolab(&args)
+}
+
+#[test]
+fn simulate_writes_the_contract_files_identically_twice() {
+    let dir = scratch("simulate");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for out in [&a, &b] {
+        let o = simulate(Path::new("presets/classic.toml"), out, &["--set", "D1=3.5"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for f in ["summary.json", "trajectory.csv"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(a.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "objective_m",
+        "target_distance_m",
+        "liftoff_time_s",
+        "liftoff_distance_m",
+        "max_rotor_rpm",
+        "final_time_s",
+        "fidelity",
+        "params",
+        "feasible",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["params"]["D1"], 3.5);
+    assert_eq!(summary["fidelity"], "bet");
+    assert_eq!(summary["target_distance_m"], 200.0);
+    let csv = std::fs::read_to_string(a.join("trajectory.csv")).unwrap();
+    assert!(csv.starts_with(
+        "t_s,x_m,z_m,vx_mps,vz_mps,rotor_rpm,phi_r_deg,theta0_deg,theta_p_deg,rotor_thrust_n,prop_thrust_n,on_ground"
+    ));
+    // No temporary file is left behind.
+    assert!(
+        std::fs::read_dir(&a).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with('.'))
+    );
+}
+
+#[test]
+fn rotor_prints_the_contract_fields() {
+    let o = gyrolab(&[
+        "--headless",
+        "rotor",
+        "presets/aircraft/g600.toml",
+        "--rpm",
+        "350",
+        "--collective",
+        "3",
+        "--shaft",
+        "10",
+        "--airspeed",
+        "20",
+        "--height",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "thrust_n",
+        "h_force_n",
+        "torque_nm",
+        "induced_velocity_mps",
+        "flap_a1_deg",
+        "flap_b1_deg",
+        "disc_area_m2",
+        "air_density_kgm3",
+    ] {
+        assert!(v[key].is_number(), "rotor output lacks {key}");
+    }
+    let r: f64 = 4.3;
+    assert!((v["disc_area_m2"].as_f64().unwrap() - std::f64::consts::PI * r * r).abs() < 1e-9);
+}
+
+/// Trim: the rotor's torque is zero at every trim point (autorotation), and the power required has its minimum
+/// inside the speed range (the bucket between induced and parasite power).
+#[test]
+fn trim_autorotates_and_power_has_a_bucket() {
+    let dir = scratch("trim");
+    let o = gyrolab(&[
+        "--headless",
+        "trim",
+        "presets/classic.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--speeds",
+        "12:45:3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("trim.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("airspeed_mps,rotor_rpm,disc_aoa_deg,collective_deg,prop_thrust_n,power_kw")
+    );
+    let power: Vec<f64> = lines
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(power.len(), 12);
+    let i_min = power
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap()
+        .0;
+    assert!(
+        i_min > 0 && i_min < power.len() - 1,
+        "minimum power at an end: {power:?}"
+    );
+
+    let ac = gyrolab::study::load_aircraft(&repo().join("presets/aircraft/g600.toml")).unwrap();
+    for p in gyrolab::study::trim::trim_sweep(&ac, &[15.0, 25.0, 40.0]).unwrap() {
+        // Autorotation: |Q| below 1e-6 of the weight times the radius.
+        assert!(
+            p.torque_nm.abs() < 1e-5 * ac.weight() * 4.3,
+            "torque {} N m at {} m/s",
+            p.torque_nm,
+            p.airspeed_mps
+        );
+        assert!((p.rotor.force[1] - ac.weight()).abs() < 1e-5 * ac.weight());
+        assert!(
+            (300.0..450.0).contains(&p.rotor_rpm),
+            "cruise rotor speed {}",
+            p.rotor_rpm
+        );
+    }
+}
+
+fn assert_bad_input(o: &Output, needles: &[&str]) {
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "exit status; stderr: {}",
+        stderr(o)
+    );
+    let e = stderr(o);
+    for n in needles {
+        assert!(e.contains(n), "message `{e}` lacks `{n}`");
+    }
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn malformed_toml_names_the_file_and_line() {
+    let dir = scratch("malformed");
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        s.replace("target_distance_m = 200.0", "target_distance_m = = 2")
+    });
+    let line = std::fs::read_to_string(&study)
+        .unwrap()
+        .lines()
+        .position(|l| l.contains("= = 2"))
+        .unwrap()
+        + 1;
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["study.toml", &format!(":{line}:")],
+    );
+    assert!(
+        !dir.join("out").exists(),
+        "nothing is written for bad input"
+    );
+}
+
+#[test]
+fn unknown_key_is_rejected_with_its_line() {
+    let dir = scratch("unknown");
+    let ac = aircraft_text().replace("chord_m = 0.20", "chord_m = 0.20\nchrod_m = 0.3");
+    let line = ac.lines().position(|l| l.starts_with("chrod_m")).unwrap() + 1;
+    let study = write_study(&dir, &ac, |s| s);
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["aircraft.toml", &format!(":{line}:"), "chrod_m"],
+    );
+}
+
+#[test]
+fn negative_mass_and_nan_are_out_of_range() {
+    let dir = scratch("range");
+    let study = write_study(
+        &dir,
+        &aircraft_text().replace("mass_kg = 600.0", "mass_kg = -600.0"),
+        |s| s,
+    );
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["aircraft.toml:", "mass_kg", "-600"],
+    );
+    let study = write_study(
+        &dir,
+        &aircraft_text().replace("chord_m = 0.20", "chord_m = nan"),
+        |s| s,
+    );
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["rotor.chord_m", "NaN"],
+    );
+}
+
+#[test]
+fn missing_airfoil_file_is_named() {
+    let dir = scratch("airfoil");
+    let study = write_study(
+        &dir,
+        &aircraft_text().replace("naca8h12_re1.0e6_m0.21.pol", "nothere.pol"),
+        |s| s,
+    );
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["rotor.polars", "nothere.pol", "not found"],
+    );
+}
+
+#[test]
+fn unknown_set_name_and_bad_values_are_rejected() {
+    let dir = scratch("set");
+    let o = simulate(
+        Path::new("presets/classic.toml"),
+        &dir.join("out"),
+        &["--set", "D9=1"],
+    );
+    assert_bad_input(&o, &["D9", "D1, F1, F2"]);
+    let o = simulate(
+        Path::new("presets/classic.toml"),
+        &dir.join("out"),
+        &["--set", "D1=abc"],
+    );
+    assert_bad_input(&o, &["abc"]);
+    let o = simulate(
+        Path::new("presets/classic.toml"),
+        &dir.join("out"),
+        &["--set", "D1=NaN"],
+    );
+    assert_bad_input(&o, &["finite"]);
+}
+
+#[test]
+fn unwritable_output_folder_is_bad_input() {
+    let dir = scratch("unwritable");
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, "a file where the folder should be").unwrap();
+    let o = simulate(Path::new("presets/classic.toml"), &blocker.join("out"), &[]);
+    assert_bad_input(&o, &["output folder cannot be written"]);
+}
+
+#[test]
+fn cfd_fidelity_is_refused_not_faked() {
+    let dir = scratch("cfd");
+    let o = simulate(
+        Path::new("presets/classic.toml"),
+        &dir.join("out"),
+        &["--fidelity", "cfd"],
+    );
+    assert_bad_input(&o, &["cfd"]);
+}
+
+#[test]
+fn a_diverging_run_fails_with_its_reason() {
+    let dir = scratch("diverge");
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        s.replace("time_step_s = 0.05", "time_step_s = 1.5")
+    });
+    let o = simulate(&study, &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run failed"), "{}", stderr(&o));
+    assert!(
+        !dir.join("out/summary.json").exists(),
+        "no result is written for a failed run"
+    );
+}

@@ -1,0 +1,223 @@
+//! Whole flights: the two takeoffs of the paper, energy balances, and the smoothness of the objective H(X).
+
+use gyrolab::control::{Procedure, Scenario as Takeoff, Schedule};
+use gyrolab::sim::{Scenario, Simulator};
+use gyrolab::study::Study;
+use std::f64::consts::PI;
+use std::path::Path;
+
+fn study(name: &str) -> Study {
+    Study::load(Path::new(&format!("presets/{name}.toml"))).expect("preset loads")
+}
+
+/// Classic takeoff from the preset's start procedure: a ground run, a liftoff a gyroplane pilot recognizes, and a
+/// climb that has the aircraft above the runway at X = 200 m.
+#[test]
+fn classic_takeoff_runs_lifts_off_and_climbs() {
+    let s = study("classic");
+    let e = s.evaluate(&s.parameter_values()).expect("flies");
+    let t = &e.trajectory;
+    let lift = t.liftoff.expect("lifts off");
+    assert!(
+        lift.x > 30.0 && lift.x < 200.0,
+        "ground run {:.1} m",
+        lift.x
+    );
+    let at_liftoff = t.samples.iter().find(|p| p.t >= lift.t).unwrap();
+    let (speed, rpm) = (at_liftoff.airspeed(), at_liftoff.rotor_rpm());
+    assert!(
+        (12.0..35.0).contains(&speed),
+        "liftoff speed {speed:.1} m/s"
+    );
+    assert!(
+        (250.0..420.0).contains(&rpm),
+        "liftoff rotor speed {rpm:.0} rpm"
+    );
+    assert!(e.objective_m > 0.0, "H(200 m) = {}", e.objective_m);
+    // Climbing at the target: the height keeps growing past X.
+    let after = t.samples.last().unwrap();
+    assert!(after.height() > e.objective_m && after.state[3] > 0.0);
+    // The rotor spins up from the 200 rpm pre-rotation in autorotation, and it never needed the drive.
+    assert!(t.max_rotor_rpm() > 300.0 && t.samples.iter().all(|p| p.drive_torque == 0.0));
+    assert!(e.feasible);
+}
+
+/// Jump takeoff: off the ground within the first second on the rotor's stored energy, rotor speed decaying
+/// during the jump, then recovering toward autorotation as the propeller builds speed.
+#[test]
+fn jump_takeoff_leaves_on_rotor_energy_then_recovers() {
+    let s = study("jump");
+    let e = s.evaluate(&s.parameter_values()).expect("flies");
+    let t = &e.trajectory;
+    let lift = t.liftoff.expect("lifts off");
+    assert!(
+        lift.t < 1.0 && lift.x < 2.0,
+        "jump liftoff at t = {:.2} s, x = {:.2} m",
+        lift.t,
+        lift.x
+    );
+    let rpm: Vec<f64> = t.samples.iter().map(|p| p.rotor_rpm()).collect();
+    let (i_min, min) = rpm
+        .iter()
+        .enumerate()
+        .fold((0, f64::MAX), |a, (i, &r)| if r < a.1 { (i, r) } else { a });
+    assert!(
+        min < rpm[0] - 100.0,
+        "the jump spends rotor energy: {:.0} -> {min:.0} rpm",
+        rpm[0]
+    );
+    assert!(
+        *rpm.last().unwrap() > min + 40.0,
+        "autorotation recovers the rotor speed"
+    );
+    assert!(
+        t.samples[i_min].height() > 0.0,
+        "the rotor speed bottoms out in the air"
+    );
+    assert!(e.objective_m > 0.0, "H(100 m) = {}", e.objective_m);
+}
+
+/// With the aerodynamics off and an undamped, frictionless gear the aircraft is a mass on a spring in gravity:
+/// kinetic + potential + spring energy is constant. The spring's onset at touchdown is a kink that costs RK4 its
+/// order there, so the step is 2 ms: drift below 1e-5 of the total.
+#[test]
+fn energy_is_conserved_with_aerodynamics_off() {
+    let mut s = study("classic");
+    s.aircraft.gear.damping_ns_per_m = 0.0;
+    s.aircraft.gear.rolling_friction = 0.0;
+    let run = Scenario {
+        aerodynamics: false,
+        time_step_s: 0.002,
+        max_time_s: 8.0,
+        target_distance_m: 1e6,
+        ..s.sim.clone()
+    };
+    let procedure = s.procedure(&s.parameter_values());
+    let sim = Simulator {
+        aircraft: &s.aircraft,
+        scenario: &run,
+        procedure: &procedure,
+    };
+    let ac = &s.aircraft;
+    let energy = |y: &[f64; 6]| {
+        let spring = 0.5 * ac.gear.stiffness_n_per_m * (-y[1]).max(0.0).powi(2);
+        0.5 * ac.mass_kg * (y[2] * y[2] + y[3] * y[3]) + ac.weight() * y[1] + spring
+    };
+    // Dropped from 2 m while rolling forward at 10 m/s: it bounces on the gear for ever.
+    let y0 = [0.0, 2.0, 10.0, 0.0, 20.0, 0.0];
+    let t = sim.run_from(y0, |_| {}).expect("runs");
+    let e0 = energy(&y0);
+    let worst = t
+        .samples
+        .iter()
+        .map(|p| (energy(&p.state) - e0).abs())
+        .fold(0.0, f64::max);
+    let bounces = t
+        .samples
+        .windows(2)
+        .filter(|w| w[0].gear_force == 0.0 && w[1].gear_force > 0.0)
+        .count();
+    assert!(
+        bounces >= 2,
+        "the test must exercise the gear ({bounces} contacts)"
+    );
+    assert!(worst < 1e-5 * e0, "energy drift {worst} J of {e0} J");
+}
+
+/// Rotor spin-down on the ground with the brakes on: the kinetic energy the rotor loses, ½ I (Ω₀² - Ω₁²), is the
+/// work of the aerodynamic torque, -∫ Q Ω dt (trapezoid over the recorded samples), to 0.1 %.
+#[test]
+fn rotor_spin_down_matches_the_energy_balance() {
+    let s = study("classic");
+    let run = Scenario {
+        initial_rotor_rpm: 400.0,
+        brakes_off_s: 1e9,
+        time_step_s: 0.01,
+        max_time_s: 6.0,
+        target_distance_m: 1e6,
+        after_target_s: None,
+        ..s.sim.clone()
+    };
+    let procedure = Procedure {
+        scenario: Takeoff::Classic,
+        values: vec![1.0, 0.0, 0.0],
+        prop_pitch: Schedule::new(vec![(0.0, 0.0)]).unwrap(),
+    };
+    let sim = Simulator {
+        aircraft: &s.aircraft,
+        scenario: &run,
+        procedure: &procedure,
+    };
+    let t = sim.run().expect("runs");
+    let inertia = s.aircraft.rotor.spec.inertia_kgm2;
+    let (first, last) = (&t.samples[0], t.samples.last().unwrap());
+    let lost = 0.5 * inertia * (first.state[4].powi(2) - last.state[4].powi(2));
+    let work: f64 = t
+        .samples
+        .windows(2)
+        .map(|w| {
+            0.5 * (w[1].t - w[0].t)
+                * (w[0].rotor.torque * w[0].state[4] + w[1].rotor.torque * w[1].state[4])
+        })
+        .sum();
+    assert!(
+        last.rotor_rpm() < 360.0,
+        "the rotor slows down: {:.0} rpm",
+        last.rotor_rpm()
+    );
+    assert!(
+        (lost + work).abs() < 1e-3 * lost,
+        "lost {lost:.0} J, torque work {work:.0} J"
+    );
+    assert!(t.samples.iter().all(|p| p.on_ground()));
+}
+
+/// The objective is smooth in every parameter: over a fine sweep the third differences of H (which remove any
+/// quadratic trend) stay at the level of numerical noise, and no step appears. Measured noise is printed for the
+/// optimizer's finite-difference step (run with --nocapture).
+#[test]
+fn objective_is_smooth_in_every_parameter() {
+    for name in ["classic", "jump"] {
+        let s = study(name);
+        let mut run = s.sim.clone();
+        run.after_target_s = None;
+        let x0 = s.parameter_values();
+        for (i, p) in s.parameters.iter().enumerate() {
+            let h = 1e-3 * (p.max - p.min);
+            let values: Vec<f64> = (0..21)
+                .map(|k| {
+                    let mut x = x0.clone();
+                    x[i] = (x0[i] + (k as f64 - 10.0) * h).clamp(p.min, p.max);
+                    s.evaluate_with(&x, &run).expect("flies").objective_m
+                })
+                .collect();
+            let third: Vec<f64> = values
+                .windows(4)
+                .map(|w| w[3] - 3.0 * w[2] + 3.0 * w[1] - w[0])
+                .collect();
+            // Noise estimate (Moré & Wild): the third differences of white noise ε have rms ε sqrt(20).
+            let rms = (third.iter().map(|d| d * d).sum::<f64>() / third.len() as f64).sqrt();
+            let noise = rms / 20f64.sqrt();
+            let span = values.iter().cloned().fold(f64::MIN, f64::max)
+                - values.iter().cloned().fold(f64::MAX, f64::min);
+            eprintln!(
+                "{name} {}: H varies {span:.3e} m over the sweep, noise {noise:.2e} m",
+                p.name
+            );
+            assert!(noise < 1e-4, "{name} {}: noise {noise:.2e} m", p.name);
+            let worst = third.iter().map(|d| d.abs()).fold(0.0, f64::max);
+            assert!(
+                worst < 1e-3,
+                "{name} {}: a step of {worst:.2e} m in H",
+                p.name
+            );
+        }
+    }
+}
+
+#[test]
+fn rotor_speed_state_is_in_rad_per_s() {
+    let s = study("classic");
+    let e = s.evaluate(&s.parameter_values()).unwrap();
+    assert!((e.trajectory.samples[0].state[4] - 200.0 * PI / 30.0).abs() < 1e-12);
+}
