@@ -5,6 +5,7 @@ pub mod airframe;
 pub mod atmosphere;
 pub mod propeller;
 pub mod quadrature;
+pub mod roots;
 pub mod rotor;
 
 use airframe::{AirframeSpec, GearSpec, PrerotatorSpec};

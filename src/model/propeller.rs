@@ -8,6 +8,7 @@
 
 use super::airfoil::Airfoil;
 use super::atmosphere::Air;
+use super::roots;
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -121,39 +122,9 @@ impl Propeller {
         let induced = if g0 <= 0.0 {
             0.0
         } else {
-            let (mut a, mut fa) = (0.0, g0);
-            let mut b = (g0 / (2.0 * rho * area)).sqrt().max(1.0);
-            let mut fb = g(b);
-            while fb > 0.0 {
-                a = b;
-                fa = fb;
-                b *= 2.0;
-                fb = g(b);
-            }
-            let mut side = 0;
-            for _ in 0..60 {
-                let m = (a * fb - b * fa) / (fb - fa);
-                let fm = g(m);
-                if fm > 0.0 {
-                    a = m;
-                    fa = fm;
-                    if side == 1 {
-                        fb /= 2.0;
-                    }
-                    side = 1;
-                } else {
-                    b = m;
-                    fb = fm;
-                    if side == -1 {
-                        fa /= 2.0;
-                    }
-                    side = -1;
-                }
-                if (b - a) < 1e-9 || fm == 0.0 {
-                    break;
-                }
-            }
-            0.5 * (a + b)
+            let start = (g0 / (2.0 * rho * area)).sqrt().max(1.0);
+            let (a, b) = roots::bracket(g, 0.0, g0, start);
+            roots::illinois(g, a, b, 1e-9)
         };
         let e = self.element(pitch, v_axial, induced);
         let p_max = self.spec.engine_power_kw * 1e3;

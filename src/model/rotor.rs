@@ -17,6 +17,7 @@
 use super::airfoil::Airfoil;
 use super::atmosphere::Air;
 use super::quadrature::gauss_legendre;
+use super::roots;
 use serde::Deserialize;
 use std::f64::consts::PI;
 
@@ -245,45 +246,12 @@ impl BetRotor {
         if f0 == 0.0 {
             return (l0, 0.0);
         }
-        let dir = f0.signum();
         let v_h = (f0.abs() / (2.0 * self.air.density * self.disc_area()))
             .sqrt()
             .max(0.1);
-        let (mut a, mut fa) = (0.0, f0);
-        let mut b = dir * v_h;
-        let (mut fb, _) = residual(b);
-        let mut expansions = 0;
-        while fb.signum() == fa.signum() && expansions < 60 {
-            a = b;
-            fa = fb;
-            b *= 2.0;
-            fb = residual(b).0;
-            expansions += 1;
-        }
-        let mut side = 0;
-        for _ in 0..100 {
-            let m = (a * fb - b * fa) / (fb - fa);
-            let (fm, _) = residual(m);
-            if fm.signum() == fb.signum() {
-                b = m;
-                fb = fm;
-                if side == -1 {
-                    fa /= 2.0;
-                }
-                side = -1;
-            } else {
-                a = m;
-                fa = fm;
-                if side == 1 {
-                    fb /= 2.0;
-                }
-                side = 1;
-            }
-            if (b - a).abs() < 1e-10 * (1.0 + a.abs()) || fm == 0.0 {
-                break;
-            }
-        }
-        let v = if fa.abs() < fb.abs() { a } else { b };
+        let f = |v: f64| residual(v).0;
+        let (a, b) = roots::bracket(f, 0.0, f0, f0.signum() * v_h);
+        let v = roots::illinois(f, a, b, 1e-10 * (1.0 + v_h));
         (self.loads(c, v), v)
     }
 
