@@ -22,7 +22,7 @@ use serde::Deserialize;
 use std::f64::consts::PI;
 
 /// Azimuth stations of the numerical integration (uniform: exact for trigonometric polynomials below this order).
-const AZIMUTH_STATIONS: usize = 16;
+const AZIMUTH_STATIONS: usize = 12;
 /// Gauss stations over the lifting span and over the tip-loss zone.
 const LIFTING_STATIONS: usize = 8;
 const TIP_STATIONS: usize = 2;
