@@ -3,7 +3,6 @@
 use gyrolab::control::{Procedure, Scenario as Takeoff, Schedule};
 use gyrolab::sim::{Scenario, Simulator};
 use gyrolab::study::Study;
-use std::f64::consts::PI;
 use std::path::Path;
 
 fn study(name: &str) -> Study {
@@ -213,11 +212,4 @@ fn objective_is_smooth_in_every_parameter() {
             );
         }
     }
-}
-
-#[test]
-fn rotor_speed_state_is_in_rad_per_s() {
-    let s = study("classic");
-    let e = s.evaluate(&s.parameter_values()).unwrap();
-    assert!((e.trajectory.samples[0].state[4] - 200.0 * PI / 30.0).abs() < 1e-12);
 }

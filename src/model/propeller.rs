@@ -37,8 +37,6 @@ pub struct PropellerSpec {
 pub struct PropellerLoads {
     pub thrust: f64,
     pub shaft_power: f64,
-    /// True when the engine's power, not the blade pitch, sets the thrust.
-    pub power_limited: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -82,11 +80,6 @@ impl Propeller {
 
     pub fn disc_area(&self) -> f64 {
         PI * 0.25 * self.spec.diameter_m * self.spec.diameter_m
-    }
-
-    /// Effective blade area from the calibration, against the geometric N_b c R (a sanity figure).
-    pub fn calibration_ratio(&self) -> f64 {
-        self.blade_area / (self.spec.blades as f64 * self.spec.chord_m * 0.5 * self.spec.diameter_m)
     }
 
     fn omega(&self) -> f64 {
@@ -139,7 +132,6 @@ impl Propeller {
             return PropellerLoads {
                 thrust: e.thrust,
                 shaft_power,
-                power_limited: false,
             };
         }
         // Power cap: the thrust whose shaft power is the engine's (monotone in T: bisection).
@@ -156,7 +148,6 @@ impl Propeller {
         PropellerLoads {
             thrust: lo,
             shaft_power: p_max,
-            power_limited: true,
         }
     }
 }

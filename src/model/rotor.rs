@@ -149,10 +149,6 @@ impl BetRotor {
         PI * self.spec.radius_m * self.spec.radius_m
     }
 
-    pub fn air(&self) -> Air {
-        self.air
-    }
-
     fn disc_velocity(c: &RotorCondition) -> DiscVelocity {
         let (s, co) = c.shaft_tilt.sin_cos();
         let [vx, vz] = c.velocity;
