@@ -1,13 +1,18 @@
-//! The headless commands of the command-line contract (DESIGN.md): simulate, rotor, trim.
+//! The headless commands of the command-line contract (DESIGN.md): simulate, optimize, sweep, rotor, trim.
 
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
+use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
+use crate::study::optimize::{Axis, Optimization};
 use crate::study::{self, Evaluation, Study, trim};
+use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Map, Value, json};
 use std::f64::consts::PI;
+use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 
 /// Aerodynamics backend of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -46,6 +51,38 @@ pub fn parse_assignment(s: &str) -> std::result::Result<(String, f64), String> {
     Ok((name.trim().to_string(), v))
 }
 
+/// Parses `NAME=LO:HI:N` (the `--param` option of `sweep`): N evenly spaced values from LO to HI.
+pub fn parse_axis(s: &str) -> std::result::Result<Axis, String> {
+    let (name, range) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected NAME=LO:HI:N, got `{s}`"))?;
+    let parts: Vec<&str> = range.split(':').map(str::trim).collect();
+    let bad = || format!("`{s}`: expected NAME=LO:HI:N with numbers LO <= HI and a count N >= 1");
+    let [lo, hi, n] = parts[..] else {
+        return Err(bad());
+    };
+    let (lo, hi, n): (f64, f64, usize) = match (lo.parse(), hi.parse(), n.parse()) {
+        (Ok(lo), Ok(hi), Ok(n)) => (lo, hi, n),
+        _ => return Err(bad()),
+    };
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi && n >= 1) || (n == 1 && lo != hi) {
+        return Err(bad());
+    }
+    let values = (0..n)
+        .map(|i| {
+            if n == 1 {
+                lo
+            } else {
+                lo + (hi - lo) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect();
+    Ok(Axis {
+        name: name.trim().to_string(),
+        values,
+    })
+}
+
 /// Parses `LO:HI:STEP` (the `--speeds` option).
 pub fn parse_range(s: &str) -> std::result::Result<(f64, f64, f64), String> {
     let parts: Vec<&str> = s.split(':').collect();
@@ -63,12 +100,6 @@ pub fn parse_range(s: &str) -> std::result::Result<(f64, f64, f64), String> {
 /// The summary.json object of a simulated procedure.
 pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Value {
     let traj = &eval.trajectory;
-    let params: Map<String, Value> = study
-        .parameters
-        .iter()
-        .zip(&eval.params)
-        .map(|(p, v)| (p.name.clone(), json!(v)))
-        .collect();
     let constraints: Vec<Value> = eval
         .constraint_slack
         .iter()
@@ -85,9 +116,10 @@ pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Val
         "liftoff_distance_m": traj.liftoff.map(|c| c.x),
         "max_rotor_rpm": traj.max_rotor_rpm(),
         "min_rotor_rpm": traj.min_rotor_rpm(),
+        "touchdown_time_s": traj.touchdown_time(),
         "final_time_s": traj.final_time(),
         "fidelity": match fidelity { Fidelity::Bet => "bet", Fidelity::Cfd => "cfd" },
-        "params": params,
+        "params": params_json(study, &eval.params),
         "feasible": eval.feasible,
         "constraints": constraints,
     })
@@ -114,6 +146,182 @@ pub fn simulate(
         &summary_json(&study, &eval, fidelity),
     )?;
     Ok(eval)
+}
+
+/// A parameter vector as a JSON object name → value.
+fn params_json(study: &Study, values: &[f64]) -> Value {
+    study
+        .parameters
+        .iter()
+        .zip(values)
+        .map(|(p, v)| (p.name.clone(), json!(v)))
+        .collect::<Map<String, Value>>()
+        .into()
+}
+
+/// The result.json object of an optimization (DESIGN.md contract, plus the gradient, the active constraints and
+/// the finite-difference settings that a user needs to judge the optimum).
+pub fn result_json(study: &Study, r: &Optimization) -> Value {
+    let o = &r.outcome;
+    let end = |e: &Evaluation| {
+        json!({
+            "params": params_json(study, &e.params),
+            "objective_m": e.objective_m,
+            "feasible": e.feasible,
+            "liftoff_time_s": e.trajectory.liftoff.map(|c| c.t),
+            "liftoff_distance_m": e.trajectory.liftoff.map(|c| c.x),
+            "max_rotor_rpm": e.trajectory.max_rotor_rpm(),
+            "min_rotor_rpm": e.trajectory.min_rotor_rpm(),
+            "touchdown_time_s": e.trajectory.touchdown_time(),
+        })
+    };
+    let iterations: Vec<Value> = o
+        .iterations
+        .iter()
+        .map(|it| {
+            json!({
+                "iteration": it.iteration,
+                "objective_m": it.value,
+                "params": params_json(study, &it.x),
+                "evaluations": it.evaluations,
+                "projected_gradient": it.projected_gradient,
+            })
+        })
+        .collect();
+    json!({
+        "study": study.name,
+        "scenario": study.scenario,
+        "target_distance_m": study.sim.target_distance_m,
+        "fidelity": "bet",
+        "initial": end(&r.initial),
+        "optimized": end(&r.optimized),
+        "improvement_m": r.optimized.objective_m - r.initial.objective_m,
+        "iterations": iterations,
+        "evaluations_total": o.evaluations,
+        "stop_reason": o.stop,
+        "stop_description": o.stop.describe(),
+        "wall_time_s": r.wall_time_s,
+        "threads": rayon::current_num_threads(),
+        "gradient_m_per_unit": o.gradient.as_ref().map(|g| params_json(study, g)),
+        "active_constraints": o.active,
+        "noise_m": o.noise,
+        "fd_steps": params_json(study, &o.fd_steps),
+    })
+}
+
+/// A progress bar on stderr (drawn only on a terminal).
+fn progress_bar(len: u64, template: &str) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template(template)
+            .expect("the progress templates are valid")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// `optimize`: maximizes H(X) from the preset's start procedure; writes the two trajectories, then result.json.
+pub fn optimize(
+    preset: &Path,
+    out: &Path,
+    overrides: &[(String, f64)],
+    fidelity: Fidelity,
+) -> Result<Optimization> {
+    fidelity.require_available()?;
+    let mut study = Study::load(preset)?;
+    study.set_parameters(overrides)?;
+    prepare_dir(out)?;
+    let bar = progress_bar(
+        study.optimizer.max_iterations as u64,
+        "{spinner} iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
+    );
+    let mut best = f64::NAN;
+    let mut evaluations = 0;
+    let mut observe = |e: Event| {
+        match e {
+            Event::Evaluation(_) => evaluations += 1,
+            Event::Iteration(it) => {
+                best = it.value;
+                bar.set_position(it.iteration as u64);
+            }
+        }
+        bar.set_message(format!("H(X) {best:.3} m, {evaluations} simulations"));
+    };
+    let result = study.optimize(&mut observe, &AtomicBool::new(false));
+    bar.finish_and_clear();
+    let result = result?;
+    for (name, eval) in [
+        ("trajectory_initial.csv", &result.initial),
+        ("trajectory_optimized.csv", &result.optimized),
+    ] {
+        write_atomic(
+            &out.join(name),
+            output::trajectory_csv(&eval.trajectory).as_bytes(),
+        )?;
+    }
+    write_json(&out.join("result.json"), &result_json(&study, &result))?;
+    Ok(result)
+}
+
+/// `sweep`: H(X) over a grid of one or two parameters; writes sweep.csv.
+pub fn sweep(
+    preset: &Path,
+    out: &Path,
+    axes: &[Axis],
+    overrides: &[(String, f64)],
+) -> Result<Vec<study::optimize::SweepPoint>> {
+    if axes.is_empty() || axes.len() > 2 {
+        return Err(Error::input("sweep takes one or two --param NAME=LO:HI:N"));
+    }
+    if axes.len() == 2 && axes[0].name == axes[1].name {
+        return Err(Error::input(format!(
+            "--param {} is given twice",
+            axes[0].name
+        )));
+    }
+    let total: usize = axes.iter().map(|a| a.values.len()).product();
+    if total > 100_000 {
+        return Err(Error::input(format!(
+            "the sweep has {total} points: at most 100000"
+        )));
+    }
+    let mut study = Study::load(preset)?;
+    study.set_parameters(overrides)?;
+    prepare_dir(out)?;
+    let bar = progress_bar(
+        total as u64,
+        "{spinner} [{bar:30}] {pos}/{len} flights ({eta} left)",
+    );
+    let points = study.sweep(axes, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let points = points?;
+    let index: Vec<usize> = axes
+        .iter()
+        .map(|a| {
+            study
+                .parameters
+                .iter()
+                .position(|p| p.name == a.name)
+                .expect("checked by sweep")
+        })
+        .collect();
+    let mut csv = String::new();
+    for a in axes {
+        write!(csv, "{},", a.name).expect("writing to a String cannot fail");
+    }
+    csv.push_str("objective_m,feasible,error\n");
+    for p in &points {
+        for &i in &index {
+            write!(csv, "{},", p.params[i]).expect("writing to a String cannot fail");
+        }
+        match &p.objective {
+            Ok(h) => writeln!(csv, "{h},{},", p.feasible),
+            Err(e) => writeln!(csv, "NaN,{},\"{}\"", p.feasible, e.replace('"', "'")),
+        }
+        .expect("writing to a String cannot fail");
+    }
+    write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
+    Ok(points)
 }
 
 /// The aircraft of a preset: an aircraft preset itself, or the one a study preset names.

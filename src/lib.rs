@@ -8,6 +8,7 @@ pub mod control;
 pub mod error;
 pub mod headless;
 pub mod model;
+pub mod optim;
 pub mod output;
 pub mod sim;
 pub mod study;

@@ -33,6 +33,30 @@ enum Command {
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
     },
+    /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
+    /// trajectories.
+    Optimize {
+        preset: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Override a design parameter's start value, e.g. --set D1=3.5.
+        #[arg(long = "set", value_parser = headless::parse_assignment)]
+        set: Vec<(String, f64)>,
+        #[arg(long, value_enum, default_value = "bet")]
+        fidelity: Fidelity,
+    },
+    /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
+    Sweep {
+        preset: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// A swept parameter, NAME=LO:HI:N (once or twice).
+        #[arg(long = "param", value_parser = headless::parse_axis, required = true)]
+        param: Vec<gyrolab::study::optimize::Axis>,
+        /// The value of a parameter that is not swept, e.g. --set D1=3.5.
+        #[arg(long = "set", value_parser = headless::parse_assignment)]
+        set: Vec<(String, f64)>,
+    },
     /// Steady level autorotating flight over a speed range: DIR/trim.csv.
     Trim {
         preset: PathBuf,
@@ -81,6 +105,7 @@ fn run(cli: Cli) -> Result<()> {
             Fidelity::Bet,
         )?;
         print_simulation(&eval);
+        warn_about_flight(&eval.trajectory);
         return Ok(());
     };
     if !cli.headless {
@@ -97,6 +122,54 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let eval = headless::simulate(&preset, &out, &set, fidelity)?;
             print_simulation(&eval);
+            warn_about_flight(&eval.trajectory);
+        }
+        Command::Optimize {
+            preset,
+            out,
+            set,
+            fidelity,
+        } => {
+            let r = headless::optimize(&preset, &out, &set, fidelity)?;
+            let o = &r.outcome;
+            eprintln!(
+                "H at target {:.3} m -> {:.3} m in {} iterations, {} simulations, {:.2} s; stopped: {}",
+                r.initial.objective_m,
+                r.optimized.objective_m,
+                o.iterations.len() - 1,
+                o.evaluations,
+                r.wall_time_s,
+                o.stop.describe()
+            );
+            for a in &o.active {
+                eprintln!("  active: {} (multiplier {:.4})", a.name, a.multiplier);
+            }
+            warn_about_flight(&r.optimized.trajectory);
+        }
+        Command::Sweep {
+            preset,
+            out,
+            param,
+            set,
+        } => {
+            let points = headless::sweep(&preset, &out, &param, &set)?;
+            let failed: Vec<&String> = points
+                .iter()
+                .filter_map(|p| p.objective.as_ref().err())
+                .collect();
+            let best = points
+                .iter()
+                .filter(|p| p.feasible)
+                .filter_map(|p| p.objective.as_ref().ok())
+                .fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+            eprintln!(
+                "swept {} points -> {}; best feasible H at target {best:.3} m",
+                points.len(),
+                out.join("sweep.csv").display()
+            );
+            if let Some(first) = failed.first() {
+                eprintln!("  {} flights failed, the first: {first}", failed.len());
+            }
         }
         Command::Trim {
             preset,
@@ -134,6 +207,33 @@ fn run(cli: Cli) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Rotor speed below which blade flapping becomes a risk (reference.md, light-gyroplane numbers) [rpm].
+const FLAPPING_RISK_RPM: f64 = 150.0;
+
+/// The objective only looks at H(X): say so when the flight around it is one a pilot would not fly.
+fn warn_about_flight(t: &gyrolab::sim::Trajectory) {
+    let airborne_min = t
+        .samples
+        .iter()
+        .filter(|s| !s.on_ground())
+        .map(|s| s.rotor_rpm())
+        .fold(f64::INFINITY, f64::min);
+    if airborne_min < FLAPPING_RISK_RPM {
+        eprintln!(
+            "  warning: the rotor falls to {airborne_min:.0} rpm in the air (blade flapping risk below              {FLAPPING_RISK_RPM:.0} rpm)"
+        );
+    }
+    if let Some(down) = t.touchdown_time() {
+        let side = match t.target {
+            Some(c) if c.t < down => "after",
+            _ => "before",
+        };
+        eprintln!(
+            "  warning: the aircraft is back on the runway at t = {down:.2} s, {side} the target"
+        );
+    }
 }
 
 fn print_simulation(eval: &gyrolab::study::Evaluation) {

@@ -1,6 +1,7 @@
 //! Control procedures: the parametric curves φ_R(t), θ₀(t) of the paper's two takeoffs, the propeller-pitch
 //! schedule, and the constraints on the design parameters.
 
+use crate::optim::LinearConstraint;
 use serde::{Deserialize, Serialize};
 
 /// The two takeoffs of the paper (§3).
@@ -40,6 +41,11 @@ impl Schedule {
     pub fn new(points: Vec<(f64, f64)>) -> Option<Schedule> {
         let increasing = points.windows(2).all(|w| w[1].0 > w[0].0);
         (!points.is_empty() && increasing).then_some(Schedule { points })
+    }
+
+    /// The times where the schedule has kinks.
+    pub fn knots(&self) -> impl Iterator<Item = f64> + '_ {
+        self.points.iter().map(|p| p.0)
     }
 
     pub fn value(&self, t: f64) -> f64 {
@@ -92,6 +98,19 @@ fn ramp(t: f64, start: f64, duration: f64) -> f64 {
 }
 
 impl Procedure {
+    /// The times where a control curve has a kink (the ends of the ramps and the propeller schedule's points),
+    /// sorted: the integrator steps exactly onto them so that moving a kink moves the solution smoothly.
+    pub fn kinks(&self) -> Vec<f64> {
+        let v = &self.values;
+        let mut times = match self.scenario {
+            Scenario::Classic => vec![v[0]],
+            Scenario::Jump => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
+        };
+        times.extend(self.prop_pitch.knots());
+        times.sort_by(f64::total_cmp);
+        times
+    }
+
     pub fn controls(&self, t: f64) -> Controls {
         let v = &self.values;
         let (phi_r, theta0) = match self.scenario {
@@ -106,26 +125,6 @@ impl Procedure {
             theta0: theta0.to_radians(),
             theta_p: self.prop_pitch.value(t).to_radians(),
         }
-    }
-}
-
-/// A linear inequality on the parameter vector, a · x ≤ b, with what it means.
-#[derive(Debug, Clone, Serialize)]
-pub struct LinearConstraint {
-    pub name: String,
-    pub coefficients: Vec<f64>,
-    pub bound: f64,
-}
-
-impl LinearConstraint {
-    /// a · x - b: negative or zero when the constraint holds.
-    pub fn slack(&self, x: &[f64]) -> f64 {
-        self.coefficients
-            .iter()
-            .zip(x)
-            .map(|(a, x)| a * x)
-            .sum::<f64>()
-            - self.bound
     }
 }
 

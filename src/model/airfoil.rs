@@ -184,8 +184,24 @@ struct Table {
     reynolds: f64,
     /// 1 / (Re of the next table - Re of this one), for the interpolation weight.
     inv_gap: f64,
-    /// (c_l, c_d) at every grid angle, side by side for locality.
-    coefficients: Vec<[f64; 2]>,
+    /// (c_l, c_d, dc_l/dα) at every grid angle, side by side for locality. The slope is the central difference
+    /// at the node, so that interpolated it is continuous in α: Newton's Jacobian for the flap harmonics uses it,
+    /// and a slope that jumped at every node would make the (fixed-count) Newton result jump with it.
+    coefficients: Vec<[f64; 3]>,
+}
+
+/// Adds the lift slope at each node of a table that spans -180°..180°: central differences, wrapping around.
+fn node_slopes(values: Vec<(f64, f64)>) -> Vec<[f64; 3]> {
+    let n = values.len();
+    (0..n)
+        .map(|k| {
+            // The first and last nodes are the same angle (±180°): their neighbours are k + 1 and n - 2 or 1.
+            let prev = if k == 0 { n - 2 } else { k - 1 };
+            let next = if k == n - 1 { 1 } else { k + 1 };
+            let slope = (values[next].0 - values[prev].0) * 0.5 * INV_TABLE_STEP;
+            [values[k].0, values[k].1, slope]
+        })
+        .collect()
 }
 
 /// Section coefficients at one (α, Re), with the lift slope for Newton iterations.
@@ -193,7 +209,7 @@ struct Table {
 pub struct Coefficients {
     pub cl: f64,
     pub cd: f64,
-    /// dc_l/dα [1/rad] of the segment the lookup fell in.
+    /// dc_l/dα [1/rad], continuous in α (node slopes interpolated).
     pub cl_alpha: f64,
 }
 
@@ -230,12 +246,11 @@ impl Airfoil {
                 inv_gap: polars
                     .get(i + 1)
                     .map_or(0.0, |next| 1.0 / (next.reynolds - p.reynolds)),
-                coefficients: (0..TABLE_LEN)
-                    .map(|k| {
-                        let (cl, cd) = p.extended(-PI + k as f64 * TABLE_STEP, cd_max);
-                        [cl, cd]
-                    })
-                    .collect(),
+                coefficients: node_slopes(
+                    (0..TABLE_LEN)
+                        .map(|k| p.extended(-PI + k as f64 * TABLE_STEP, cd_max))
+                        .collect(),
+                ),
             })
             .collect();
         Ok(Airfoil {
@@ -263,12 +278,8 @@ impl Airfoil {
         let k = pos as usize;
         let s = pos - k as f64;
         let sample = |t: &Table| {
-            let ([l0, d0], [l1, d1]) = (t.coefficients[k], t.coefficients[k + 1]);
-            (
-                l0 + s * (l1 - l0),
-                d0 + s * (d1 - d0),
-                (l1 - l0) * INV_TABLE_STEP,
-            )
+            let ([l0, d0, s0], [l1, d1, s1]) = (t.coefficients[k], t.coefficients[k + 1]);
+            (l0 + s * (l1 - l0), d0 + s * (d1 - d0), s0 + s * (s1 - s0))
         };
         let t = &self.tables;
         let j = t.partition_point(|x| x.reynolds <= re);

@@ -51,9 +51,10 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// Altitude of the wheels' contact point above the runway: 0 while the gear is compressed.
+    /// Height of the wheels' contact point above the runway; negative while the gear is compressed by the weight
+    /// that the rotor does not yet carry.
     pub fn height(&self) -> f64 {
-        self.state[1].max(0.0)
+        self.state[1]
     }
     pub fn rotor_rpm(&self) -> f64 {
         self.state[4] * 30.0 / PI
@@ -85,15 +86,25 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// H at the target distance [m] (0 if the wheels are still on the runway there).
+    /// H at the target distance [m]: the wheels' height there, negative (minus the gear's compression) if they
+    /// are still on the runway. The objective thus keeps a slope towards liftoff instead of a flat zero, and it is
+    /// continuous through liftoff, where the gear spring lets go smoothly.
     pub fn height_at_target(&self) -> Result<f64> {
         let last = self.samples.last().map_or(0.0, |s| s.state[0]);
-        self.target.map(|c| c.z.max(0.0)).ok_or_else(|| {
+        self.target.map(|c| c.z).ok_or_else(|| {
             Error::run(format!(
                 "the aircraft did not reach the target distance within {:.1} s (it got to x = {last:.1} m)",
                 self.final_time()
             ))
         })
+    }
+    /// The first time the wheels are back on the runway after liftoff (a landing, hard or not).
+    pub fn touchdown_time(&self) -> Option<f64> {
+        let liftoff = self.liftoff?;
+        self.samples
+            .iter()
+            .find(|s| s.t > liftoff.t && s.on_ground())
+            .map(|s| s.t)
     }
     pub fn max_rotor_rpm(&self) -> f64 {
         self.samples
@@ -197,6 +208,26 @@ impl Simulator<'_> {
         (derivative, sample)
     }
 
+    /// Times where the controls or the forcing have a kink or a jump.
+    fn kinks(&self) -> Vec<f64> {
+        let mut times = self.procedure.kinks();
+        times.extend([self.scenario.prerotator_off_s, self.scenario.brakes_off_s]);
+        times.sort_by(f64::total_cmp);
+        times
+    }
+
+    /// One classical Runge-Kutta step of length h from (t, y) with y' = f there.
+    fn rk4_step(&self, t: f64, y: &State, f: &State, h: f64) -> State {
+        let k2 = self.derivative(t + 0.5 * h, &axpy(y, 0.5 * h, f)).0;
+        let k3 = self.derivative(t + 0.5 * h, &axpy(y, 0.5 * h, &k2)).0;
+        let k4 = self.derivative(t + h, &axpy(y, h, &k3)).0;
+        let mut y1 = *y;
+        for i in 0..6 {
+            y1[i] += h / 6.0 * (f[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        y1
+    }
+
     /// Flies the procedure from the scenario's start until the target distance (and beyond, as the scenario says)
     /// or the time limit, whichever comes first.
     pub fn run(&self) -> Result<Trajectory> {
@@ -215,16 +246,20 @@ impl Simulator<'_> {
         let mut liftoff = None;
         let mut target = None;
         let steps = (sc.max_time_s / dt).ceil() as usize;
+        let mut kinks = self.kinks().into_iter().peekable();
         for step in 1..=steps {
-            let k1 = f;
-            let k2 = self.derivative(t + 0.5 * dt, &axpy(&y, 0.5 * dt, &k1)).0;
-            let k3 = self.derivative(t + 0.5 * dt, &axpy(&y, 0.5 * dt, &k2)).0;
-            let k4 = self.derivative(t + dt, &axpy(&y, dt, &k3)).0;
-            let mut y1 = y;
-            for i in 0..6 {
-                y1[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
             let t1 = step as f64 * dt;
+            // A kink of the forcing inside the step would cost RK4 its order and make H(X) wiggle as the kink
+            // moves across the step grid: integrate up to the kink and on from it.
+            let (mut ts, mut ys, mut fs) = (t, y, f);
+            while let Some(k) = kinks.next_if(|&k| k < t1) {
+                if k > ts {
+                    ys = self.rk4_step(ts, &ys, &fs, k - ts);
+                    ts = k;
+                    fs = self.derivative(ts, &ys).0;
+                }
+            }
+            let y1 = self.rk4_step(ts, &ys, &fs, t1 - ts);
             if let Some(i) = y1.iter().position(|v| !v.is_finite()) {
                 return Err(Error::run(format!(
                     "the simulation diverged at t = {t1:.3} s (state {} is not finite); reduce \

@@ -1,9 +1,10 @@
 //! Studies: a preset (aircraft, scenario, design parameters, limits) turned into runnable simulations.
 
+pub mod optimize;
 pub mod preset;
 pub mod trim;
 
-use crate::control::{self, Limits, LinearConstraint, Procedure, Scenario, Schedule};
+use crate::control::{self, Limits, Procedure, Scenario, Schedule};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::model::airfoil::Airfoil;
@@ -11,7 +12,9 @@ use crate::model::airframe::{AirframeSpec, GearSpec, PrerotatorSpec};
 use crate::model::atmosphere::Air;
 use crate::model::propeller::{Propeller, PropellerSpec};
 use crate::model::rotor::{BetRotor, RotorSpec};
+use crate::optim::{LinearConstraint, Settings};
 use crate::sim::{self, Simulator, Trajectory};
+use optimize::OptimizerFile;
 use preset::PresetText;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -79,6 +82,8 @@ struct StudyFile {
     limits: Limits,
     propeller_pitch: PitchFile,
     simulation: SimulationFile,
+    #[serde(default)]
+    optimizer: OptimizerFile,
 }
 
 /// A design parameter: name, value and box.
@@ -102,6 +107,7 @@ pub struct Study {
     pub limits: Limits,
     pub prop_pitch: Schedule,
     pub sim: sim::Scenario,
+    pub optimizer: Settings,
 }
 
 /// The result of one simulated procedure.
@@ -255,6 +261,7 @@ impl Study {
             after_target_s: Some(s.after_target_s),
             aerodynamics: true,
         };
+        let optimizer = file.optimizer.settings(&text)?;
         Ok(Study {
             name: file.name,
             path: path.to_path_buf(),
@@ -264,6 +271,7 @@ impl Study {
             limits: file.limits,
             prop_pitch,
             sim,
+            optimizer,
         })
     }
 
@@ -325,16 +333,13 @@ impl Study {
         let objective_m = trajectory
             .height_at_target()
             .expect("run() returns only flights that reach the target");
-        let mut constraint_slack: Vec<(String, f64)> = self
-            .constraints()
+        let problem = self.problem();
+        let constraint_slack = problem
+            .rows()
             .iter()
             .map(|c| (c.name.clone(), c.slack(params)))
             .collect();
-        for (p, &x) in self.parameters.iter().zip(params) {
-            constraint_slack.push((format!("{} >= {}", p.name, p.min), p.min - x));
-            constraint_slack.push((format!("{} <= {}", p.name, p.max), x - p.max));
-        }
-        let feasible = constraint_slack.iter().all(|(_, s)| *s <= 1e-12);
+        let feasible = problem.is_feasible(params);
         Ok(Evaluation {
             params: params.to_vec(),
             trajectory,

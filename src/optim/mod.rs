@@ -1,0 +1,274 @@
+//! Quasi-Newton optimization of an expensive, slightly noisy objective of a few bounded parameters, under linear
+//! inequality constraints (the paper's box-constrained BFGS, generalized to its rate constraints).
+//!
+//! - Parameters are scaled to the unit box, so seconds and degrees weigh alike.
+//! - Each step solves the quasi-Newton model exactly over the feasible polytope (bounds and a·x ≤ b rows, see
+//!   [`qp`]); every trial point of the line search then lies inside it. Nothing is clipped behind the objective's
+//!   back: the objective only ever sees feasible iterates.
+//! - Gradients are one-sided differences, N evaluations run in parallel, with the step chosen from the noise level
+//!   measured at the start point ([`noise`]); the line search tries a fixed batch of step lengths at once.
+//! - Every decision depends on values only, and batches are evaluated into ordered slots, so the result is
+//!   bit-for-bit the same whatever the number of threads.
+
+mod bfgs;
+pub mod noise;
+mod qp;
+mod space;
+
+use serde::Serialize;
+use std::sync::atomic::AtomicBool;
+
+/// A linear inequality a · x ≤ b on the parameter vector, with what it means.
+#[derive(Debug, Clone, Serialize)]
+pub struct LinearConstraint {
+    pub name: String,
+    pub coefficients: Vec<f64>,
+    pub bound: f64,
+}
+
+impl LinearConstraint {
+    /// a · x - b: negative or zero when the constraint holds.
+    pub fn slack(&self, x: &[f64]) -> f64 {
+        self.coefficients
+            .iter()
+            .zip(x)
+            .map(|(a, x)| a * x)
+            .sum::<f64>()
+            - self.bound
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sense {
+    Minimize,
+    Maximize,
+}
+
+/// What to optimize over: named parameters with bounds (infinite for none) and linear constraints.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    pub names: Vec<String>,
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    pub constraints: Vec<LinearConstraint>,
+    pub sense: Sense,
+}
+
+impl Problem {
+    /// Every bound and constraint as a row a · x ≤ b, bounds first (named like `D1 >= 1`).
+    pub fn rows(&self) -> Vec<LinearConstraint> {
+        let n = self.names.len();
+        let unit = |i: usize, s: f64| {
+            let mut a = vec![0.0; n];
+            a[i] = s;
+            a
+        };
+        let mut rows = Vec::new();
+        for (i, name) in self.names.iter().enumerate() {
+            let (lo, hi) = (self.lower[i], self.upper[i]);
+            if lo.is_finite() {
+                rows.push(LinearConstraint {
+                    name: format!("{name} >= {lo}"),
+                    coefficients: unit(i, -1.0),
+                    bound: -lo,
+                });
+            }
+            if hi.is_finite() {
+                rows.push(LinearConstraint {
+                    name: format!("{name} <= {hi}"),
+                    coefficients: unit(i, 1.0),
+                    bound: hi,
+                });
+            }
+        }
+        rows.extend(self.constraints.iter().cloned());
+        rows
+    }
+
+    /// Whether x satisfies every bound and constraint (to 1e-12).
+    pub fn is_feasible(&self, x: &[f64]) -> bool {
+        self.rows().iter().all(|r| r.slack(x) <= 1e-12)
+    }
+}
+
+/// The forward-difference step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FdStep {
+    /// Chosen per parameter from the noise and curvature measured at the start point (Moré & Wild).
+    Auto,
+    /// The same step for every parameter, in the parameters' own units.
+    Fixed(f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub max_iterations: usize,
+    pub max_evaluations: usize,
+    /// Stop when the projected gradient's largest component is below this, in objective units per unit-box
+    /// width of a parameter (the parameter's own unit where it is unbounded).
+    pub gradient_tolerance: f64,
+    /// Stop when an iteration improves the objective by less than this, relative to max(|f|, 1), or by less
+    /// than the measured noise level.
+    pub objective_tolerance: f64,
+    /// Most evaluations one line search may spend.
+    pub line_search_budget: usize,
+    /// Step lengths tried at once (in parallel) by the line search.
+    pub line_search_batch: usize,
+    pub fd_step: FdStep,
+}
+
+impl Default for Settings {
+    /// The tolerances of scipy's L-BFGS-B (pgtol 1e-5, factr 1e7 · machine epsilon) and the paper's line-search
+    /// budget of about eight simulations.
+    fn default() -> Self {
+        Settings {
+            max_iterations: 100,
+            max_evaluations: 2000,
+            gradient_tolerance: 1e-5,
+            objective_tolerance: 1e7 * f64::EPSILON,
+            line_search_budget: 8,
+            line_search_batch: 2,
+            fd_step: FdStep::Auto,
+        }
+    }
+}
+
+/// Why the optimizer stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The projected gradient is below the tolerance: a stationary point of the feasible set.
+    ProjectedGradient,
+    /// The last iteration improved the objective by less than the tolerance or the noise.
+    ObjectiveChange,
+    /// No step along the quasi-Newton direction improved the objective within the line-search budget, even after
+    /// restarting the curvature model and measuring the noise again: progress is limited by noise or a kink.
+    LineSearch,
+    /// A finite-difference point failed on both sides of the iterate.
+    GradientFailed,
+    MaxIterations,
+    MaxEvaluations,
+    Cancelled,
+}
+
+impl StopReason {
+    pub fn describe(self) -> &'static str {
+        match self {
+            StopReason::ProjectedGradient => "projected gradient below tolerance",
+            StopReason::ObjectiveChange => "objective change below tolerance or noise level",
+            StopReason::LineSearch => {
+                "no improvement along the search direction within the line-search budget"
+            }
+            StopReason::GradientFailed => {
+                "a finite-difference evaluation failed on both sides of the iterate"
+            }
+            StopReason::MaxIterations => "iteration limit reached",
+            StopReason::MaxEvaluations => "evaluation limit reached",
+            StopReason::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// What an evaluation was for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Purpose {
+    Start,
+    Noise,
+    Gradient,
+    LineSearch,
+}
+
+/// One objective evaluation, in the caller's sense and units.
+#[derive(Debug, Clone)]
+pub struct EvaluationRecord {
+    /// 0-based, in evaluation order.
+    pub index: usize,
+    /// The iteration it belongs to (0: the start point).
+    pub iteration: usize,
+    pub purpose: Purpose,
+    pub x: Vec<f64>,
+    /// The objective, or why the point was rejected (an error or a non-finite value).
+    pub value: Result<f64, String>,
+}
+
+/// The iterate after an iteration (iteration 0: the start point).
+#[derive(Debug, Clone, Serialize)]
+pub struct IterationRecord {
+    pub iteration: usize,
+    pub x: Vec<f64>,
+    pub value: f64,
+    /// Evaluations spent so far.
+    pub evaluations: usize,
+    /// Largest component of the projected gradient (scaled units).
+    pub projected_gradient: f64,
+}
+
+/// What an observer sees, as it happens.
+#[derive(Debug, Clone, Copy)]
+pub enum Event<'a> {
+    Evaluation(&'a EvaluationRecord),
+    Iteration(&'a IterationRecord),
+}
+
+/// A constraint that holds with equality at the optimum.
+#[derive(Debug, Clone, Serialize)]
+pub struct ActiveConstraint {
+    pub name: String,
+    /// Improvement of the objective per unit relaxation of the bound b (the Lagrange multiplier).
+    pub multiplier: f64,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub x: Vec<f64>,
+    pub value: f64,
+    /// The finite-difference gradient at `x`, per unit of each parameter (`None` if the run stopped before it
+    /// could be measured there).
+    pub gradient: Option<Vec<f64>>,
+    pub active: Vec<ActiveConstraint>,
+    pub iterations: Vec<IterationRecord>,
+    pub evaluations: usize,
+    pub stop: StopReason,
+    /// Noise level of the objective: the largest measured, at the start and wherever the line search stalled
+    /// (zero when the step was fixed).
+    pub noise: f64,
+    /// Forward-difference step per parameter, in the parameters' units.
+    pub fd_steps: Vec<f64>,
+}
+
+/// A problem that cannot be started.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptimError {
+    #[error("{0}")]
+    Invalid(String),
+    #[error("the start point violates {}", describe_violations(.0))]
+    InfeasibleStart(Vec<(String, f64)>),
+    #[error("the objective fails at the start point: {0}")]
+    StartFailed(String),
+}
+
+fn describe_violations(v: &[(String, f64)]) -> String {
+    v.iter()
+        .map(|(name, by)| format!("{name} (by {by:.4})"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Optimizes `objective` from `x0` (which must be feasible). Evaluations run on rayon's pool; `observer` hears of
+/// every evaluation and iteration; setting `cancel` stops the run at the next batch and returns what it found.
+pub fn optimize<F>(
+    objective: &F,
+    problem: &Problem,
+    x0: &[f64],
+    settings: &Settings,
+    observer: &mut dyn FnMut(Event),
+    cancel: &AtomicBool,
+) -> Result<Outcome, OptimError>
+where
+    F: Fn(&[f64]) -> Result<f64, String> + Sync,
+{
+    bfgs::run(objective, problem, x0, settings, observer, cancel)
+}

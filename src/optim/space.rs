@@ -1,0 +1,167 @@
+//! The feasible set in scaled coordinates z = (x - offset) / width: bounded parameters map to [0, 1], every bound
+//! and linear constraint becomes a unit-norm row a · z ≤ b.
+
+use super::qp::{self, QpSolution};
+use super::{OptimError, Problem};
+use nalgebra::{DMatrix, DVector};
+
+/// Slack below which a row counts as active, and violation below which a point still counts as feasible.
+pub const ACTIVE_TOLERANCE: f64 = 1e-9;
+
+#[derive(Debug, Clone)]
+pub struct Space {
+    offset: Vec<f64>,
+    width: Vec<f64>,
+    /// Every parameter has both bounds.
+    boxed: bool,
+    names: Vec<String>,
+    /// Rows a · z ≤ b with |a| = 1.
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    /// |a| of each row in the caller's units: converts multipliers back.
+    norm: Vec<f64>,
+}
+
+impl Space {
+    pub fn new(p: &Problem) -> Result<Space, OptimError> {
+        let n = p.names.len();
+        if n == 0 || p.lower.len() != n || p.upper.len() != n {
+            return Err(OptimError::Invalid(format!(
+                "{n} parameters but {} lower and {} upper bounds",
+                p.lower.len(),
+                p.upper.len()
+            )));
+        }
+        let mut offset = vec![0.0; n];
+        let mut width = vec![1.0; n];
+        for i in 0..n {
+            let (lo, hi) = (p.lower[i], p.upper[i]);
+            if lo.is_nan()
+                || hi.is_nan()
+                || lo >= hi
+                || lo == f64::INFINITY
+                || hi == f64::NEG_INFINITY
+            {
+                return Err(OptimError::Invalid(format!(
+                    "{}: empty or reversed bounds [{lo}, {hi}]",
+                    p.names[i]
+                )));
+            }
+            if lo.is_finite() && hi.is_finite() {
+                offset[i] = lo;
+                width[i] = hi - lo;
+            }
+        }
+        let rows = p.rows();
+        for c in &rows {
+            if c.coefficients.len() != n || !c.bound.is_finite() {
+                return Err(OptimError::Invalid(format!(
+                    "constraint {}: needs {n} finite coefficients and a finite bound",
+                    c.name
+                )));
+            }
+        }
+        let m = rows.len();
+        let mut a = DMatrix::zeros(m, n);
+        let mut b = DVector::zeros(m);
+        let mut names = Vec::with_capacity(m);
+        let mut norm = Vec::with_capacity(m);
+        for (r, c) in rows.into_iter().enumerate() {
+            let (ax, bx) = (&c.coefficients, c.bound);
+            // a_x · x ≤ b_x  ⇔  (a_x ∘ width) · z ≤ b_x - a_x · offset.
+            let az: Vec<f64> = (0..n).map(|i| ax[i] * width[i]).collect();
+            let bz = bx - (0..n).map(|i| ax[i] * offset[i]).sum::<f64>();
+            let len = az.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(len > 0.0 && len.is_finite()) {
+                return Err(OptimError::Invalid(format!(
+                    "constraint {}: all coefficients are zero or not finite",
+                    c.name
+                )));
+            }
+            for i in 0..n {
+                a[(r, i)] = az[i] / len;
+            }
+            b[r] = bz / len;
+            names.push(c.name);
+            norm.push(len);
+        }
+        Ok(Space {
+            boxed: p.lower.iter().chain(&p.upper).all(|v| v.is_finite()),
+            offset,
+            width,
+            names,
+            a,
+            b,
+            norm,
+        })
+    }
+
+    pub fn dim(&self) -> usize {
+        self.offset.len()
+    }
+
+    pub fn width(&self) -> &[f64] {
+        &self.width
+    }
+
+    pub fn is_boxed(&self) -> bool {
+        self.boxed
+    }
+
+    pub fn to_x(&self, z: &[f64]) -> Vec<f64> {
+        (0..self.dim())
+            .map(|i| self.offset[i] + self.width[i] * z[i])
+            .collect()
+    }
+
+    pub fn to_z(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.dim())
+            .map(|i| (x[i] - self.offset[i]) / self.width[i])
+            .collect()
+    }
+
+    /// b - a · z per row: non-negative where the row holds.
+    fn room(&self, z: &[f64]) -> DVector<f64> {
+        &self.b - &self.a * DVector::from_column_slice(z)
+    }
+
+    pub fn is_feasible(&self, z: &[f64]) -> bool {
+        self.room(z).iter().all(|&r| r >= -ACTIVE_TOLERANCE)
+    }
+
+    /// The violated rows and by how much, in the caller's units.
+    pub fn violations(&self, z: &[f64]) -> Vec<(String, f64)> {
+        self.room(z)
+            .iter()
+            .enumerate()
+            .filter(|&(_, &r)| r < -ACTIVE_TOLERANCE)
+            .map(|(i, &r)| (self.names[i].clone(), -r * self.norm[i]))
+            .collect()
+    }
+
+    /// The step d minimizing gᵀd + ½ dᵀB d with z + d feasible (z must be feasible).
+    pub fn model_step(&self, hessian: &DMatrix<f64>, g: &[f64], z: &[f64]) -> QpSolution {
+        let room = self.room(z).map(|r| r.max(0.0));
+        qp::solve(hessian, &DVector::from_column_slice(g), &self.a, &room)
+    }
+
+    /// The projected-gradient step P(z - g) - z and the multipliers that go with it.
+    pub fn projected_gradient(&self, g: &[f64], z: &[f64]) -> QpSolution {
+        self.model_step(&DMatrix::identity(self.dim(), self.dim()), g, z)
+    }
+
+    /// Rows active at z with their multipliers (from a projected-gradient solution), in the caller's units.
+    pub fn active(&self, z: &[f64], solution: &QpSolution) -> Vec<(String, f64)> {
+        self.room(z)
+            .iter()
+            .enumerate()
+            .filter(|&(_, &r)| r <= ACTIVE_TOLERANCE)
+            .map(|(i, _)| {
+                (
+                    self.names[i].clone(),
+                    solution.multipliers[i] / self.norm[i],
+                )
+            })
+            .collect()
+    }
+}
