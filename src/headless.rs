@@ -230,6 +230,7 @@ pub fn optimize(
     fidelity.require_available()?;
     let mut study = Study::load(preset)?;
     study.set_parameters(overrides)?;
+    study.check_start()?;
     prepare_dir(out)?;
     let bar = progress_bar(
         study.optimizer.max_iterations as u64,

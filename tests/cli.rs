@@ -341,3 +341,147 @@ fn a_diverging_run_fails_with_its_reason() {
         "no result is written for a failed run"
     );
 }
+
+fn optimize(study: &Path, out: &Path, extra: &[&str], threads: &str) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .current_dir(repo())
+        .env("RAYON_NUM_THREADS", threads)
+        .args([
+            "--headless",
+            "optimize",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(extra)
+        .output()
+        .expect("runs")
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn optimize_writes_the_contract_files_and_ignores_the_thread_count() {
+    let dir = scratch("optimize");
+    let (one, two) = (dir.join("one"), dir.join("two"));
+    let o = optimize(Path::new("presets/classic.toml"), &one, &[], "1");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r = read_json(&one.join("result.json"));
+    for key in ["initial", "optimized"] {
+        assert!(r[key]["objective_m"].is_f64(), "{key}");
+        for p in ["D1", "F1", "F2"] {
+            assert!(r[key]["params"][p].is_f64(), "{key}.{p}");
+        }
+    }
+    let iterations = r["iterations"].as_array().unwrap();
+    assert_eq!(iterations[0]["iteration"], 0);
+    for it in iterations {
+        for k in ["iteration", "objective_m", "params", "evaluations"] {
+            assert!(!it[k].is_null(), "{k}");
+        }
+    }
+    let total = r["evaluations_total"].as_u64().unwrap();
+    assert!(iterations.last().unwrap()["evaluations"].as_u64().unwrap() <= total);
+    assert!(r["stop_reason"].is_string() && r["wall_time_s"].is_f64());
+    assert!(r["gradient_m_per_unit"]["F2"].is_f64());
+    assert!(r["active_constraints"].is_array());
+    // The optimized value is the best iterate's, and the trajectories are the two flights.
+    let last = iterations.last().unwrap()["objective_m"].as_f64().unwrap();
+    assert_eq!(r["optimized"]["objective_m"].as_f64().unwrap(), last);
+    for name in ["trajectory_initial.csv", "trajectory_optimized.csv"] {
+        let csv = std::fs::read_to_string(one.join(name)).unwrap();
+        assert!(csv.starts_with("t_s,x_m,z_m,"), "{name}");
+    }
+    // Same numbers on two threads: only the wall time and the thread count differ.
+    let o = optimize(Path::new("presets/classic.toml"), &two, &[], "2");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut a = r.clone();
+    let mut b = read_json(&two.join("result.json"));
+    assert_eq!(b["threads"], 2);
+    for v in [&mut a, &mut b] {
+        v["wall_time_s"] = serde_json::Value::Null;
+        v["threads"] = serde_json::Value::Null;
+    }
+    assert_eq!(a, b);
+    assert_eq!(
+        std::fs::read(one.join("trajectory_optimized.csv")).unwrap(),
+        std::fs::read(two.join("trajectory_optimized.csv")).unwrap()
+    );
+}
+
+#[test]
+fn optimize_refuses_an_infeasible_start_and_bad_bounds() {
+    let dir = scratch("optimize-bad");
+    let classic = Path::new("presets/classic.toml");
+    // F1 = 24 is inside its box [0, 25] but above the tilt stop phi_r_max = 20.
+    let o = optimize(classic, &dir.join("a"), &["--set", "F1=24"], "2");
+    assert_bad_input(&o, &["classic.toml", "F1 <= phi_r_max", "by 4"]);
+    assert!(!dir.join("a").exists(), "nothing is written for bad input");
+    let o = optimize(classic, &dir.join("b"), &["--set", "D1=0.5"], "2");
+    assert_bad_input(&o, &["D1 >= 1"]);
+    let o = optimize(classic, &dir.join("c"), &["--set", "Q1=1"], "2");
+    assert_bad_input(&o, &["Q1", "D1, F1, F2"]);
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        s.replace(
+            "F2 = { start = 3.0, min = -1.0, max = 8.0 }",
+            "F2 = { start = 3.0, min = 8.0, max = -1.0 }",
+        )
+    });
+    assert_bad_input(
+        &optimize(&study, &dir.join("d"), &[], "2"),
+        &["study.toml:", "F2", "reversed"],
+    );
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        format!("{s}\n[optimizer]\nfd_step = \"big\"\n")
+    });
+    assert_bad_input(
+        &optimize(&study, &dir.join("e"), &[], "2"),
+        &["optimizer.fd_step", "big"],
+    );
+}
+
+#[test]
+fn sweep_writes_a_grid_and_rejects_bad_axes() {
+    let dir = scratch("sweep");
+    let out = dir.join("out");
+    let o = gyrolab(&[
+        "--headless",
+        "sweep",
+        "presets/classic.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--param",
+        "F1=10:20:3",
+        "--param",
+        "F2=2:4:2",
+        "--set",
+        "D1=2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "F1,F2,objective_m,feasible,error");
+    assert_eq!(lines.len(), 1 + 6);
+    assert!(lines[1].starts_with("10,2,"), "{}", lines[1]);
+    assert!(lines[6].starts_with("20,4,"), "{}", lines[6]);
+    // F1 = 20 over D1 = 2 s is 10 deg/s, inside lambda1 = 20 deg/s: every point is feasible.
+    assert!(lines[1..].iter().all(|l| l.contains(",true,")));
+    for bad in [
+        ["--param", "F9=1:2:3"],
+        ["--param", "F1=2:1:3"],
+        ["--param", "F1=1:2"],
+    ] {
+        let mut args = vec![
+            "--headless",
+            "sweep",
+            "presets/classic.toml",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(bad);
+        let o = gyrolab(&args);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
+    }
+}

@@ -62,15 +62,17 @@ fn fixed(h: f64) -> Settings {
     }
 }
 
-fn report(case: &str, o: &Outcome, scipy: (usize, usize)) {
+/// Prints the run next to scipy's iteration and evaluation counts (reference.md) where there are some.
+fn report(case: &str, o: &Outcome, scipy: Option<(usize, usize)>) {
+    let (nit, nfev) = scipy.map_or(("-".into(), "-".into()), |(a, b)| {
+        (a.to_string(), b.to_string())
+    });
     eprintln!(
-        "{case}: x = {:?}, f = {:.6e}, iterations {} (scipy {}), evaluations {} (scipy {}), stop: {}",
+        "{case}: x = {:?}, f = {:.6e}, iterations {} (scipy {nit}), evaluations {} (scipy {nfev}), stop: {}",
         o.x,
         o.value,
         o.iterations.len() - 1,
-        scipy.0,
         o.evaluations,
-        scipy.1,
         o.stop.describe()
     );
 }
@@ -88,7 +90,7 @@ fn rosenbrock_2d_unbounded_reaches_scipys_optimum() {
         ("auto step", Settings::default()),
     ] {
         let o = run_with(&f, &p, &start(2), &s);
-        report(&format!("2-D unbounded, {label}"), &o, (36, 132));
+        report(&format!("2-D unbounded, {label}"), &o, Some((36, 132)));
         // scipy: (0.99999625, 0.99999259), f = 1.5e-11. Same accuracy class: within 1e-4 of (1, 1).
         assert!(o.value < 1e-8, "{label}: f = {:e}", o.value);
         assert!(
@@ -108,7 +110,7 @@ fn rosenbrock_2d_boxed_stops_on_the_corner_of_the_box() {
         ("auto step", Settings::default()),
     ] {
         let o = run_with(&f, &p, &clip(&start(2), -2.0, 0.8), &s);
-        report(&format!("2-D boxed, {label}"), &o, (3, 12));
+        report(&format!("2-D boxed, {label}"), &o, Some((3, 12)));
         // scipy: (0.8, 0.64), f = 0.04; x1 on its bound, x2 = x1² inside.
         assert!(
             (o.x[0] - 0.8).abs() < 1e-9 && (o.x[1] - 0.64).abs() < 1e-6,
@@ -139,7 +141,7 @@ fn rosenbrock_5d_boxed_finds_scipys_local_minimum() {
         ("auto step", Settings::default()),
     ] {
         let o = run_with(&f, &p, &clip(&start(5), -2.0, 0.8), &s);
-        report(&format!("5-D boxed, {label}"), &o, (11, 78));
+        report(&format!("5-D boxed, {label}"), &o, Some((11, 78)));
         assert!((o.value - F5).abs() < 1e-5, "{label}: f = {}", o.value);
         for (a, b) in o.x.iter().zip(X5) {
             assert!((a - b).abs() < 1e-4, "{label}: {:?}", o.x);
@@ -153,7 +155,7 @@ fn rosenbrock_5d_boxed_with_noise_needs_the_noise_aware_step() {
     let p = problem(5, -2.0, 0.8);
     let x0 = clip(&start(5), -2.0, 0.8);
     let naive = run_with(&f, &p, &x0, &fixed(1e-8));
-    report("5-D boxed + noise 1e-6, step 1e-8", &naive, (0, 0));
+    report("5-D boxed + noise 1e-6, step 1e-8", &naive, None);
     // reference.md: a 1e-8 step leaves f - f* at about 4 to 20.
     assert!(
         naive.value - F5 > 0.1,
@@ -161,7 +163,7 @@ fn rosenbrock_5d_boxed_with_noise_needs_the_noise_aware_step() {
         naive.value
     );
     let aware = run_with(&f, &p, &x0, &Settings::default());
-    report("5-D boxed + noise 1e-6, auto step", &aware, (0, 0));
+    report("5-D boxed + noise 1e-6, auto step", &aware, None);
     eprintln!(
         "  measured noise {:.3e} (uniform 1e-6 has standard deviation {:.3e}); steps {:?}",
         aware.noise,

@@ -29,6 +29,8 @@ struct Iterate {
     /// The minimized value (the objective, or its negative when maximizing).
     f: f64,
     g: Option<Vec<f64>>,
+    /// Which side (±1) each component of `g` was differenced on.
+    sides: Vec<f64>,
     noise: f64,
     steps: Vec<f64>,
 }
@@ -66,11 +68,11 @@ where
             space.dim()
         )));
     }
-    let z0 = space.to_z(x0);
-    let violations = space.violations(&z0);
+    let violations = problem.violations(x0);
     if !violations.is_empty() {
         return Err(OptimError::InfeasibleStart(violations));
     }
+    let z0 = space.to_z(x0);
     let mut search = Search {
         objective,
         space,
@@ -94,6 +96,7 @@ where
         z: z0,
         f: f0,
         g: None,
+        sides: vec![1.0; n],
         noise: 0.0,
         steps: vec![f64::NAN; n],
     };
@@ -103,6 +106,12 @@ where
     };
     if search.history.is_empty() {
         search.record_iteration(&it);
+    }
+    if !matches!(
+        stop,
+        StopReason::Cancelled | StopReason::MaxEvaluations | StopReason::GradientFailed
+    ) {
+        search.refine_gradient(&mut it);
     }
     Ok(search.outcome(it, stop))
 }
@@ -157,7 +166,8 @@ where
     /// The iteration proper; it only ever ends with a stop reason, `it` holding the best iterate.
     fn iterate(&mut self, it: &mut Iterate) -> Phase<Infallible> {
         (it.noise, it.steps) = self.difference_steps(&it.z, it.f)?;
-        let mut g = self.gradient(&it.z, it.f, &it.steps)?;
+        let mut g;
+        (g, it.sides) = self.gradient(&it.z, it.f, &it.steps)?;
         it.g = Some(g.clone());
         let mut pg = self.record_iteration(it);
         let mut hessian: Option<DMatrix<f64>> = None;
@@ -192,7 +202,7 @@ where
                     let (noise, steps) = self.difference_steps(&it.z, it.f)?;
                     it.noise = it.noise.max(noise);
                     it.steps = steps;
-                    g = self.gradient(&it.z, it.f, &it.steps)?;
+                    (g, it.sides) = self.gradient(&it.z, it.f, &it.steps)?;
                     it.g = Some(g.clone());
                     pg = self.space.projected_gradient(&g, &it.z).step.amax();
                     continue;
@@ -204,7 +214,8 @@ where
             it.z = z1;
             it.f = f1;
             it.g = None;
-            let g1 = self.gradient(&it.z, it.f, &it.steps)?;
+            let g1;
+            (g1, it.sides) = self.gradient(&it.z, it.f, &it.steps)?;
             let y: Vec<f64> = g1.iter().zip(&g).map(|(a, b)| a - b).collect();
             hessian = Some(damped_bfgs(hessian, &s, &y));
             g = g1;
@@ -215,6 +226,32 @@ where
                 return Err(StopReason::ObjectiveChange);
             }
         }
+    }
+
+    /// Central differences at the final iterate where the other side is feasible too, so that the reported
+    /// gradient and multipliers carry an O(h²) error instead of the one-sided O(h). Best effort: a point that
+    /// fails keeps its one-sided value, and nothing is done past the evaluation budget.
+    fn refine_gradient(&mut self, it: &mut Iterate) {
+        let Some(g) = it.g.clone() else {
+            return;
+        };
+        let (index, points): (Vec<usize>, Vec<Vec<f64>>) = (0..g.len())
+            .map(|i| (i, shifted(&it.z, i, -it.sides[i] * it.steps[i])))
+            .filter(|(_, p)| self.space.is_feasible(p))
+            .unzip();
+        let Ok(values) = self.evaluate(&points, Purpose::Gradient) else {
+            return;
+        };
+        let mut refined = g.clone();
+        for (&i, value) in index.iter().zip(values) {
+            if let Some(opposite) = value {
+                let h = it.sides[i] * it.steps[i];
+                // f(z + h eᵢ), recovered from the one-sided difference that used it.
+                let used = it.f + h * g[i];
+                refined[i] = (used - opposite) / (2.0 * h);
+            }
+        }
+        it.g = Some(refined);
     }
 
     /// Trial steps 1, 1/2, 1/4, … along d, `line_search_batch` at a time; the best one that passes the Armijo
@@ -252,8 +289,8 @@ where
     }
 
     /// One-sided differences, forward unless that leaves the feasible set; a failed point is retried on the other
-    /// side.
-    fn gradient(&mut self, z: &[f64], f0: f64, steps: &[f64]) -> Phase<Vec<f64>> {
+    /// side. Returns the gradient and the side (±1) each component used.
+    fn gradient(&mut self, z: &[f64], f0: f64, steps: &[f64]) -> Phase<(Vec<f64>, Vec<f64>)> {
         let n = z.len();
         let mut side: Vec<f64> = (0..n)
             .map(|i| {
@@ -280,7 +317,7 @@ where
                 }
             }
             if failed.is_empty() {
-                return Ok(g);
+                return Ok((g, side));
             }
             if attempt == 1 {
                 break;

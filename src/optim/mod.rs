@@ -86,9 +86,20 @@ impl Problem {
         rows
     }
 
-    /// Whether x satisfies every bound and constraint (to 1e-12).
+    /// The bounds and constraints that x violates (by more than 1e-12), with the amount.
+    pub fn violations(&self, x: &[f64]) -> Vec<(String, f64)> {
+        self.rows()
+            .into_iter()
+            .map(|r| {
+                let by = r.slack(x);
+                (r.name, by)
+            })
+            .filter(|(_, by)| by.is_nan() || *by > 1e-12)
+            .collect()
+    }
+
     pub fn is_feasible(&self, x: &[f64]) -> bool {
-        self.rows().iter().all(|r| r.slack(x) <= 1e-12)
+        self.violations(x).is_empty()
     }
 }
 
@@ -225,8 +236,8 @@ pub struct ActiveConstraint {
 pub struct Outcome {
     pub x: Vec<f64>,
     pub value: f64,
-    /// The finite-difference gradient at `x`, per unit of each parameter (`None` if the run stopped before it
-    /// could be measured there).
+    /// The finite-difference gradient at `x` (central where both sides are feasible), per unit of each parameter
+    /// (`None` if the run stopped before it could be measured there).
     pub gradient: Option<Vec<f64>>,
     pub active: Vec<ActiveConstraint>,
     pub iterations: Vec<IterationRecord>,

@@ -129,16 +129,6 @@ impl Space {
         self.room(z).iter().all(|&r| r >= -ACTIVE_TOLERANCE)
     }
 
-    /// The violated rows and by how much, in the caller's units.
-    pub fn violations(&self, z: &[f64]) -> Vec<(String, f64)> {
-        self.room(z)
-            .iter()
-            .enumerate()
-            .filter(|&(_, &r)| r < -ACTIVE_TOLERANCE)
-            .map(|(i, &r)| (self.names[i].clone(), -r * self.norm[i]))
-            .collect()
-    }
-
     /// The step d minimizing gᵀd + ½ dᵀB d with z + d feasible (z must be feasible).
     pub fn model_step(&self, hessian: &DMatrix<f64>, g: &[f64], z: &[f64]) -> QpSolution {
         let room = self.room(z).map(|r| r.max(0.0));

@@ -135,6 +135,29 @@ impl Study {
         }
     }
 
+    /// The start values must satisfy the bounds and constraints before an optimization.
+    pub fn check_start(&self) -> Result<()> {
+        let violations = self.problem().violations(&self.parameter_values());
+        if violations.is_empty() {
+            Ok(())
+        } else {
+            Err(self.start_error(OptimError::InfeasibleStart(violations)))
+        }
+    }
+
+    fn start_error(&self, e: OptimError) -> Error {
+        match e {
+            OptimError::StartFailed(m) => {
+                Error::run(format!("the start procedure does not fly: {m}"))
+            }
+            other => Error::in_file(
+                &self.path,
+                None,
+                format!("{other}; change the start values in the preset or with --set"),
+            ),
+        }
+    }
+
     /// H(X) of the procedure for `params`, the flight stopping at the target distance.
     pub fn objective(&self, params: &[f64]) -> Result<f64> {
         let run = crate::sim::Scenario {
