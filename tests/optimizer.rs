@@ -234,7 +234,7 @@ fn linear_constraint_is_met_exactly_with_its_multiplier() {
         &Settings::default(),
         &mut |e| {
             if let Event::Evaluation(r) = e {
-                seen.push(r.x.clone());
+                seen.push((r.x.clone(), r.feasible));
             }
         },
         &AtomicBool::new(false),
@@ -248,10 +248,11 @@ fn linear_constraint_is_met_exactly_with_its_multiplier() {
     assert_eq!(o.active.len(), 1);
     assert_eq!(o.active[0].name, "x + y <= 2");
     assert!((o.active[0].multiplier - 2.0).abs() < 1e-4);
-    // Every iterate and line-search point respected the constraint; only difference points may step past it.
+    // Every point respected the constraint (a difference step goes to the feasible side), and says so.
+    assert!(seen.iter().all(|(_, feasible)| *feasible));
     let worst = seen
         .iter()
-        .map(|x| x[0] + x[1] - 2.0)
+        .map(|(x, _)| x[0] + x[1] - 2.0)
         .fold(f64::MIN, f64::max);
     assert!(worst <= 1e-9, "a point violated x + y <= 2 by {worst:e}");
 }

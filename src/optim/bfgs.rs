@@ -133,13 +133,14 @@ where
             })
             .collect();
         let mut out = Vec::with_capacity(points.len());
-        for (x, value) in xs.into_iter().zip(values) {
+        for ((z, x), value) in points.iter().zip(xs).zip(values) {
             out.push(value.clone().map(|v| self.sign * v));
             let record = EvaluationRecord {
                 index: self.evaluations,
                 iteration: self.iteration,
                 purpose,
                 x,
+                feasible: self.space.is_feasible(z),
                 value,
             };
             self.evaluations += 1;

@@ -200,6 +200,9 @@ pub struct EvaluationRecord {
     pub iteration: usize,
     pub purpose: Purpose,
     pub x: Vec<f64>,
+    /// Whether x satisfies the bounds and constraints (iterates and line-search points always do; a difference
+    /// point may step past a bound only where neither side of the iterate is feasible).
+    pub feasible: bool,
     /// The objective, or why the point was rejected (an error or a non-finite value).
     pub value: Result<f64, String>,
 }
