@@ -2,6 +2,7 @@
 //! simulation counts are printed once per study.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use gyrolab::events::RunEvent;
 use gyrolab::study::Study;
 use std::hint::black_box;
 use std::path::Path;
@@ -17,7 +18,7 @@ fn optimizations(c: &mut Criterion) {
         let preset = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("presets/{name}.toml"));
         let study = Study::load(&preset).expect("preset loads");
         let r = study
-            .optimize(&mut |_| {}, &AtomicBool::new(false))
+            .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
             .expect("optimizes");
         eprintln!(
             "{name}: {} iterations, {} simulations, H {:.3} -> {:.3} m on {} threads",
@@ -31,7 +32,7 @@ fn optimizations(c: &mut Criterion) {
             b.iter(|| {
                 black_box(
                     study
-                        .optimize(&mut |_| {}, &AtomicBool::new(false))
+                        .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
                         .unwrap(),
                 )
             })

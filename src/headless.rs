@@ -1,17 +1,19 @@
 //! The headless commands of the command-line contract (DESIGN.md): simulate, optimize, sweep, rotor, trim.
 
 use crate::error::{Error, Result};
+use crate::events::{RunEvent, Sink};
 use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
 use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
 use crate::study::optimize::{Axis, Optimization};
 use crate::study::{self, Evaluation, Study, trim};
+use crate::viz::recorder::{Recorder, Target};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Map, Value, json};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 /// Aerodynamics backend of a run.
@@ -125,18 +127,99 @@ pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Val
     })
 }
 
-/// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv.
+/// A Rerun recording of one headless run (`--rrd FILE` or `--viewer`). A file is written under a temporary name
+/// and renamed when the run succeeds, so a failed run leaves no half recording; a viewer that cannot be reached
+/// is said in one line and the run goes on without it.
+pub struct Recording {
+    recorder: Recorder,
+    /// (temporary, final) names of the file.
+    file: Option<(PathBuf, PathBuf)>,
+}
+
+impl Recording {
+    pub fn open(target: Option<&Target>, study: &Study) -> Result<Option<Recording>> {
+        match target {
+            None => Ok(None),
+            Some(Target::File(path)) => {
+                let tmp = output::temp_path(path);
+                let recorder = Recorder::open(&Target::File(tmp.clone()), study)
+                    .map_err(|e| Error::in_file(path, None, format!("--rrd: {e}")))?;
+                Ok(Some(Recording {
+                    recorder,
+                    file: Some((tmp, path.clone())),
+                }))
+            }
+            Some(Target::Viewer) => match Recorder::open(&Target::Viewer, study) {
+                Ok(recorder) => Ok(Some(Recording {
+                    recorder,
+                    file: None,
+                })),
+                Err(e) => {
+                    eprintln!("gyrolab: {e}; the run goes on without it");
+                    Ok(None)
+                }
+            },
+        }
+    }
+
+    /// Closes the recording after `run`: renames the file into place if the run succeeded, removes it if not.
+    pub fn close<T>(recording: Option<Recording>, run: Result<T>) -> Result<T> {
+        let Some(r) = recording else {
+            return run;
+        };
+        let closed = r.recorder.close();
+        match (&r.file, run) {
+            (Some((tmp, _)), Err(e)) => {
+                let _ = std::fs::remove_file(tmp);
+                Err(e)
+            }
+            (_, Err(e)) => Err(e),
+            (None, Ok(value)) => {
+                // A viewer that went away mid-run costs the run nothing but the rest of the stream.
+                if let Err(e) = closed {
+                    eprintln!(
+                        "gyrolab: the Rerun viewer stopped receiving ({e}); the results are complete"
+                    );
+                }
+                Ok(value)
+            }
+            (Some((tmp, path)), Ok(value)) => {
+                closed.map_err(|e| Error::run(format!("the Rerun recording failed: {e}")))?;
+                std::fs::rename(tmp, path)
+                    .map_err(|e| Error::in_file(path, None, format!("cannot write: {e}")))?;
+                Ok(value)
+            }
+        }
+    }
+
+    fn sink(recording: &mut Option<Recording>) -> impl FnMut(&RunEvent) + '_ {
+        move |e| {
+            if let Some(r) = recording.as_mut() {
+                r.recorder.event(e)
+            }
+        }
+    }
+}
+
+/// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv (and the recording).
 pub fn simulate(
     preset: &Path,
     out: &Path,
     overrides: &[(String, f64)],
     fidelity: Fidelity,
+    record: Option<&Target>,
 ) -> Result<Evaluation> {
     fidelity.require_available()?;
     let mut study = Study::load(preset)?;
     study.set_parameters(overrides)?;
     prepare_dir(out)?;
-    let eval = study.evaluate(&study.parameter_values())?;
+    let mut recording = Recording::open(record, &study)?;
+    let run = study.fly(
+        "simulation",
+        &study.parameter_values(),
+        &mut Recording::sink(&mut recording),
+    );
+    let eval = Recording::close(recording, run)?;
     write_atomic(
         &out.join("trajectory.csv"),
         output::trajectory_csv(&eval.trajectory).as_bytes(),
@@ -220,37 +303,44 @@ fn progress_bar(len: u64, template: &str) -> ProgressBar {
     bar
 }
 
-/// `optimize`: maximizes H(X) from the preset's start procedure; writes the two trajectories, then result.json.
+/// `optimize`: maximizes H(X) from the preset's start procedure; writes the two trajectories, then result.json
+/// (and the recording).
 pub fn optimize(
     preset: &Path,
     out: &Path,
     overrides: &[(String, f64)],
     fidelity: Fidelity,
+    record: Option<&Target>,
 ) -> Result<Optimization> {
     fidelity.require_available()?;
     let mut study = Study::load(preset)?;
     study.set_parameters(overrides)?;
     study.check_start()?;
     prepare_dir(out)?;
+    let mut recording = Recording::open(record, &study)?;
     let bar = progress_bar(
         study.optimizer.max_iterations as u64,
         "{spinner} iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
     );
-    let mut best = f64::NAN;
-    let mut evaluations = 0;
-    let mut observe = |e: Event| {
-        match e {
-            Event::Evaluation(_) => evaluations += 1,
-            Event::Iteration(it) => {
-                best = it.value;
-                bar.set_position(it.iteration as u64);
+    let run = {
+        let (mut best, mut evaluations) = (f64::NAN, 0);
+        let mut record_event = Recording::sink(&mut recording);
+        let mut sink = |e: &RunEvent| {
+            match e {
+                RunEvent::Optimizer(Event::Evaluation(_)) => evaluations += 1,
+                RunEvent::Optimizer(Event::Iteration(it)) => {
+                    best = it.value;
+                    bar.set_position(it.iteration as u64);
+                }
+                _ => {}
             }
-        }
-        bar.set_message(format!("H(X) {best:.3} m, {evaluations} simulations"));
+            bar.set_message(format!("H(X) {best:.3} m, {evaluations} simulations"));
+            record_event(e);
+        };
+        study.optimize(&mut sink, &AtomicBool::new(false))
     };
-    let result = study.optimize(&mut observe, &AtomicBool::new(false));
     bar.finish_and_clear();
-    let result = result?;
+    let result = Recording::close(recording, run)?;
     for (name, eval) in [
         ("trajectory_initial.csv", &result.initial),
         ("trajectory_optimized.csv", &result.optimized),

@@ -6,11 +6,13 @@
 
 pub mod control;
 pub mod error;
+pub mod events;
 pub mod headless;
 pub mod model;
 pub mod optim;
 pub mod output;
 pub mod sim;
 pub mod study;
+pub mod viz;
 
 pub use error::{Error, Result};

@@ -1,7 +1,8 @@
 //! gyrolab command line: the GUI by default, `--headless` subcommands for scripts and CI.
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use gyrolab::headless::{self, Fidelity, RotorQuery};
+use gyrolab::viz::recorder::Target;
 use gyrolab::{Error, Result};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,6 +21,27 @@ struct Cli {
     command: Option<Command>,
 }
 
+/// Where a run is recorded for the Rerun viewer.
+#[derive(Args)]
+struct Record {
+    /// Also record the run to FILE for the Rerun viewer (`rerun FILE`).
+    #[arg(long, value_name = "FILE")]
+    rrd: Option<PathBuf>,
+    /// Also stream the run to a Rerun viewer: the one running, else one spawned from `rerun` on PATH.
+    #[arg(long, conflicts_with = "rrd")]
+    viewer: bool,
+}
+
+impl Record {
+    fn target(&self) -> Option<Target> {
+        match (&self.rrd, self.viewer) {
+            (Some(path), _) => Some(Target::File(path.clone())),
+            (None, true) => Some(Target::Viewer),
+            (None, false) => None,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Fly the preset's procedure once: DIR/summary.json, DIR/trajectory.csv.
@@ -32,6 +54,8 @@ enum Command {
         set: Vec<(String, f64)>,
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
+        #[command(flatten)]
+        record: Record,
     },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.
@@ -44,6 +68,8 @@ enum Command {
         set: Vec<(String, f64)>,
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
+        #[command(flatten)]
+        record: Record,
     },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     Sweep {
@@ -103,6 +129,7 @@ fn run(cli: Cli) -> Result<()> {
             DEFAULT_OUT.as_ref(),
             &[],
             Fidelity::Bet,
+            None,
         )?;
         print_simulation(&eval);
         warn_about_flight(&eval.trajectory);
@@ -119,8 +146,9 @@ fn run(cli: Cli) -> Result<()> {
             out,
             set,
             fidelity,
+            record,
         } => {
-            let eval = headless::simulate(&preset, &out, &set, fidelity)?;
+            let eval = headless::simulate(&preset, &out, &set, fidelity, record.target().as_ref())?;
             print_simulation(&eval);
             warn_about_flight(&eval.trajectory);
         }
@@ -129,8 +157,9 @@ fn run(cli: Cli) -> Result<()> {
             out,
             set,
             fidelity,
+            record,
         } => {
-            let r = headless::optimize(&preset, &out, &set, fidelity)?;
+            let r = headless::optimize(&preset, &out, &set, fidelity, record.target().as_ref())?;
             let o = &r.outcome;
             eprintln!(
                 "H at target {:.3} m -> {:.3} m in {} iterations, {} simulations, {:.2} s; stopped: {}",

@@ -18,10 +18,15 @@ pub fn prepare_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The temporary name a result is written under before it is renamed to `path` (same folder, hidden).
+pub fn temp_path(path: &Path) -> PathBuf {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
 /// Writes `contents` to `path` atomically (temporary file in the same folder, then rename).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    let tmp = temp_path(path);
     let fail = |e: std::io::Error| Error::in_file(path, None, format!("cannot write: {e}"));
     std::fs::write(&tmp, contents).map_err(fail)?;
     std::fs::rename(&tmp, path).map_err(|e| {

@@ -1,6 +1,7 @@
 //! The optimized takeoffs: clearly higher at X than the presets' start procedures (the paper: about 5 m), feasible,
 //! stationary where no constraint holds them, and not beaten by a sweep around the optimum.
 
+use gyrolab::events::RunEvent;
 use gyrolab::study::Study;
 use gyrolab::study::optimize::{Axis, Optimization};
 use std::path::Path;
@@ -9,7 +10,7 @@ use std::sync::atomic::AtomicBool;
 fn optimized(preset: &str) -> (Study, Optimization) {
     let study = Study::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(preset).as_path()).unwrap();
     let r = study
-        .optimize(&mut |_| {}, &AtomicBool::new(false))
+        .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
         .unwrap();
     let o = &r.outcome;
     eprintln!(

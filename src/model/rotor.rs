@@ -29,6 +29,11 @@ const TIP_STATIONS: usize = 2;
 /// Newton iterations for the flap harmonics: a fixed count keeps the loads a smooth function of the inputs.
 const FLAP_ITERATIONS: usize = 2;
 
+/// An azimuth station: (sin ψ, cos ψ).
+type Azimuth = (f64, f64);
+/// A radial station: (r [m], quadrature weight × N_b / N_ψ, inside the lifting span).
+type Station = (f64, f64, bool);
+
 /// Blade geometry and mass properties of the main rotor (aircraft preset `[rotor]`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -94,8 +99,8 @@ pub struct BetRotor {
     pub airfoil: Airfoil,
     air: Air,
     /// (r, weight × N_b / N_ψ, lifting) for every radial station.
-    stations: Vec<(f64, f64, bool)>,
-    azimuth: Vec<(f64, f64)>,
+    stations: Vec<Station>,
+    azimuth: Vec<Azimuth>,
     /// Zero-lift angle of the section [rad], for the linear-theory first guess of the flap solve.
     zero_lift_angle: f64,
 }
@@ -116,11 +121,10 @@ impl BetRotor {
         let n_b = spec.blades as f64;
         let scale = n_b / AZIMUTH_STATIONS as f64;
         let edge = spec.tip_loss_factor * spec.radius_m;
-        let mut stations: Vec<(f64, f64, bool)> =
-            gauss_legendre(LIFTING_STATIONS, spec.root_cutout_m, edge)
-                .into_iter()
-                .map(|(r, w)| (r, w * scale, true))
-                .collect();
+        let mut stations: Vec<Station> = gauss_legendre(LIFTING_STATIONS, spec.root_cutout_m, edge)
+            .into_iter()
+            .map(|(r, w)| (r, w * scale, true))
+            .collect();
         if spec.tip_loss_factor < 1.0 {
             stations.extend(
                 gauss_legendre(TIP_STATIONS, edge, spec.radius_m)
@@ -253,6 +257,27 @@ impl BetRotor {
 
     /// One integration pass over the disc at given flap harmonics.
     fn pass(&self, c: &RotorCondition, d: &DiscVelocity, v_disc: f64, a1: f64, b1: f64) -> Pass {
+        self.pass_over(
+            c,
+            d,
+            v_disc,
+            [a1, b1],
+            (&self.azimuth, &self.stations),
+            |_, _, _| {},
+        )
+    }
+
+    /// A pass over the given azimuth (sin ψ, cos ψ) and radial (r, weight, lifting) stations; `visit` sees every
+    /// element as (azimuth index, station index, element).
+    fn pass_over(
+        &self,
+        c: &RotorCondition,
+        d: &DiscVelocity,
+        v_disc: f64,
+        [a1, b1]: [f64; 2],
+        (azimuth, stations): (&[Azimuth], &[Station]),
+        mut visit: impl FnMut(usize, usize, &Element),
+    ) -> Pass {
         let rho = self.air.density;
         let chord = self.spec.chord_m;
         let half_rho_c = 0.5 * rho * chord;
@@ -260,7 +285,7 @@ impl BetRotor {
         let omega = c.omega;
         let theta = c.collective;
         let mut p = Pass::default();
-        for &(s_psi, c_psi) in &self.azimuth {
+        for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
             let beta = -a1 * c_psi - b1 * s_psi;
             let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
             let (s_b, c_b) = beta.sin_cos();
@@ -271,7 +296,7 @@ impl BetRotor {
             let dup_db1_u = -d.u * c_psi * s_psi;
             let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (0.0, 0.0, 0.0, 0.0);
             let (mut dm_da1, mut dm_db1) = (0.0, 0.0);
-            for &(r, w, lifting) in &self.stations {
+            for (j, &(r, w, lifting)) in stations.iter().enumerate() {
                 let ut = omega * r + ut_base;
                 let up = up_base + r * omega * beta_rate;
                 let speed = (ut * ut + up * up).sqrt();
@@ -288,6 +313,15 @@ impl BetRotor {
                 let inv = 1.0 / speed.max(1e-9);
                 let dfn_dup = half_rho_c
                     * (-cl_a * ut * ut * inv + cl * ut * up * inv - k.cd * (speed + up * up * inv));
+                visit(
+                    i,
+                    j,
+                    &Element {
+                        alpha,
+                        up,
+                        normal_force: f_n,
+                    },
+                );
                 fn_sum += w * f_n;
                 fret_sum += w * f_ret;
                 q_sum += w * r * f_ret;
@@ -307,6 +341,97 @@ impl BetRotor {
             p.jacobian[1][1] += dm_db1 * s_psi;
         }
         p
+    }
+
+    /// The blade-element state over the disc for loads already solved (their flap harmonics and induced
+    /// velocity), on a polar grid finer than the integration's: what the disc-loading and inflow fields show.
+    pub fn disc_map(
+        &self,
+        c: &RotorCondition,
+        loads: &RotorLoads,
+        azimuths: usize,
+        radii: usize,
+    ) -> DiscMap {
+        let (root, tip) = (self.spec.root_cutout_m, self.spec.radius_m);
+        let edge = self.spec.tip_loss_factor * tip;
+        let radius: Vec<f64> = (0..radii)
+            .map(|j| root + (tip - root) * (j as f64 + 0.5) / radii as f64)
+            .collect();
+        let stations: Vec<Station> = radius.iter().map(|&r| (r, 0.0, r <= edge)).collect();
+        let azimuth: Vec<Azimuth> = (0..azimuths)
+            .map(|k| (2.0 * PI * k as f64 / azimuths as f64).sin_cos())
+            .collect();
+        let mut map = DiscMap {
+            radius_m: tip,
+            root_cutout_m: root,
+            azimuths,
+            radii: radius.clone(),
+            loading: vec![0.0; azimuths * radii],
+            inflow: vec![0.0; azimuths * radii],
+            alpha: vec![0.0; azimuths * radii],
+        };
+        let n_b = self.spec.blades as f64;
+        self.pass_over(
+            c,
+            &Self::disc_velocity(c),
+            loads.induced_velocity,
+            [loads.flap_a1, loads.flap_b1],
+            (&azimuth, &stations),
+            |i, j, e| {
+                let k = i * radii + j;
+                map.loading[k] = n_b * e.normal_force / (2.0 * PI * radius[j]);
+                map.inflow[k] = e.up;
+                map.alpha[k] = e.alpha;
+            },
+        );
+        map
+    }
+}
+
+/// One blade element during a pass.
+#[derive(Debug, Clone, Copy)]
+struct Element {
+    /// Angle of attack [rad].
+    alpha: f64,
+    /// Velocity through the disc, down positive [m/s] (U_P).
+    up: f64,
+    /// Force per unit span normal to the disc, up positive [N/m].
+    normal_force: f64,
+}
+
+/// The blade elements over the disc on a polar grid (azimuth-major): ψ_i = 2π i / azimuths from aft,
+/// counter-clockwise seen from above; r_j from `radii`.
+#[derive(Debug, Clone)]
+pub struct DiscMap {
+    pub radius_m: f64,
+    pub root_cutout_m: f64,
+    pub azimuths: usize,
+    pub radii: Vec<f64>,
+    /// Time-averaged thrust per unit disc area, N_b f_n / (2π r) [N/m²]: what a virtual blade zone spreads over
+    /// the disc.
+    pub loading: Vec<f64>,
+    /// Velocity through the disc, down positive [m/s].
+    pub inflow: Vec<f64>,
+    /// Angle of attack [rad].
+    pub alpha: Vec<f64>,
+}
+
+impl DiscMap {
+    /// The value of `field` at disc-plane point (forward, starboard) [m]: nearest grid cell, `None` outside the
+    /// blades' annulus.
+    pub fn sample(&self, field: &[f64], forward: f64, starboard: f64) -> Option<f64> {
+        let r = forward.hypot(starboard);
+        if r < self.root_cutout_m || r > self.radius_m {
+            return None;
+        }
+        // ψ = 0 points aft; ψ = 90° to starboard (the advancing side).
+        let psi = starboard.atan2(-forward).rem_euclid(2.0 * PI);
+        let i = ((psi / (2.0 * PI) * self.azimuths as f64).round() as usize) % self.azimuths;
+        let n = self.radii.len();
+        let j = (((r - self.root_cutout_m) / (self.radius_m - self.root_cutout_m) * n as f64)
+            as usize)
+            .min(n - 1);
+        Some(field[i * n + j])
     }
 }
 

@@ -6,6 +6,7 @@ pub mod trim;
 
 use crate::control::{self, Limits, Procedure, Scenario, Schedule};
 use crate::error::{Error, Result};
+use crate::events::{RunEvent, Sink};
 use crate::model::Aircraft;
 use crate::model::airfoil::Airfoil;
 use crate::model::airframe::{AirframeSpec, GearSpec, PrerotatorSpec};
@@ -323,13 +324,35 @@ impl Study {
 
     /// Simulates with other run settings (e.g. stopping at the target, for an optimizer).
     pub fn evaluate_with(&self, params: &[f64], run: &sim::Scenario) -> Result<Evaluation> {
+        self.evaluate_observed(params, run, |_| {})
+    }
+
+    /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes.
+    pub fn fly(&self, label: &str, params: &[f64], sink: &mut dyn Sink) -> Result<Evaluation> {
+        sink.event(&RunEvent::FlightStarted { label, params });
+        let evaluation = self.evaluate_observed(params, &self.sim, |sample| {
+            sink.event(&RunEvent::Sample { label, sample })
+        })?;
+        sink.event(&RunEvent::FlightFinished {
+            label,
+            evaluation: &evaluation,
+        });
+        Ok(evaluation)
+    }
+
+    fn evaluate_observed(
+        &self,
+        params: &[f64],
+        run: &sim::Scenario,
+        observe: impl FnMut(&sim::Sample),
+    ) -> Result<Evaluation> {
         let procedure = self.procedure(params);
-        let trajectory = Simulator {
+        let simulator = Simulator {
             aircraft: &self.aircraft,
             scenario: run,
             procedure: &procedure,
-        }
-        .run()?;
+        };
+        let trajectory = simulator.run_from(simulator.initial_state(), observe)?;
         let objective_m = trajectory
             .height_at_target()
             .expect("run() returns only flights that reach the target");

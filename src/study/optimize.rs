@@ -4,7 +4,8 @@
 use super::preset::PresetText;
 use super::{Evaluation, Study};
 use crate::error::{Error, Result};
-use crate::optim::{self, Event, FdStep, OptimError, Outcome, Problem, Sense, Settings};
+use crate::events::{RunEvent, Sink};
+use crate::optim::{self, FdStep, OptimError, Outcome, Problem, Sense, Settings};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::sync::atomic::AtomicBool;
@@ -167,13 +168,10 @@ impl Study {
         self.evaluate_with(params, &run).map(|e| e.objective_m)
     }
 
-    /// Optimizes the procedure from the study's start values. `observer` hears of every evaluation and
-    /// iteration; `cancel` stops the run at the next batch, keeping the best procedure found.
-    pub fn optimize(
-        &self,
-        observer: &mut dyn FnMut(Event),
-        cancel: &AtomicBool,
-    ) -> Result<Optimization> {
+    /// Optimizes the procedure from the study's start values. `sink` hears of every evaluation and iteration,
+    /// then of the initial and the optimized flights; `cancel` stops the run at the next batch, keeping the best
+    /// procedure found.
+    pub fn optimize(&self, sink: &mut dyn Sink, cancel: &AtomicBool) -> Result<Optimization> {
         let started = Instant::now();
         let start = self.parameter_values();
         let objective = |x: &[f64]| self.objective(x).map_err(|e| e.to_string());
@@ -182,27 +180,22 @@ impl Study {
             &self.problem(),
             &start,
             &self.optimizer,
-            observer,
+            &mut |e| sink.event(&RunEvent::Optimizer(e)),
             cancel,
         )
-        .map_err(|e| match e {
-            OptimError::StartFailed(m) => {
-                Error::run(format!("the start procedure does not fly: {m}"))
-            }
-            other => Error::in_file(
-                &self.path,
-                None,
-                format!("{other}; change the start values in the preset or with --set"),
-            ),
-        })?;
-        let initial = self.evaluate(&start)?;
-        let optimized = self.evaluate(&outcome.x)?;
-        Ok(Optimization {
+        .map_err(|e| self.start_error(e))?;
+        let initial = self.fly("initial", &start, sink)?;
+        let optimized = self.fly("optimized", &outcome.x, sink)?;
+        let optimization = Optimization {
             outcome,
             initial,
             optimized,
             wall_time_s: started.elapsed().as_secs_f64(),
-        })
+        };
+        sink.event(&RunEvent::OptimizationFinished {
+            optimization: &optimization,
+        });
+        Ok(optimization)
     }
 
     /// H(X) over the grid of `axes` (the first axis varies slowest), the other parameters at their start values;

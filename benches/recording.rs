@@ -1,0 +1,66 @@
+//! What recording to Rerun costs: a classic flight and a classic optimization, each without a sink and with the
+//! Rerun recorder writing an .rrd file (opened and closed in every iteration, as a headless run does).
+//! Target: at most 20 % slower.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gyrolab::events::RunEvent;
+use gyrolab::study::Study;
+use gyrolab::viz::recorder::{Recorder, Target};
+use std::hint::black_box;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+fn recording(c: &mut Criterion) {
+    let study =
+        Study::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/classic.toml")).unwrap();
+    let params = study.parameter_values();
+    let file = std::env::temp_dir().join(format!("gyrolab-bench-{}.rrd", std::process::id()));
+    let target = Target::File(file.clone());
+    let mut group = c.benchmark_group("recording");
+    group.sample_size(20);
+    group.bench_function("classic flight, no sink", |b| {
+        b.iter(|| {
+            black_box(
+                study
+                    .fly("simulation", &params, &mut |_: &RunEvent| {})
+                    .unwrap(),
+            )
+        })
+    });
+    group.bench_function("classic flight, recorded", |b| {
+        b.iter(|| {
+            let mut recorder = Recorder::open(&target, &study).unwrap();
+            let e = study.fly("simulation", &params, &mut recorder).unwrap();
+            recorder.close().unwrap();
+            black_box(e)
+        })
+    });
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(15));
+    group.bench_function("classic optimization, no sink", |b| {
+        b.iter(|| {
+            black_box(
+                study
+                    .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
+                    .unwrap(),
+            )
+        })
+    });
+    group.bench_function("classic optimization, recorded", |b| {
+        b.iter(|| {
+            let mut recorder = Recorder::open(&target, &study).unwrap();
+            let r = study
+                .optimize(&mut recorder, &AtomicBool::new(false))
+                .unwrap();
+            recorder.close().unwrap();
+            black_box(r)
+        })
+    });
+    group.finish();
+    let _ = std::fs::remove_file(file);
+}
+
+criterion_group!(benches, recording);
+criterion_main!(benches);

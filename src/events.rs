@@ -1,0 +1,34 @@
+//! What a run tells its front ends as it happens: data flows one way, from the physics through these events to
+//! the sinks (the terminal's progress bar, the Rerun recorder, the GUI), none of which reaches back.
+
+use crate::optim;
+use crate::sim::Sample;
+use crate::study::Evaluation;
+use crate::study::optimize::Optimization;
+
+#[derive(Debug, Clone, Copy)]
+pub enum RunEvent<'a> {
+    /// A flight begins. `label` names it among the flights of one run ("simulation", "initial", "optimized").
+    FlightStarted { label: &'a str, params: &'a [f64] },
+    /// One integration step of that flight, in time order.
+    Sample { label: &'a str, sample: &'a Sample },
+    FlightFinished {
+        label: &'a str,
+        evaluation: &'a Evaluation,
+    },
+    /// An optimizer evaluation or iteration (the flights it evaluates are not streamed: there are hundreds).
+    Optimizer(optim::Event<'a>),
+    /// The optimization and its two flights are done.
+    OptimizationFinished { optimization: &'a Optimization },
+}
+
+/// A consumer of run events.
+pub trait Sink {
+    fn event(&mut self, event: &RunEvent);
+}
+
+impl<F: FnMut(&RunEvent)> Sink for F {
+    fn event(&mut self, event: &RunEvent) {
+        self(event)
+    }
+}

@@ -1,0 +1,92 @@
+//! Scalar fields as colormapped images with a fixed, labelled value range, so that frames of a run and runs of a
+//! study compare at a glance.
+
+use crate::model::rotor::DiscMap;
+
+/// Viridis (perceptually uniform, legible in grey scale) at nine evenly spaced stops, interpolated linearly.
+const VIRIDIS: [[f64; 3]; 9] = [
+    [68.0, 1.0, 84.0],
+    [71.0, 44.0, 122.0],
+    [59.0, 81.0, 139.0],
+    [44.0, 113.0, 142.0],
+    [33.0, 144.0, 141.0],
+    [39.0, 173.0, 129.0],
+    [92.0, 200.0, 99.0],
+    [170.0, 220.0, 50.0],
+    [253.0, 231.0, 37.0],
+];
+
+/// A field's name, unit and the fixed range its colours span (values outside take the end colours).
+#[derive(Debug, Clone, Copy)]
+pub struct FieldScale {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub range: (f64, f64),
+}
+
+impl FieldScale {
+    /// The colour of `value`.
+    pub fn color(&self, value: f64) -> [u8; 3] {
+        let (lo, hi) = self.range;
+        let t = ((value - lo) / (hi - lo)).clamp(0.0, 1.0) * (VIRIDIS.len() - 1) as f64;
+        let k = (t as usize).min(VIRIDIS.len() - 2);
+        let f = t - k as f64;
+        let mut rgb = [0u8; 3];
+        for (c, out) in rgb.iter_mut().enumerate() {
+            *out = (VIRIDIS[k][c] + f * (VIRIDIS[k + 1][c] - VIRIDIS[k][c])).round() as u8;
+        }
+        rgb
+    }
+
+    /// A horizontal colour bar, `width` × `height` RGBA pixels, low values on the left.
+    pub fn colorbar(&self, width: usize, height: usize) -> Vec<u8> {
+        let (lo, hi) = self.range;
+        let row: Vec<[u8; 3]> = (0..width)
+            .map(|i| self.color(lo + (hi - lo) * (i as f64 + 0.5) / width as f64))
+            .collect();
+        (0..height)
+            .flat_map(|_| row.iter().flat_map(|c| [c[0], c[1], c[2], 255]))
+            .collect()
+    }
+}
+
+/// A disc field as a `size` × `size` RGBA image seen from above, forward up and starboard right, transparent
+/// outside the blades' annulus.
+pub fn disc_image(map: &DiscMap, field: &[f64], scale: &FieldScale, size: usize) -> Vec<u8> {
+    let r = map.radius_m;
+    let mut rgba = vec![0u8; 4 * size * size];
+    for row in 0..size {
+        let forward = r - (row as f64 + 0.5) * 2.0 * r / size as f64;
+        for col in 0..size {
+            let starboard = -r + (col as f64 + 0.5) * 2.0 * r / size as f64;
+            if let Some(v) = map.sample(field, forward, starboard) {
+                let [cr, cg, cb] = scale.color(v);
+                rgba[4 * (row * size + col)..4 * (row * size + col + 1)]
+                    .copy_from_slice(&[cr, cg, cb, 255]);
+            }
+        }
+    }
+    rgba
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_run_from_dark_purple_to_yellow_and_clamp() {
+        let s = FieldScale {
+            name: "test",
+            unit: "-",
+            range: (0.0, 10.0),
+        };
+        assert_eq!(s.color(0.0), [68, 1, 84]);
+        assert_eq!(s.color(10.0), [253, 231, 37]);
+        assert_eq!(s.color(-5.0), s.color(0.0));
+        assert_eq!(s.color(50.0), s.color(10.0));
+        assert_eq!(s.color(5.0), [33, 144, 141]);
+        let bar = s.colorbar(8, 2);
+        assert_eq!(bar.len(), 8 * 2 * 4);
+        assert!(bar[..4] != bar[28..32], "the bar runs through the colours");
+    }
+}

@@ -1,0 +1,254 @@
+//! Recordings made by `simulate --rrd` and `optimize --rrd`, decoded with the Rerun crate's own decoder: entity
+//! paths, timelines and row counts against the run that made them.
+
+use rerun::StoreKind;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gyrolab-rrd-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn gyrolab(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+/// What a recording holds: temporal rows and timelines per entity, static entities, and whether a blueprint came.
+#[derive(Default)]
+struct Contents {
+    rows: BTreeMap<String, usize>,
+    timelines: BTreeMap<String, BTreeSet<String>>,
+    statics: BTreeSet<String>,
+    blueprint: bool,
+}
+
+fn decode(path: &Path) -> Contents {
+    let mut c = Contents::default();
+    let reader = BufReader::new(std::fs::File::open(path).unwrap());
+    for msg in DecoderApp::decode_lazy(reader) {
+        match msg.expect("a valid recording") {
+            LogMsg::SetStoreInfo(info) if info.info.store_id.kind() == StoreKind::Blueprint => {
+                c.blueprint = true
+            }
+            LogMsg::ArrowMsg(store, arrow) if store.kind() == StoreKind::Recording => {
+                let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+                let entity = chunk
+                    .entity_path()
+                    .to_string()
+                    .trim_start_matches('/')
+                    .to_string();
+                if chunk.is_static() {
+                    c.statics.insert(entity);
+                } else {
+                    *c.rows.entry(entity.clone()).or_default() += chunk.num_rows();
+                    c.timelines
+                        .entry(entity)
+                        .or_default()
+                        .extend(chunk.timelines().keys().map(|t| t.to_string()));
+                }
+            }
+            _ => {}
+        }
+    }
+    c
+}
+
+fn timelines(c: &Contents, entity: &str) -> Vec<String> {
+    c.timelines
+        .get(entity)
+        .map(|t| t.iter().cloned().collect())
+        .unwrap_or_default()
+}
+
+/// Rows a flight of `duration` s logs at `interval` s of flight time, from t = 0 to the last sample inclusive.
+fn decimated_rows(duration: f64, interval: f64) -> usize {
+    (duration / interval + 1e-6).floor() as usize + 1
+}
+
+fn final_time(csv: &Path) -> f64 {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let last = text.lines().last().unwrap();
+    last.split(',').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn a_simulation_recording_matches_its_run() {
+    let dir = scratch("simulate");
+    let rrd = dir.join("flight.rrd");
+    let o = gyrolab(&[
+        "--headless",
+        "simulate",
+        "presets/classic.toml",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = decode(&rrd);
+    assert!(c.blueprint, "the blueprint is sent from Rust");
+    let t = final_time(&dir.join("out/trajectory.csv"));
+    for series in [
+        "controls/phi_r_deg",
+        "controls/theta0_deg",
+        "controls/theta_p_deg",
+        "rotor/rpm",
+        "rotor/thrust_n",
+        "propeller/thrust_n",
+        "flight/airspeed_mps",
+        "flight/altitude_m",
+    ] {
+        let entity = format!("{series}/simulation");
+        assert_eq!(
+            c.rows.get(&entity),
+            Some(&decimated_rows(t, 0.1)),
+            "{entity}"
+        );
+        assert_eq!(timelines(&c, &entity), ["sim_time"], "{entity}");
+        assert!(c.statics.contains(&entity), "{entity} has its series style");
+    }
+    // Shapes every 0.5 s and once more at the end; disc fields every second.
+    for entity in [
+        "trajectory/simulation",
+        "scene/simulation/path",
+        "scene/simulation/aircraft",
+    ] {
+        assert_eq!(
+            c.rows.get(entity),
+            Some(&(decimated_rows(t, 0.5) + 1)),
+            "{entity}"
+        );
+    }
+    for entity in ["fields/rotor/disc_loading", "fields/rotor/inflow"] {
+        assert_eq!(
+            c.rows.get(entity),
+            Some(&decimated_rows(t, 1.0)),
+            "{entity}"
+        );
+        assert!(c.statics.contains(&format!("{entity}/colorbar/bar")));
+    }
+    for entity in [
+        "scene/runway",
+        "scene/target",
+        "scene/simulation/aircraft/rotor/disc",
+    ] {
+        assert!(c.statics.contains(entity), "{entity}");
+    }
+    assert!(!c.rows.keys().any(|e| e.starts_with("optimizer")));
+    assert!(
+        !c.rows.keys().any(|e| e.starts_with("fields/flow")),
+        "no flow field without a flow solver"
+    );
+}
+
+#[test]
+fn an_optimization_recording_matches_its_run() {
+    let dir = scratch("optimize");
+    let rrd = dir.join("opt.rrd");
+    let out = dir.join("out");
+    let o = gyrolab(&[
+        "--headless",
+        "optimize",
+        "presets/classic.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let iterations = result["iterations"].as_array().unwrap().len();
+    let evaluations = result["evaluations_total"].as_u64().unwrap() as usize;
+    let c = decode(&rrd);
+    assert!(c.blueprint);
+    assert_eq!(c.rows.get("optimizer/objective_m"), Some(&iterations));
+    assert_eq!(timelines(&c, "optimizer/objective_m"), ["iteration"]);
+    // One log line per iteration and the stop reason.
+    assert_eq!(c.rows.get("optimizer/log"), Some(&(iterations + 1)));
+    // Every evaluation flew (none failed on this preset): its objective, the best so far, and each parameter.
+    for entity in [
+        "optimizer/evaluation/objective_m",
+        "optimizer/best_m",
+        "optimizer/evaluation/params/D1",
+        "optimizer/evaluation/params/F1",
+        "optimizer/evaluation/params/F2",
+    ] {
+        assert_eq!(c.rows.get(entity), Some(&evaluations), "{entity}");
+        assert_eq!(timelines(&c, entity), ["evaluation"], "{entity}");
+    }
+    // Both flights, overlaid on the same timeline; the disc fields of the optimized one only.
+    for (label, csv) in [
+        ("initial", "trajectory_initial.csv"),
+        ("optimized", "trajectory_optimized.csv"),
+    ] {
+        let t = final_time(&out.join(csv));
+        assert_eq!(
+            c.rows.get(&format!("rotor/rpm/{label}")),
+            Some(&decimated_rows(t, 0.1))
+        );
+        assert_eq!(
+            c.rows.get(&format!("trajectory/{label}")),
+            Some(&(decimated_rows(t, 0.5) + 1))
+        );
+        assert_eq!(timelines(&c, &format!("trajectory/{label}")), ["sim_time"]);
+    }
+    let t = final_time(&out.join("trajectory_optimized.csv"));
+    assert_eq!(
+        c.rows.get("fields/rotor/disc_loading"),
+        Some(&decimated_rows(t, 1.0))
+    );
+}
+
+#[test]
+fn a_failed_run_leaves_no_recording() {
+    let dir = scratch("failed");
+    let preset = dir.join("diverging.toml");
+    let text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/classic.toml"))
+            .unwrap()
+            .replace(
+                "aircraft/g600.toml",
+                &Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("presets/aircraft/g600.toml")
+                    .display()
+                    .to_string(),
+            )
+            .replace("time_step_s = 0.05", "time_step_s = 1.5");
+    std::fs::write(&preset, text).unwrap();
+    let rrd = dir.join("x.rrd");
+    let o = gyrolab(&[
+        "--headless",
+        "simulate",
+        preset.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(
+        !rrd.exists() && left.iter().all(|n| !n.to_string_lossy().contains("rrd")),
+        "{left:?}"
+    );
+}
