@@ -118,22 +118,23 @@ fn a_simulation_recording_matches_its_run() {
         assert_eq!(timelines(&c, &entity), ["sim_time"], "{entity}");
         assert!(c.statics.contains(&entity), "{entity} has its series style");
     }
-    // Shapes every 0.5 s and once more at the end; disc fields every second.
-    for entity in [
-        "trajectory/simulation",
-        "scene/simulation/path",
-        "scene/simulation/aircraft",
+    // Poses every second and paths every 2 s, once more at the end each; disc fields every 4 s.
+    for (entity, interval) in [
+        ("trajectory/simulation", 2.0),
+        ("scene/simulation/path", 2.0),
+        ("scene/simulation/aircraft", 1.0),
+        ("scene/simulation/aircraft/rotor", 1.0),
     ] {
         assert_eq!(
             c.rows.get(entity),
-            Some(&(decimated_rows(t, 0.5) + 1)),
+            Some(&(decimated_rows(t, interval) + 1)),
             "{entity}"
         );
     }
     for entity in ["fields/rotor/disc_loading", "fields/rotor/inflow"] {
         assert_eq!(
             c.rows.get(entity),
-            Some(&decimated_rows(t, 1.0)),
+            Some(&decimated_rows(t, 4.0)),
             "{entity}"
         );
         assert!(c.statics.contains(&format!("{entity}/colorbar/bar")));
@@ -200,14 +201,14 @@ fn an_optimization_recording_matches_its_run() {
         );
         assert_eq!(
             c.rows.get(&format!("trajectory/{label}")),
-            Some(&(decimated_rows(t, 0.5) + 1))
+            Some(&(decimated_rows(t, 2.0) + 1))
         );
         assert_eq!(timelines(&c, &format!("trajectory/{label}")), ["sim_time"]);
     }
     let t = final_time(&out.join("trajectory_optimized.csv"));
     assert_eq!(
         c.rows.get("fields/rotor/disc_loading"),
-        Some(&decimated_rows(t, 1.0))
+        Some(&decimated_rows(t, 4.0))
     );
 }
 

@@ -417,9 +417,9 @@ pub struct DiscMap {
 }
 
 impl DiscMap {
-    /// The value of `field` at disc-plane point (forward, starboard) [m]: nearest grid cell, `None` outside the
-    /// blades' annulus.
-    pub fn sample(&self, field: &[f64], forward: f64, starboard: f64) -> Option<f64> {
+    /// The grid cell nearest to disc-plane point (forward, starboard) [m] as an index into the fields, `None`
+    /// outside the blades' annulus.
+    pub fn cell_at(&self, forward: f64, starboard: f64) -> Option<usize> {
         let r = forward.hypot(starboard);
         if r < self.root_cutout_m || r > self.radius_m {
             return None;
@@ -428,10 +428,9 @@ impl DiscMap {
         let psi = starboard.atan2(-forward).rem_euclid(2.0 * PI);
         let i = ((psi / (2.0 * PI) * self.azimuths as f64).round() as usize) % self.azimuths;
         let n = self.radii.len();
-        let j = (((r - self.root_cutout_m) / (self.radius_m - self.root_cutout_m) * n as f64)
-            as usize)
-            .min(n - 1);
-        Some(field[i * n + j])
+        let span = self.radius_m - self.root_cutout_m;
+        let j = (((r - self.root_cutout_m) / span * n as f64) as usize).min(n - 1);
+        Some(i * n + j)
     }
 }
 

@@ -50,23 +50,37 @@ impl FieldScale {
     }
 }
 
-/// A disc field as a `size` × `size` RGBA image seen from above, forward up and starboard right, transparent
-/// outside the blades' annulus.
-pub fn disc_image(map: &DiscMap, field: &[f64], scale: &FieldScale, size: usize) -> Vec<u8> {
-    let r = map.radius_m;
-    let mut rgba = vec![0u8; 4 * size * size];
-    for row in 0..size {
-        let forward = r - (row as f64 + 0.5) * 2.0 * r / size as f64;
-        for col in 0..size {
-            let starboard = -r + (col as f64 + 0.5) * 2.0 * r / size as f64;
-            if let Some(v) = map.sample(field, forward, starboard) {
-                let [cr, cg, cb] = scale.color(v);
-                rgba[4 * (row * size + col)..4 * (row * size + col + 1)]
-                    .copy_from_slice(&[cr, cg, cb, 255]);
-            }
-        }
+/// Which disc-map cell each pixel of a `size` × `size` top view shows (forward up, starboard right), worked out
+/// once: the geometry of the grid does not change during a run.
+#[derive(Debug, Clone)]
+pub struct DiscRaster {
+    pub size: usize,
+    cells: Vec<Option<usize>>,
+}
+
+impl DiscRaster {
+    pub fn new(map: &DiscMap, size: usize) -> DiscRaster {
+        let r = map.radius_m;
+        let at = |k: usize| r - (k as f64 + 0.5) * 2.0 * r / size as f64;
+        let cells = (0..size * size)
+            .map(|p| map.cell_at(at(p / size), -at(p % size)))
+            .collect();
+        DiscRaster { size, cells }
     }
-    rgba
+
+    /// The field as RGBA pixels, transparent outside the blades' annulus.
+    pub fn image(&self, field: &[f64], scale: &FieldScale) -> Vec<u8> {
+        self.cells
+            .iter()
+            .flat_map(|cell| match cell {
+                Some(k) => {
+                    let [r, g, b] = scale.color(field[*k]);
+                    [r, g, b, 255]
+                }
+                None => [0; 4],
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]

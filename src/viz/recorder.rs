@@ -2,27 +2,32 @@
 //! spawned from `rerun` on PATH) or an `.rrd` file — with a blueprint sent from Rust so the viewer opens laid out.
 //!
 //! Timelines: `sim_time` (seconds of flight) for flights, `evaluation` and `iteration` for the optimizer. High-rate
-//! data is decimated in flight time (scalars every 0.1 s, shapes every 0.5 s, disc fields every second) and
-//! scalars are sent in columns once per second, so that recording costs a run little; what is kept between sends
-//! is one flight's path, so memory stays bounded.
+//! data is decimated in flight time (scalars every 0.1 s, poses every 0.5 s, paths and disc fields every 2 s) and
+//! the scalars are sent in columns at most four times a second of wall time, so that recording costs a run little
+//! whether a flight takes 30 ms (BET) or minutes (flow solver); what is kept between sends is one flight's path,
+//! so memory stays bounded.
 
-use super::colormap::{self, FieldScale};
+use super::colormap::{DiscRaster, FieldScale};
 use crate::events::{RunEvent, Sink};
 use crate::model::rotor::{BetRotor, RotorCondition};
 use crate::optim::{self, Event};
 use crate::sim::Sample;
 use crate::study::Study;
 use rerun::blueprint::{
-    Blueprint, Horizontal, Spatial2DView, Spatial3DView, TextLogView, TimeSeriesView, Vertical,
+    Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TextLogView,
+    TimeSeriesView, Vertical,
 };
+use rerun::log::ChunkBatcherConfig;
 use rerun::{
     Angle, Boxes3D, Color, Image, LineStrips2D, LineStrips3D, Points2D, RecordingStream,
-    RecordingStreamBuilder, RotationAxisAngle, Scalars, SeriesLines, TextLog, TimeColumn,
-    Transform3D, ViewCoordinates,
+    RecordingStreamBuilder, RotationAxisAngle, Scalars, SeriesLines, TextDocument, TextLog,
+    TimeColumn, Transform3D, ViewCoordinates,
 };
 use std::net::{SocketAddr, TcpStream};
 use std::path::PathBuf;
-use std::time::Duration;
+use std::sync::mpsc;
+use std::thread;
+use std::time::{Duration, Instant};
 
 /// Where a recording goes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -33,14 +38,17 @@ pub enum Target {
     Viewer,
 }
 
-/// Flight-time intervals between logged scalars, shapes (path, aircraft pose) and disc fields [s].
+/// Flight-time intervals between logged scalars, aircraft poses, paths (whole, so they grow) and disc fields [s].
 const SCALAR_INTERVAL_S: f64 = 0.1;
-const SHAPE_INTERVAL_S: f64 = 0.5;
-const FIELD_INTERVAL_S: f64 = 1.0;
+const POSE_INTERVAL_S: f64 = 1.0;
+const PATH_INTERVAL_S: f64 = 2.0;
+const FIELD_INTERVAL_S: f64 = 4.0;
+/// Wall time between sends of the buffered scalars.
+const SEND_INTERVAL: Duration = Duration::from_millis(250);
 /// Vertical exaggeration of the 2-D trajectory view (a takeoff is 200 m long and 10 m high).
 const HEIGHT_EXAGGERATION: f64 = 5.0;
 /// Pixels across a disc-field image.
-const FIELD_PIXELS: usize = 96;
+const FIELD_PIXELS: usize = 64;
 /// The disc fields the BET model produces, with their fixed colour ranges.
 const DISC_LOADING: FieldScale = FieldScale {
     name: "disc_loading",
@@ -77,53 +85,65 @@ struct FlightLog {
     times: Vec<f64>,
     values: [Vec<f64>; SERIES.len()],
     path: Vec<[f64; 2]>,
+    last_send: Instant,
     next_scalar: f64,
-    next_shape: f64,
+    next_pose: f64,
+    next_path: f64,
     next_field: f64,
 }
 
-pub struct Recorder {
+/// The logging side, on its own thread: owns the recording and turns messages into Rerun data.
+struct Log {
     rec: RecordingStream,
     rotor: BetRotor,
     hub_height: f64,
     names: Vec<String>,
     flight: Option<FlightLog>,
+    /// The disc-field pixel layout, made with the first field.
+    raster: Option<DiscRaster>,
     best: f64,
+    /// One markdown row per optimizer iteration, for the summary that shows on every timeline.
+    summary: Vec<String>,
     /// The first logging error, reported when the recording is closed.
     error: Option<String>,
 }
 
-impl Recorder {
-    /// Opens a recording of runs of `study`. A viewer that cannot be reached is an error the caller reports
-    /// (the run then goes on without one).
-    pub fn open(target: &Target, study: &Study) -> Result<Recorder, String> {
-        let builder = RecordingStreamBuilder::new("gyrolab").with_blueprint(blueprint());
-        let rec = match target {
-            Target::File(path) => builder
+impl Log {
+    /// Opens the recording on a destination already checked (a writable file, or a viewer's address).
+    fn open(destination: &Destination, study: &Study) -> Result<Log, String> {
+        // Batches leave every 8 ms instead of 200 ms, so that encoding and writing overlap the run on the other
+        // core instead of piling up for the close.
+        let builder = RecordingStreamBuilder::new("gyrolab")
+            .batcher_config(ChunkBatcherConfig::LOW_LATENCY)
+            .with_blueprint(blueprint());
+        let rec = match destination {
+            Destination::File(path) => builder
                 .save(path)
                 .map_err(|e| format!("cannot record to {}: {e}", path.display()))?,
-            Target::Viewer => builder
-                .connect_grpc_opts(format!("rerun+http://{}/proxy", reachable_viewer()?))
+            Destination::Viewer(addr) => builder
+                .connect_grpc_opts(format!("rerun+http://{addr}/proxy"))
                 .map_err(|e| format!("cannot stream to the Rerun viewer: {e}"))?,
         };
         // Only the run's own timelines: no wall-clock `log_time`, which would also make two recordings differ.
         rec.set_log_time_enabled(false);
-        let mut recorder = Recorder {
+        let mut log = Log {
             rec,
             rotor: study.aircraft.rotor.clone(),
             hub_height: study.aircraft.rotor.spec.hub_height_m,
             names: study.parameters.iter().map(|p| p.name.clone()).collect(),
             flight: None,
+            raster: None,
             best: f64::NEG_INFINITY,
+            summary: Vec::new(),
             error: None,
         };
-        recorder.log_scene(study);
-        Ok(recorder)
+        log.log_scene(study);
+        log.log_colorbars();
+        Ok(log)
     }
 
-    /// Sends what is buffered and closes the recording, waiting at most two seconds for a viewer. Returns the
-    /// first logging error, if there was one.
-    pub fn close(mut self) -> Result<(), String> {
+    /// Sends what is buffered and closes the recording, waiting at most two seconds for a viewer.
+    fn close(mut self) -> Result<(), String> {
         self.flush_series();
         let flushed = self.rec.flush_with_timeout(Duration::from_secs(2));
         match (self.error.take(), flushed) {
@@ -228,8 +248,10 @@ impl Recorder {
             times: Vec::new(),
             values: Default::default(),
             path: Vec::new(),
+            last_send: Instant::now(),
             next_scalar: 0.0,
-            next_shape: 0.0,
+            next_pose: 0.0,
+            next_path: 0.0,
             next_field: 0.0,
         });
     }
@@ -247,20 +269,28 @@ impl Recorder {
             }
             f.path.push([s.state[0], s.height()]);
         }
-        let shape = t >= f.next_shape;
-        if shape {
-            f.next_shape = t + SHAPE_INTERVAL_S - 1e-9;
-        }
-        let field = t >= f.next_field;
-        if field {
-            f.next_field = t + FIELD_INTERVAL_S - 1e-9;
-        }
-        if shape {
-            self.flush_series();
-            self.log_shapes(s);
-        }
+        let due = |next: &mut f64, interval: f64| {
+            let now = t >= *next;
+            if now {
+                *next = t + interval - 1e-9;
+            }
+            now
+        };
+        let pose = due(&mut f.next_pose, POSE_INTERVAL_S);
+        let path = due(&mut f.next_path, PATH_INTERVAL_S);
+        let field = due(&mut f.next_field, FIELD_INTERVAL_S);
         // The disc fields show the flight of interest: a simulation's, or the optimized one (not the start).
-        if field && self.flight.as_ref().is_some_and(|f| f.label != "initial") {
+        let field = field && f.label != "initial";
+        if f.last_send.elapsed() >= SEND_INTERVAL {
+            self.flush_series();
+        }
+        if path {
+            self.log_path(s.t);
+        }
+        if pose {
+            self.log_pose(s);
+        }
+        if field {
             self.log_disc_fields(s);
         }
     }
@@ -268,7 +298,8 @@ impl Recorder {
     fn flight_finished(&mut self, last: Option<&Sample>) {
         self.flush_series();
         if let Some(s) = last {
-            self.log_shapes(s);
+            self.log_path(s.t);
+            self.log_pose(s);
         }
         self.flight = None;
     }
@@ -281,6 +312,7 @@ impl Recorder {
         if f.times.is_empty() {
             return;
         }
+        f.last_send = Instant::now();
         let times = std::mem::take(&mut f.times);
         let label = f.label.clone();
         let columns: Vec<Vec<f64>> = f.values.iter_mut().map(std::mem::take).collect();
@@ -302,13 +334,11 @@ impl Recorder {
         }
     }
 
-    /// The path so far (2-D and 3-D) and the aircraft's pose with its rotor tilted by φ_R.
-    fn log_shapes(&mut self, s: &Sample) {
+    /// The path so far, in 2-D and 3-D.
+    fn log_path(&mut self, t: f64) {
         let Some(f) = self.flight.as_ref() else {
             return;
         };
-        let label = f.label.clone();
-        let color = f.color;
         let flat: Vec<[f32; 2]> = f
             .path
             .iter()
@@ -319,13 +349,9 @@ impl Recorder {
             .iter()
             .map(|&[x, z]| [x as f32, 0.0, z as f32])
             .collect();
+        let (label, color) = (f.label.clone(), f.color);
         self.rec.reset_time();
-        self.rec.set_duration_secs("sim_time", s.t);
-        let aircraft = format!("scene/{label}/aircraft");
-        let tilt = RotationAxisAngle::new(
-            [0.0, 1.0, 0.0],
-            Angle::from_radians(-s.controls.phi_r as f32),
-        );
+        self.rec.set_duration_secs("sim_time", t);
         let results = [
             self.rec.log(
                 format!("trajectory/{label}"),
@@ -335,6 +361,25 @@ impl Recorder {
                 format!("scene/{label}/path"),
                 &LineStrips3D::new([spatial]).with_colors([color]),
             ),
+        ];
+        for r in results {
+            self.check(r);
+        }
+    }
+
+    /// The aircraft's pose, its rotor tilted back by φ_R.
+    fn log_pose(&mut self, s: &Sample) {
+        let Some(f) = self.flight.as_ref() else {
+            return;
+        };
+        let aircraft = format!("scene/{}/aircraft", f.label);
+        let tilt = RotationAxisAngle::new(
+            [0.0, 1.0, 0.0],
+            Angle::from_radians(-s.controls.phi_r as f32),
+        );
+        self.rec.reset_time();
+        self.rec.set_duration_secs("sim_time", s.t);
+        let results = [
             self.rec.log(
                 aircraft.clone(),
                 &Transform3D::from_translation([s.state[0] as f32, 0.0, s.height() as f32]),
@@ -358,17 +403,22 @@ impl Recorder {
             velocity: [s.state[2], s.state[3]],
             height: s.height().max(0.0) + self.hub_height,
         };
-        let map = self.rotor.disc_map(&cond, &s.rotor, 48, 24);
+        let map = self.rotor.disc_map(&cond, &s.rotor, 36, 20);
+        let raster = self
+            .raster
+            .take()
+            .unwrap_or_else(|| DiscRaster::new(&map, FIELD_PIXELS));
         self.rec.reset_time();
         self.rec.set_duration_secs("sim_time", s.t);
         for (scale, field) in [(DISC_LOADING, &map.loading), (DISC_INFLOW, &map.inflow)] {
             let path = format!("fields/rotor/{}", scale.name);
-            let image = colormap::disc_image(&map, field, &scale, FIELD_PIXELS);
+            let image = raster.image(field, &scale);
             let r = self
                 .rec
                 .log(path, &Image::from_rgba32(image, [FIELD_PIXELS as u32; 2]));
             self.check(r);
         }
+        self.raster = Some(raster);
     }
 
     /// Colour bars with their labelled ends, under each disc-field image (static).
@@ -399,49 +449,69 @@ impl Recorder {
         }
     }
 
-    fn optimizer(&mut self, e: &Event) {
-        match e {
-            Event::Evaluation(r) => {
-                self.rec.reset_time();
-                self.rec.set_time_sequence("evaluation", r.index as i64);
-                if let Ok(v) = r.value {
-                    self.best = self.best.max(v);
-                    let best = self.best;
-                    let result = self
-                        .rec
-                        .log("optimizer/evaluation/objective_m", &Scalars::single(v));
-                    self.check(result);
-                    let result = self.rec.log("optimizer/best_m", &Scalars::single(best));
-                    self.check(result);
-                }
-                for (name, x) in self.names.clone().iter().zip(&r.x) {
-                    let result = self.rec.log(
-                        format!("optimizer/evaluation/params/{name}"),
-                        &Scalars::single(*x),
-                    );
-                    self.check(result);
-                }
-            }
-            Event::Iteration(it) => {
-                self.rec.reset_time();
-                self.rec.set_time_sequence("iteration", it.iteration as i64);
-                let params = self.describe(&it.x);
-                let results = [
-                    self.rec
-                        .log("optimizer/objective_m", &Scalars::single(it.value)),
-                    self.rec.log(
-                        "optimizer/log",
-                        &TextLog::new(format!(
-                            "iteration {}: H(X) = {:.4} m after {} simulations; {params}",
-                            it.iteration, it.value, it.evaluations
-                        )),
-                    ),
-                ];
-                for r in results {
-                    self.check(r);
-                }
+    fn evaluation(&mut self, r: &optim::EvaluationRecord) {
+        self.rec.reset_time();
+        self.rec.set_time_sequence("evaluation", r.index as i64);
+        if let Ok(v) = r.value {
+            self.best = self.best.max(v);
+            let results = [
+                self.rec
+                    .log("optimizer/evaluation/objective_m", &Scalars::single(v)),
+                self.rec
+                    .log("optimizer/best_m", &Scalars::single(self.best)),
+            ];
+            for result in results {
+                self.check(result);
             }
         }
+        for (name, x) in self.names.clone().iter().zip(&r.x) {
+            let result = self.rec.log(
+                format!("optimizer/evaluation/params/{name}"),
+                &Scalars::single(*x),
+            );
+            self.check(result);
+        }
+    }
+
+    fn iteration(&mut self, it: &optim::IterationRecord) {
+        self.rec.reset_time();
+        self.rec.set_time_sequence("iteration", it.iteration as i64);
+        let params = self.describe(&it.x);
+        let results = [
+            self.rec
+                .log("optimizer/objective_m", &Scalars::single(it.value)),
+            self.rec.log(
+                "optimizer/log",
+                &TextLog::new(format!(
+                    "iteration {}: H(X) = {:.4} m after {} simulations; {params}",
+                    it.iteration, it.value, it.evaluations
+                )),
+            ),
+        ];
+        for r in results {
+            self.check(r);
+        }
+        self.summary.push(format!(
+            "| {} | {:.4} | {} | {params} |",
+            it.iteration, it.value, it.evaluations
+        ));
+        self.log_summary(None);
+    }
+
+    /// The iterations as a markdown table, static so that it shows whichever timeline the viewer is on, with the
+    /// stop line once there is one.
+    fn log_summary(&mut self, stop: Option<&str>) {
+        let mut text = String::from(
+            "| iteration | H(X) [m] | simulations | parameters |\n|---|---|---|---|\n",
+        );
+        text.push_str(&self.summary.join("\n"));
+        if let Some(stop) = stop {
+            text.push_str(&format!("\n\n**{stop}**"));
+        }
+        let r = self
+            .rec
+            .log_static("optimizer/summary", &TextDocument::from_markdown(text));
+        self.check(r);
     }
 
     fn optimization_finished(&mut self, o: &optim::Outcome) {
@@ -464,8 +534,9 @@ impl Recorder {
                 active.join(", ")
             }
         );
-        let r = self.rec.log("optimizer/log", &TextLog::new(text));
+        let r = self.rec.log("optimizer/log", &TextLog::new(text.clone()));
         self.check(r);
+        self.log_summary(Some(&text));
     }
 
     fn describe(&self, x: &[f64]) -> String {
@@ -476,25 +547,123 @@ impl Recorder {
             .collect::<Vec<_>>()
             .join(", ")
     }
+
+    fn apply(&mut self, message: Message) {
+        match message {
+            Message::FlightStarted(label) => self.flight_started(&label),
+            Message::Sample(sample) => self.sample(&sample),
+            Message::FlightFinished(last) => self.flight_finished(last.as_ref()),
+            Message::Evaluation(r) => self.evaluation(&r),
+            Message::Iteration(it) => self.iteration(&it),
+            Message::OptimizationFinished(outcome) => self.optimization_finished(&outcome),
+        }
+    }
+}
+
+/// A run event as the logging thread receives it (owned: the events borrow from the run).
+enum Message {
+    FlightStarted(String),
+    Sample(Sample),
+    FlightFinished(Option<Sample>),
+    Evaluation(optim::EvaluationRecord),
+    Iteration(optim::IterationRecord),
+    OptimizationFinished(Box<optim::Outcome>),
+}
+
+/// A target once checked.
+enum Destination {
+    File(PathBuf),
+    Viewer(SocketAddr),
+}
+
+/// Events the logging thread may fall behind by: the bound on the recorder's memory.
+const QUEUE: usize = 4096;
+
+/// The Rerun sink. Events are copied to a logging thread (the other core during a flight), so that recording
+/// costs the run little more than the copies. If the thread falls behind by `QUEUE` events, a file recording
+/// makes the run wait, while a live viewer's stream drops events (counted), so that a slow viewer never stalls a
+/// run.
+pub struct Recorder {
+    messages: mpsc::SyncSender<Message>,
+    worker: thread::JoinHandle<Result<(), String>>,
+    live: bool,
+    dropped: usize,
+}
+
+impl Recorder {
+    /// Opens a recording of runs of `study`. A viewer that cannot be reached is an error the caller reports
+    /// (the run then goes on without one).
+    pub fn open(target: &Target, study: &Study) -> Result<Recorder, String> {
+        // Whether the destination works is found out here, before the run; setting the recording up (blueprint,
+        // static scene) is left to the thread, off the run's path.
+        let destination = match target {
+            Target::File(path) => {
+                std::fs::File::create(path)
+                    .map_err(|e| format!("cannot record to {}: {e}", path.display()))?;
+                Destination::File(path.clone())
+            }
+            Target::Viewer => Destination::Viewer(reachable_viewer()?),
+        };
+        let study = study.clone();
+        let (messages, inbox) = mpsc::sync_channel(QUEUE);
+        let worker = thread::Builder::new()
+            .name("rerun-recorder".into())
+            .spawn(move || {
+                let mut log = Log::open(&destination, &study)?;
+                for message in inbox {
+                    log.apply(message);
+                }
+                log.close()
+            })
+            .map_err(|e| format!("cannot start the recording thread: {e}"))?;
+        Ok(Recorder {
+            messages,
+            worker,
+            live: *target == Target::Viewer,
+            dropped: 0,
+        })
+    }
+
+    /// Logs what is queued, sends it and closes the recording, waiting at most two seconds for a viewer.
+    /// Returns the first logging error, if there was one.
+    pub fn close(self) -> Result<(), String> {
+        drop(self.messages);
+        let logged = self
+            .worker
+            .join()
+            .unwrap_or_else(|_| Err("the recording thread panicked".into()));
+        match (logged, self.dropped) {
+            (Err(e), _) => Err(e),
+            (Ok(()), 0) => Ok(()),
+            (Ok(()), n) => Err(format!(
+                "{n} events were dropped: the viewer did not keep up"
+            )),
+        }
+    }
 }
 
 impl Sink for Recorder {
     fn event(&mut self, event: &RunEvent) {
-        match event {
-            RunEvent::FlightStarted { label, .. } => {
-                if self.flight.is_none() && self.error.is_none() {
-                    self.log_colorbars();
-                }
-                self.flight_started(label);
-            }
-            RunEvent::Sample { sample, .. } => self.sample(sample),
+        let message = match event {
+            RunEvent::FlightStarted { label, .. } => Message::FlightStarted(label.to_string()),
+            RunEvent::Sample { sample, .. } => Message::Sample(**sample),
             RunEvent::FlightFinished { evaluation, .. } => {
-                self.flight_finished(evaluation.trajectory.samples.last())
+                Message::FlightFinished(evaluation.trajectory.samples.last().copied())
             }
-            RunEvent::Optimizer(e) => self.optimizer(e),
+            RunEvent::Optimizer(Event::Evaluation(r)) => Message::Evaluation((*r).clone()),
+            RunEvent::Optimizer(Event::Iteration(it)) => Message::Iteration((*it).clone()),
             RunEvent::OptimizationFinished { optimization } => {
-                self.optimization_finished(&optimization.outcome)
+                Message::OptimizationFinished(Box::new(optimization.outcome.clone()))
             }
+        };
+        // The thread only stops when the recorder is closed; a disconnected queue means it panicked, which close
+        // reports.
+        if self.live {
+            if let Err(mpsc::TrySendError::Full(_)) = self.messages.try_send(message) {
+                self.dropped += 1;
+            }
+        } else {
+            let _ = self.messages.send(message);
         }
     }
 }
@@ -552,7 +721,7 @@ fn blueprint() -> Blueprint {
             TimeSeriesView::new("rotor, propeller, flight")
                 .with_contents(["rotor/**", "propeller/**", "flight/**"])
                 .into(),
-            TimeSeriesView::new("objective H(X) [m]")
+            TimeSeriesView::new("objective H(X) [m] (iteration, evaluation timelines)")
                 .with_contents([
                     "optimizer/objective_m",
                     "optimizer/best_m",
@@ -568,12 +737,18 @@ fn blueprint() -> Blueprint {
             Spatial2DView::new("inflow through the disc [m/s, down]")
                 .with_origin(format!("fields/rotor/{}", DISC_INFLOW.name))
                 .into(),
-            Spatial2DView::new("velocity magnitude (flow solver)")
+            Spatial2DView::new("velocity magnitude (flow solver; empty with BET)")
                 .with_origin(FLOW_FIELDS)
                 .into(),
-            TextLogView::new("optimizer log")
-                .with_origin("optimizer/log")
-                .into(),
+            Tabs::new([
+                TextDocumentView::new("optimizer summary")
+                    .with_origin("optimizer/summary")
+                    .into(),
+                TextLogView::new("optimizer log (iteration timeline)")
+                    .with_origin("optimizer/log")
+                    .into(),
+            ])
+            .into(),
         ])
         .into(),
     ]))
