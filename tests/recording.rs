@@ -253,3 +253,34 @@ fn a_failed_run_leaves_no_recording() {
         "{left:?}"
     );
 }
+
+#[test]
+fn without_a_viewer_the_run_says_so_and_goes_on() {
+    let dir = scratch("noviewer");
+    let o = Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("PATH", &dir) // no `rerun` to spawn (and none listening on a fresh machine)
+        .args([
+            "--headless",
+            "simulate",
+            "presets/classic.toml",
+            "--out",
+            dir.join("out").to_str().unwrap(),
+            "--viewer",
+        ])
+        .output()
+        .expect("runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let line = err
+        .lines()
+        .find(|l| l.contains("Rerun viewer"))
+        .expect("says so");
+    assert!(line.contains("the run goes on"), "{line}");
+    assert_eq!(
+        err.lines().filter(|l| l.contains("Rerun")).count(),
+        1,
+        "one line: {err}"
+    );
+    assert!(dir.join("out/summary.json").exists());
+}
