@@ -2,7 +2,8 @@
 //!
 //! Data flows one way: a preset becomes a [`study::Study`]; a parameter vector becomes a
 //! [`control::Procedure`]; the [`sim::Simulator`] flies it with the [`model`] and returns a trajectory; the
-//! headless commands write files from it.
+//! [`optim`] optimizer searches the parameters; the study reports all of it as [`events`] to sinks (the terminal's
+//! progress, the Rerun recorder in [`viz`]), and the headless commands write files from the results.
 
 pub mod control;
 pub mod error;

@@ -62,7 +62,7 @@ const DISC_INFLOW: FieldScale = FieldScale {
 };
 /// Entity roots of the velocity-magnitude fields that the flow solver will fill (nothing is logged there by the
 /// BET model: it has no flow field).
-pub const FLOW_FIELDS: &str = "fields/flow";
+const FLOW_FIELDS: &str = "fields/flow";
 
 /// The time series of a flight: entity (under its label), value of a sample.
 type Series = (&'static str, fn(&Sample) -> f64);
