@@ -9,7 +9,7 @@ use crate::study::optimize::Optimization;
 #[derive(Debug, Clone, Copy)]
 pub enum RunEvent<'a> {
     /// A flight begins. `label` names it among the flights of one run ("simulation", "initial", "optimized").
-    FlightStarted { label: &'a str, params: &'a [f64] },
+    FlightStarted { label: &'a str },
     /// One integration step of that flight, in time order.
     Sample { label: &'a str, sample: &'a Sample },
     FlightFinished {

@@ -329,7 +329,7 @@ impl Study {
 
     /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes.
     pub fn fly(&self, label: &str, params: &[f64], sink: &mut dyn Sink) -> Result<Evaluation> {
-        sink.event(&RunEvent::FlightStarted { label, params });
+        sink.event(&RunEvent::FlightStarted { label });
         let evaluation = self.evaluate_observed(params, &self.sim, |sample| {
             sink.event(&RunEvent::Sample { label, sample })
         })?;

@@ -645,7 +645,7 @@ impl Recorder {
 impl Sink for Recorder {
     fn event(&mut self, event: &RunEvent) {
         let message = match event {
-            RunEvent::FlightStarted { label, .. } => Message::FlightStarted(label.to_string()),
+            RunEvent::FlightStarted { label } => Message::FlightStarted(label.to_string()),
             RunEvent::Sample { sample, .. } => Message::Sample(**sample),
             RunEvent::FlightFinished { evaluation, .. } => {
                 Message::FlightFinished(evaluation.trajectory.samples.last().copied())
