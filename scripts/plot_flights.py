@@ -4,29 +4,10 @@
 Runs the release binary headless, then reads its CSV output. Needs matplotlib (pip install matplotlib).
 Usage: python3 scripts/plot_flights.py   (from the repository root, after cargo build --release)
 """
-import csv
-import subprocess
 import tempfile
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-ROOT = Path(__file__).resolve().parent.parent
-BIN = ROOT / "target" / "release" / "gyrolab"
-FIG = ROOT / "docs" / "figures"
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
-
-
-def run(*args):
-    subprocess.run([str(BIN), "--headless", *args], check=True, cwd=ROOT)
+from figures import FIG, plt, read_csv, run
 
 
 def plot_takeoff(name, title, target, out):

@@ -5,26 +5,11 @@
 Runs the release binary's `optimize` headless, then reads its output. Needs matplotlib (pip install matplotlib).
 Usage: python3 scripts/plot_optimization.py   (from the repository root, after cargo build --release)
 """
-import csv
 import json
-import subprocess
 import tempfile
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-ROOT = Path(__file__).resolve().parent.parent
-BIN = ROOT / "target" / "release" / "gyrolab"
-FIG = ROOT / "docs" / "figures"
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+from figures import FIG, plt, read_csv, run
 
 
 def plot(name, title, out):
@@ -77,11 +62,7 @@ def main():
             ("jump", "Jump takeoff: initial and optimized procedure (paper Figs. 16-19)"),
         ]:
             out = Path(tmp) / name
-            subprocess.run(
-                [str(BIN), "--headless", "optimize", f"presets/{name}.toml", "--out", str(out)],
-                check=True,
-                cwd=ROOT,
-            )
+            run("optimize", f"presets/{name}.toml", "--out", str(out))
             plot(name, title, out)
 
 

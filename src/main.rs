@@ -42,35 +42,28 @@ impl Record {
     }
 }
 
+/// What `simulate` and `optimize` take.
+#[derive(Args)]
+struct Run {
+    preset: PathBuf,
+    #[arg(long)]
+    out: PathBuf,
+    /// Override a design parameter's start value, e.g. --set D1=3.5.
+    #[arg(long = "set", value_parser = headless::parse_assignment)]
+    set: Vec<(String, f64)>,
+    #[arg(long, value_enum, default_value = "bet")]
+    fidelity: Fidelity,
+    #[command(flatten)]
+    record: Record,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Fly the preset's procedure once: DIR/summary.json, DIR/trajectory.csv.
-    Simulate {
-        preset: PathBuf,
-        #[arg(long)]
-        out: PathBuf,
-        /// Override a design parameter's start value, e.g. --set D1=3.5.
-        #[arg(long = "set", value_parser = headless::parse_assignment)]
-        set: Vec<(String, f64)>,
-        #[arg(long, value_enum, default_value = "bet")]
-        fidelity: Fidelity,
-        #[command(flatten)]
-        record: Record,
-    },
+    Simulate(Run),
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.
-    Optimize {
-        preset: PathBuf,
-        #[arg(long)]
-        out: PathBuf,
-        /// Override a design parameter's start value, e.g. --set D1=3.5.
-        #[arg(long = "set", value_parser = headless::parse_assignment)]
-        set: Vec<(String, f64)>,
-        #[arg(long, value_enum, default_value = "bet")]
-        fidelity: Fidelity,
-        #[command(flatten)]
-        record: Record,
-    },
+    Optimize(Run),
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     Sweep {
         preset: PathBuf,
@@ -141,25 +134,25 @@ fn run(cli: Cli) -> Result<()> {
         ));
     }
     match command {
-        Command::Simulate {
-            preset,
-            out,
-            set,
-            fidelity,
-            record,
-        } => {
-            let eval = headless::simulate(&preset, &out, &set, fidelity, record.target().as_ref())?;
+        Command::Simulate(a) => {
+            let eval = headless::simulate(
+                &a.preset,
+                &a.out,
+                &a.set,
+                a.fidelity,
+                a.record.target().as_ref(),
+            )?;
             print_simulation(&eval);
             warn_about_flight(&eval.trajectory);
         }
-        Command::Optimize {
-            preset,
-            out,
-            set,
-            fidelity,
-            record,
-        } => {
-            let r = headless::optimize(&preset, &out, &set, fidelity, record.target().as_ref())?;
+        Command::Optimize(a) => {
+            let r = headless::optimize(
+                &a.preset,
+                &a.out,
+                &a.set,
+                a.fidelity,
+                a.record.target().as_ref(),
+            )?;
             let o = &r.outcome;
             eprintln!(
                 "H at target {:.3} m -> {:.3} m in {} iterations, {} simulations, {:.2} s; stopped: {}",

@@ -119,12 +119,25 @@ fn assert_stationary_where_free(study: &Study, r: &Optimization) {
     );
 }
 
+/// What both optima must show: feasible, clearly higher than the start (the paper gains about 5 m at X; these
+/// aircraft and procedures are this project's own, so "clearly" is more than 1 m), stationary where free, and not
+/// beaten by a sweep around them by more than 1 cm (a few times what the optimizer's last iterations still gained).
+fn assert_optimum(study: &Study, r: &Optimization) {
+    assert!(r.optimized.feasible);
+    assert!(r.optimized.objective_m - r.initial.objective_m > 1.0);
+    assert_stationary_where_free(study, r);
+    let (best, names) = best_of_sweep_around(study, &r.outcome.x);
+    eprintln!(
+        "sweep over {names:?}: best feasible {best:.7} m vs optimum {:.7} m",
+        r.outcome.value
+    );
+    assert!(best <= r.outcome.value + 0.01);
+}
+
 #[test]
 fn classic_takeoff_optimum() {
     let (study, r) = optimized("presets/classic.toml");
-    assert!(r.optimized.feasible);
-    // The paper gains about 5 m at X; this aircraft gains less but must gain clearly.
-    assert!(r.optimized.objective_m - r.initial.objective_m > 1.0);
+    assert_optimum(&study, &r);
     // The paper: the optimized classic takeoff has a shorter ground run.
     let (lift0, lift1) = (
         r.initial.trajectory.liftoff.unwrap(),
@@ -136,26 +149,10 @@ fn classic_takeoff_optimum() {
         lift0.x,
         lift1.x
     );
-    assert_stationary_where_free(&study, &r);
-    // Tolerance: 1 cm, a few times what the optimizer's last iterations still gained.
-    let (best, names) = best_of_sweep_around(&study, &r.outcome.x);
-    eprintln!(
-        "sweep over {names:?}: best feasible {best:.7} m vs optimum {:.7} m",
-        r.outcome.value
-    );
-    assert!(best <= r.outcome.value + 0.01);
 }
 
 #[test]
 fn jump_takeoff_optimum() {
     let (study, r) = optimized("presets/jump.toml");
-    assert!(r.optimized.feasible);
-    assert!(r.optimized.objective_m - r.initial.objective_m > 1.0);
-    assert_stationary_where_free(&study, &r);
-    let (best, names) = best_of_sweep_around(&study, &r.outcome.x);
-    eprintln!(
-        "sweep over {names:?}: best feasible {best:.7} m vs optimum {:.7} m",
-        r.outcome.value
-    );
-    assert!(best <= r.outcome.value + 0.01);
+    assert_optimum(&study, &r);
 }

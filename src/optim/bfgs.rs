@@ -50,7 +50,9 @@ struct Search<'a, F> {
     history: Vec<IterationRecord>,
 }
 
-pub fn run<F>(
+/// Optimizes `objective` from `x0` (which must be feasible). Evaluations run on rayon's pool; `observer` hears of
+/// every evaluation and iteration; setting `cancel` stops the run at the next batch and returns what it found.
+pub fn optimize<F>(
     objective: &F,
     problem: &Problem,
     x0: &[f64],

@@ -15,8 +15,9 @@ pub mod noise;
 mod qp;
 mod space;
 
+pub use bfgs::optimize;
+
 use serde::Serialize;
-use std::sync::atomic::AtomicBool;
 
 /// A linear inequality a · x ≤ b on the parameter vector, with what it means.
 #[derive(Debug, Clone, Serialize)]
@@ -269,20 +270,4 @@ fn describe_violations(v: &[(String, f64)]) -> String {
         .map(|(name, by)| format!("{name} (by {by:.4})"))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-/// Optimizes `objective` from `x0` (which must be feasible). Evaluations run on rayon's pool; `observer` hears of
-/// every evaluation and iteration; setting `cancel` stops the run at the next batch and returns what it found.
-pub fn optimize<F>(
-    objective: &F,
-    problem: &Problem,
-    x0: &[f64],
-    settings: &Settings,
-    observer: &mut dyn FnMut(Event),
-    cancel: &AtomicBool,
-) -> Result<Outcome, OptimError>
-where
-    F: Fn(&[f64]) -> Result<f64, String> + Sync,
-{
-    bfgs::run(objective, problem, x0, settings, observer, cancel)
 }

@@ -1,0 +1,25 @@
+"""What the figure scripts share: the paths, running the release binary headless, reading its CSV output."""
+import csv
+import subprocess
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+
+ROOT = Path(__file__).resolve().parent.parent
+BIN = ROOT / "target" / "release" / "gyrolab"
+FIG = ROOT / "docs" / "figures"
+
+
+def read_csv(path):
+    """A CSV file as columns of floats, by header name."""
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def run(*args):
+    """Runs `gyrolab --headless ARGS...` from the repository root."""
+    subprocess.run([str(BIN), "--headless", *args], check=True, cwd=ROOT)
