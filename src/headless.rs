@@ -201,6 +201,13 @@ impl Recording {
     }
 }
 
+/// The study of a preset with the `--set` overrides applied to its start values.
+fn load_study(preset: &Path, overrides: &[(String, f64)]) -> Result<Study> {
+    let mut study = Study::load(preset)?;
+    study.set_parameters(overrides)?;
+    Ok(study)
+}
+
 /// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv (and the recording).
 pub fn simulate(
     preset: &Path,
@@ -210,8 +217,7 @@ pub fn simulate(
     record: Option<&Target>,
 ) -> Result<Evaluation> {
     fidelity.require_available()?;
-    let mut study = Study::load(preset)?;
-    study.set_parameters(overrides)?;
+    let study = load_study(preset, overrides)?;
     prepare_dir(out)?;
     let mut recording = Recording::open(record, &study)?;
     let run = study.fly(
@@ -313,8 +319,7 @@ pub fn optimize(
     record: Option<&Target>,
 ) -> Result<Optimization> {
     fidelity.require_available()?;
-    let mut study = Study::load(preset)?;
-    study.set_parameters(overrides)?;
+    let study = load_study(preset, overrides)?;
     study.check_start()?;
     prepare_dir(out)?;
     let mut recording = Recording::open(record, &study)?;
@@ -376,8 +381,7 @@ pub fn sweep(
             "the sweep has {total} points: at most 100000"
         )));
     }
-    let mut study = Study::load(preset)?;
-    study.set_parameters(overrides)?;
+    let study = load_study(preset, overrides)?;
     prepare_dir(out)?;
     let bar = progress_bar(
         total as u64,
