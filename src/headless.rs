@@ -137,7 +137,12 @@ pub struct Recording {
 }
 
 impl Recording {
-    pub fn open(target: Option<&Target>, study: &Study) -> Result<Option<Recording>> {
+    /// `warn` hears why a viewer could not be reached (the run then goes on without it).
+    pub fn open(
+        target: Option<&Target>,
+        study: &Study,
+        warn: &dyn Fn(String),
+    ) -> Result<Option<Recording>> {
         match target {
             None => Ok(None),
             Some(Target::File(path)) => {
@@ -155,7 +160,7 @@ impl Recording {
                     file: None,
                 })),
                 Err(e) => {
-                    eprintln!("gyrolab: {e}; the run goes on without it");
+                    warn(format!("{e}; the run goes on without it"));
                     Ok(None)
                 }
             },
@@ -163,7 +168,11 @@ impl Recording {
     }
 
     /// Closes the recording after `run`: renames the file into place if the run succeeded, removes it if not.
-    pub fn close<T>(recording: Option<Recording>, run: Result<T>) -> Result<T> {
+    pub fn close<T>(
+        recording: Option<Recording>,
+        run: Result<T>,
+        warn: &dyn Fn(String),
+    ) -> Result<T> {
         let Some(r) = recording else {
             return run;
         };
@@ -177,9 +186,9 @@ impl Recording {
             (None, Ok(value)) => {
                 // A viewer that went away mid-run costs the run nothing but the rest of the stream.
                 if let Err(e) = closed {
-                    eprintln!(
-                        "gyrolab: the Rerun viewer stopped receiving ({e}); the results are complete"
-                    );
+                    warn(format!(
+                        "the Rerun viewer stopped receiving ({e}); the results are complete"
+                    ));
                 }
                 Ok(value)
             }
@@ -192,7 +201,7 @@ impl Recording {
         }
     }
 
-    fn sink(recording: &mut Option<Recording>) -> impl FnMut(&RunEvent) + '_ {
+    pub fn sink(recording: &mut Option<Recording>) -> impl FnMut(&RunEvent) + '_ {
         move |e| {
             if let Some(r) = recording.as_mut() {
                 r.recorder.event(e)
@@ -219,22 +228,51 @@ pub fn simulate(
     fidelity.require_available()?;
     let study = load_study(preset, overrides)?;
     prepare_dir(out)?;
-    let mut recording = Recording::open(record, &study)?;
+    let mut recording = Recording::open(record, &study, &warn)?;
     let run = study.fly(
         "simulation",
         &study.parameter_values(),
         &mut Recording::sink(&mut recording),
     );
-    let eval = Recording::close(recording, run)?;
+    let eval = Recording::close(recording, run, &warn)?;
+    write_simulation(out, &study, &eval, fidelity)?;
+    Ok(eval)
+}
+
+/// A warning on the terminal.
+fn warn(message: String) {
+    eprintln!("gyrolab: {message}");
+}
+
+/// The files of a simulation: trajectory.csv, then summary.json.
+pub fn write_simulation(
+    out: &Path,
+    study: &Study,
+    eval: &Evaluation,
+    fidelity: Fidelity,
+) -> Result<()> {
     write_atomic(
         &out.join("trajectory.csv"),
         output::trajectory_csv(&eval.trajectory).as_bytes(),
     )?;
     write_json(
         &out.join("summary.json"),
-        &summary_json(&study, &eval, fidelity),
-    )?;
-    Ok(eval)
+        &summary_json(study, eval, fidelity),
+    )
+}
+
+/// The files of an optimization: the two trajectories, then result.json.
+pub fn write_optimization(out: &Path, study: &Study, result: &Optimization) -> Result<()> {
+    for (name, eval) in [
+        ("trajectory_initial.csv", &result.initial),
+        ("trajectory_optimized.csv", &result.optimized),
+    ] {
+        write_atomic(
+            &out.join(name),
+            output::trajectory_csv(&eval.trajectory).as_bytes(),
+        )?;
+    }
+    write_json(&out.join("result.json"), &result_json(study, result))
 }
 
 /// A parameter vector as a JSON object name → value.
@@ -322,7 +360,7 @@ pub fn optimize(
     let study = load_study(preset, overrides)?;
     study.check_start()?;
     prepare_dir(out)?;
-    let mut recording = Recording::open(record, &study)?;
+    let mut recording = Recording::open(record, &study, &warn)?;
     let bar = progress_bar(
         study.optimizer.max_iterations as u64,
         "{spinner} iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
@@ -345,17 +383,8 @@ pub fn optimize(
         study.optimize(&mut sink, &AtomicBool::new(false))
     };
     bar.finish_and_clear();
-    let result = Recording::close(recording, run)?;
-    for (name, eval) in [
-        ("trajectory_initial.csv", &result.initial),
-        ("trajectory_optimized.csv", &result.optimized),
-    ] {
-        write_atomic(
-            &out.join(name),
-            output::trajectory_csv(&eval.trajectory).as_bytes(),
-        )?;
-    }
-    write_json(&out.join("result.json"), &result_json(&study, &result))?;
+    let result = Recording::close(recording, run, &warn)?;
+    write_optimization(out, &study, &result)?;
     Ok(result)
 }
 

@@ -5,6 +5,7 @@
 //! [`optim`] optimizer searches the parameters; the study reports all of it as [`events`] to sinks (the terminal's
 //! progress, the Rerun recorder in [`viz`]), and the headless commands write files from the results.
 
+pub mod app;
 pub mod control;
 pub mod error;
 pub mod events;

@@ -11,12 +11,15 @@ use std::process::ExitCode;
 #[command(
     name = "gyrolab",
     version,
-    about = "Simulate and optimize the takeoff of a light gyroplane"
+    about = "Simulate and optimize the takeoff of a light gyroplane",
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
     /// Run a study without a window.
     #[arg(long)]
     headless: bool,
+    /// The preset the window opens (default: the last one, else presets/classic.toml).
+    preset: Option<PathBuf>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -109,24 +112,23 @@ enum Command {
 
 /// The study run when there is no window to open.
 const DEFAULT_PRESET: &str = "presets/classic.toml";
-const DEFAULT_OUT: &str = "gyrolab-out/classic";
+const DEFAULT_OUT: &str = "gyrolab-out";
 
 fn run(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
-        eprintln!(
-            "gyrolab: the workbench window is not part of this build yet; running the default study headless \
-             ({DEFAULT_PRESET} -> {DEFAULT_OUT})"
-        );
-        let eval = headless::simulate(
-            DEFAULT_PRESET.as_ref(),
-            DEFAULT_OUT.as_ref(),
-            &[],
-            Fidelity::Bet,
-            None,
-        )?;
-        print_simulation(&eval);
-        warn_about_flight(&eval.trajectory);
-        return Ok(());
+        if !cli.headless {
+            if !gyrolab::app::display_available() {
+                eprintln!(
+                    "gyrolab: no display (DISPLAY and WAYLAND_DISPLAY are not set) for the window"
+                );
+            } else {
+                match gyrolab::app::run(cli.preset.clone()) {
+                    Ok(()) => return Ok(()),
+                    Err(e) => eprintln!("gyrolab: the window could not open: {e}"),
+                }
+            }
+        }
+        return run_default_study(cli.preset);
     };
     if !cli.headless {
         return Err(Error::input(
@@ -256,6 +258,24 @@ fn warn_about_flight(t: &gyrolab::sim::Trajectory) {
             "  warning: the aircraft is back on the runway at t = {down:.2} s, {side} the target"
         );
     }
+}
+
+/// Simulates `preset` (else the default study) headless into gyrolab-out/NAME.
+fn run_default_study(preset: Option<PathBuf>) -> Result<()> {
+    let preset = preset.unwrap_or(PathBuf::from(DEFAULT_PRESET));
+    let name = preset
+        .file_stem()
+        .map_or("study".into(), |n| n.to_string_lossy());
+    let out = PathBuf::from(DEFAULT_OUT).join(name.as_ref());
+    eprintln!(
+        "gyrolab: running {} headless -> {}",
+        preset.display(),
+        out.display()
+    );
+    let eval = headless::simulate(&preset, &out, &[], Fidelity::Bet, None)?;
+    print_simulation(&eval);
+    warn_about_flight(&eval.trajectory);
+    Ok(())
 }
 
 fn print_simulation(eval: &gyrolab::study::Evaluation) {

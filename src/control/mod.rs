@@ -24,6 +24,23 @@ impl Scenario {
         }
     }
 
+    /// What a design parameter sets, in the pilot's terms.
+    pub fn describe(self, name: &str) -> &'static str {
+        match (self, name) {
+            (Scenario::Classic, "D1") => "time to pull the rotor back to its final tilt",
+            (Scenario::Classic, "F1") => "final rotor shaft tilt",
+            (Scenario::Classic, "F2") => "blade collective, held",
+            (Scenario::Jump, "D1") => "time the rotor is held level",
+            (Scenario::Jump, "D2") => "time to tilt the rotor back",
+            (Scenario::Jump, "D3") => "time the jump collective is held",
+            (Scenario::Jump, "D4") => "time to go to the flight collective",
+            (Scenario::Jump, "F1") => "final rotor shaft tilt",
+            (Scenario::Jump, "F2") => "jump collective",
+            (Scenario::Jump, "F3") => "flight collective",
+            _ => "",
+        }
+    }
+
     /// Unit of a design parameter: D are durations [s], F angles [deg].
     pub fn unit(name: &str) -> &'static str {
         if name.starts_with('D') { "s" } else { "deg" }
@@ -125,6 +142,95 @@ impl Procedure {
             theta0: theta0.to_radians(),
             theta_p: self.prop_pitch.value(t).to_radians(),
         }
+    }
+}
+
+/// The two parametric control curves of a procedure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Curve {
+    /// φ_R(t), rotor shaft tilt [deg].
+    PhiR,
+    /// θ₀(t), blade collective [deg].
+    Theta0,
+}
+
+/// A corner of a control curve placed by design parameters: at time `offset + values[time_param]` (when the
+/// time is a parameter) and value `values[value_param]`. It is what a user drags to change those parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Handle {
+    pub curve: Curve,
+    pub time_param: Option<usize>,
+    /// The time the parameter is counted from (the end of the phase before a ramp) [s].
+    pub offset: f64,
+    pub value_param: Option<usize>,
+    /// Whether the handle ends a ramp that starts at `offset` (its slope is rate-limited), rather than a hold.
+    pub ends_ramp: bool,
+}
+
+impl Handle {
+    /// The handle's time, `None` when no parameter sets it (a constant collective can be grabbed anywhere).
+    pub fn time(&self, values: &[f64]) -> Option<f64> {
+        self.time_param.map(|i| self.offset + values[i])
+    }
+
+    /// The handle's value [deg]; a handle that only moves in time sits where the curve is there (0 before a
+    /// ramp).
+    pub fn value(&self, values: &[f64]) -> f64 {
+        self.value_param.map_or(0.0, |j| values[j])
+    }
+
+    /// Sets the parameters so that the handle moves to (`time`, `value`).
+    pub fn move_to(&self, values: &mut [f64], time: f64, value: f64) {
+        if let Some(i) = self.time_param {
+            values[i] = time - self.offset;
+        }
+        if let Some(j) = self.value_param {
+            values[j] = value;
+        }
+    }
+
+    pub fn params(&self) -> impl Iterator<Item = usize> {
+        self.time_param.into_iter().chain(self.value_param)
+    }
+}
+
+impl Scenario {
+    /// The handles of the curves for a parameter vector: the end of each ramp, the start of a held phase.
+    pub fn handles(self, values: &[f64]) -> Vec<Handle> {
+        let hold = |curve, time_param, value_param| Handle {
+            curve,
+            time_param,
+            offset: 0.0,
+            value_param,
+            ends_ramp: false,
+        };
+        let ramp = |curve, time_param, offset, value_param| Handle {
+            curve,
+            time_param: Some(time_param),
+            offset,
+            value_param: Some(value_param),
+            ends_ramp: true,
+        };
+        match self {
+            Scenario::Classic => vec![
+                ramp(Curve::PhiR, 0, 0.0, 1),
+                hold(Curve::Theta0, None, Some(2)),
+            ],
+            Scenario::Jump => vec![
+                hold(Curve::PhiR, Some(0), None),
+                ramp(Curve::PhiR, 1, values[0], 4),
+                hold(Curve::Theta0, Some(2), Some(5)),
+                ramp(Curve::Theta0, 3, values[2], 6),
+            ],
+        }
+    }
+
+    /// Whether the parameter with index `param` shapes `curve`.
+    pub fn shapes(self, curve: Curve, param: usize) -> bool {
+        let values = vec![0.0; self.parameter_names().len()];
+        self.handles(&values)
+            .iter()
+            .any(|h| h.curve == curve && h.params().any(|p| p == param))
     }
 }
 
@@ -243,6 +349,43 @@ mod tests {
         assert!((deg(0.4).1 - 9.0).abs() < 1e-12);
         assert!((deg(2.0).1 - 6.0).abs() < 1e-12);
         assert!((deg(0.5).2 - 9.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn handles_sit_on_the_curves_and_move_their_parameters() {
+        let prop_pitch = Schedule::new(vec![(0.0, 18.0)]).unwrap();
+        for (scenario, values) in [
+            (Scenario::Classic, vec![4.0, 12.0, 2.0]),
+            (Scenario::Jump, vec![1.0, 2.0, 0.5, 3.0, 10.0, 9.0, 3.0]),
+        ] {
+            let p = Procedure {
+                scenario,
+                values: values.clone(),
+                prop_pitch: prop_pitch.clone(),
+            };
+            for h in scenario.handles(&values) {
+                let t = h.time(&values).unwrap_or(7.0);
+                let c = p.controls(t);
+                let on_curve = match h.curve {
+                    Curve::PhiR => c.phi_r,
+                    Curve::Theta0 => c.theta0,
+                };
+                assert!((on_curve.to_degrees() - h.value(&values)).abs() < 1e-12);
+                let mut moved = values.clone();
+                h.move_to(&mut moved, t + 0.5, h.value(&values) + 1.0);
+                let again = scenario.handles(&moved);
+                let same = again.iter().find(|g| g.params().eq(h.params())).unwrap();
+                if h.time_param.is_some() {
+                    assert!((same.time(&moved).unwrap() - (t + 0.5)).abs() < 1e-12);
+                }
+                if h.value_param.is_some() {
+                    assert!((same.value(&moved) - (h.value(&values) + 1.0)).abs() < 1e-12);
+                }
+            }
+        }
+        assert!(Scenario::Jump.shapes(Curve::PhiR, 1));
+        assert!(!Scenario::Jump.shapes(Curve::Theta0, 1));
+        assert!(Scenario::Classic.shapes(Curve::Theta0, 2));
     }
 
     #[test]

@@ -51,6 +51,10 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// Distance along the runway from the start [m].
+    pub fn distance(&self) -> f64 {
+        self.state[0]
+    }
     /// Height of the wheels' contact point above the runway; negative while the gear is compressed by the weight
     /// that the rotor does not yet carry.
     pub fn height(&self) -> f64 {

@@ -126,7 +126,13 @@ pub struct Evaluation {
 impl Study {
     /// Loads a study preset and the aircraft it names.
     pub fn load(path: &Path) -> Result<Study> {
-        let text = PresetText::read(path)?;
+        Study::from_text(PresetText::read(path)?)
+    }
+
+    /// Builds a study from a preset's text, as if it were the file at `text.path` (the aircraft is found
+    /// relative to it): the check of a preset before it is written.
+    pub fn from_text(text: PresetText) -> Result<Study> {
+        let path = text.path;
         let file: StudyFile = text.parse()?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let aircraft = load_aircraft(&dir.join(&file.aircraft)).map_err(|e| match e {

@@ -1,0 +1,271 @@
+//! The preset being edited: the study as loaded, the user's edits to it (the draft) with their undo history, and
+//! saving it back into the preset's own text, so that its comments and layout survive.
+
+use crate::error::{Error, Result};
+use crate::optim::{FdStep, Settings};
+use crate::output::write_atomic;
+use crate::study::Study;
+use crate::study::preset::PresetText;
+use std::path::{Path, PathBuf};
+use toml_edit::{DocumentMut, value};
+
+/// What the user edits in the window: the design parameters' start values and the study settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Draft {
+    pub params: Vec<f64>,
+    pub target_distance_m: f64,
+    pub optimizer: Settings,
+}
+
+/// Most undo steps kept.
+const HISTORY: usize = 200;
+
+pub struct Document {
+    pub path: PathBuf,
+    text: String,
+    loaded: Study,
+    pub draft: Draft,
+    /// The draft at the last undo point.
+    committed: Draft,
+    undos: Vec<Draft>,
+    redos: Vec<Draft>,
+}
+
+impl Document {
+    /// Loads and validates a study preset; a bad file is an error that names it, its line and the problem.
+    pub fn open(path: &Path) -> Result<Document> {
+        let loaded = Study::load(path)?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::in_file(path, None, format!("cannot read preset: {e}")))?;
+        let draft = Draft {
+            params: loaded.parameter_values(),
+            target_distance_m: loaded.sim.target_distance_m,
+            optimizer: loaded.optimizer,
+        };
+        Ok(Document {
+            path: path.to_path_buf(),
+            text,
+            loaded,
+            committed: draft.clone(),
+            draft,
+            undos: Vec::new(),
+            redos: Vec::new(),
+        })
+    }
+
+    /// The study with the draft applied: what Simulate, Optimize and the preview run.
+    pub fn study(&self) -> Study {
+        let mut study = self.loaded.clone();
+        for (p, &v) in study.parameters.iter_mut().zip(&self.draft.params) {
+            p.value = v;
+        }
+        study.sim.target_distance_m = self.draft.target_distance_m;
+        study.optimizer = self.draft.optimizer;
+        study
+    }
+
+    /// The study as the file has it (names, boxes, limits).
+    pub fn loaded(&self) -> &Study {
+        &self.loaded
+    }
+
+    /// Whether the draft differs from the file.
+    pub fn is_modified(&self) -> bool {
+        self.draft.params != self.loaded.parameter_values()
+            || self.draft.target_distance_m != self.loaded.sim.target_distance_m
+            || self.draft.optimizer != self.loaded.optimizer
+    }
+
+    /// Ends an edit: a draft changed since the last undo point becomes one step of the history. The window
+    /// calls this when no widget is being dragged or typed into, so one drag is one step.
+    pub fn checkpoint(&mut self) {
+        if self.draft != self.committed {
+            let before = std::mem::replace(&mut self.committed, self.draft.clone());
+            self.undos.push(before);
+            if self.undos.len() > HISTORY {
+                self.undos.remove(0);
+            }
+            self.redos.clear();
+        }
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undos.is_empty() || self.draft != self.committed
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redos.is_empty()
+    }
+
+    pub fn undo(&mut self) {
+        self.checkpoint();
+        if let Some(previous) = self.undos.pop() {
+            self.redos
+                .push(std::mem::replace(&mut self.draft, previous));
+            self.committed = self.draft.clone();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        self.checkpoint();
+        if let Some(next) = self.redos.pop() {
+            self.undos.push(std::mem::replace(&mut self.draft, next));
+            self.committed = self.draft.clone();
+        }
+    }
+
+    /// Writes the preset with the draft to `path`: the draft's values go into the file's own text, which is
+    /// checked as a preset at `path` before it is written (to a temporary name, then renamed). A failure leaves
+    /// `path` as it was.
+    pub fn save_as(&mut self, path: &Path) -> Result<()> {
+        let text = self.edited_text(path)?;
+        let study = Study::from_text(PresetText {
+            path,
+            text: text.clone(),
+        })?;
+        write_atomic(path, text.as_bytes())?;
+        self.loaded = study;
+        self.text = text;
+        self.path = path.to_path_buf();
+        Ok(())
+    }
+
+    /// The preset's text with the draft's values, for a file at `path`.
+    fn edited_text(&self, path: &Path) -> Result<String> {
+        let mut doc: DocumentMut = self
+            .text
+            .parse()
+            .map_err(|e| Error::in_file(&self.path, None, format!("cannot edit preset: {e}")))?;
+        let d = &self.draft;
+        doc["target_distance_m"] = value(d.target_distance_m);
+        for (p, &v) in self.loaded.parameters.iter().zip(&d.params) {
+            doc["parameters"][&p.name]["start"] = value(v);
+        }
+        let (was, now) = (self.loaded.optimizer, d.optimizer);
+        let mut set = |key: &str, item: toml_edit::Item| {
+            if !doc.contains_table("optimizer") {
+                doc["optimizer"] = toml_edit::table();
+            }
+            doc["optimizer"][key] = item;
+        };
+        if now.max_iterations != was.max_iterations {
+            set("max_iterations", value(now.max_iterations as i64));
+        }
+        if now.max_evaluations != was.max_evaluations {
+            set("max_evaluations", value(now.max_evaluations as i64));
+        }
+        if now.gradient_tolerance != was.gradient_tolerance {
+            set("gradient_tolerance", value(now.gradient_tolerance));
+        }
+        if now.objective_tolerance != was.objective_tolerance {
+            set("objective_tolerance", value(now.objective_tolerance));
+        }
+        if now.fd_step != was.fd_step {
+            set(
+                "fd_step",
+                match now.fd_step {
+                    FdStep::Auto => value("auto"),
+                    FdStep::Fixed(h) => value(h),
+                },
+            );
+        }
+        // The aircraft is named relative to the preset: a copy in another folder names it by its full path.
+        let folder = |p: &Path| {
+            p.parent()
+                .map(|d| d.canonicalize().unwrap_or(d.to_path_buf()))
+        };
+        if folder(path) != folder(&self.path)
+            && let Some(name) = doc["aircraft"].as_str()
+        {
+            let dir = self.path.parent().unwrap_or(Path::new("."));
+            let aircraft = dir.join(name);
+            let absolute = aircraft.canonicalize().unwrap_or(aircraft);
+            doc["aircraft"] = value(absolute.display().to_string());
+        }
+        Ok(doc.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn copy_of_classic(dir: &Path) -> PathBuf {
+        let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
+        std::fs::create_dir_all(dir.join("aircraft")).unwrap();
+        for f in std::fs::read_dir(presets.join("aircraft")).unwrap() {
+            let f = f.unwrap().path();
+            std::fs::copy(&f, dir.join("aircraft").join(f.file_name().unwrap())).unwrap();
+        }
+        let path = dir.join("classic.toml");
+        std::fs::copy(presets.join("classic.toml"), &path).unwrap();
+        path
+    }
+
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("gyrolab-doc-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    #[test]
+    fn undo_and_redo_step_through_edits() {
+        let dir = scratch("undo");
+        let mut doc = Document::open(&copy_of_classic(&dir)).unwrap();
+        let start = doc.draft.clone();
+        doc.draft.params[0] = 6.0;
+        doc.checkpoint();
+        doc.draft.params[1] = 12.0;
+        assert!(doc.can_undo() && !doc.can_redo());
+        doc.undo();
+        assert_eq!(doc.draft.params[0], 6.0);
+        assert_eq!(doc.draft.params[1], start.params[1]);
+        doc.undo();
+        assert_eq!(doc.draft, start);
+        doc.redo();
+        doc.redo();
+        assert_eq!(doc.draft.params[1], 12.0);
+        assert!(!doc.can_redo());
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn saving_keeps_comments_and_reloads_the_draft() {
+        let dir = scratch("save");
+        let path = copy_of_classic(&dir);
+        let mut doc = Document::open(&path).unwrap();
+        doc.draft.params = vec![5.5, 18.0, 4.25];
+        doc.draft.target_distance_m = 180.0;
+        doc.draft.optimizer.max_iterations = 7;
+        doc.save_as(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("# Classic takeoff"), "comments survive");
+        let again = Study::load(&path).unwrap();
+        assert_eq!(again.parameter_values(), vec![5.5, 18.0, 4.25]);
+        assert_eq!(again.sim.target_distance_m, 180.0);
+        assert_eq!(again.optimizer.max_iterations, 7);
+        assert!(!doc.is_modified());
+
+        // A copy in another folder still finds its aircraft.
+        let elsewhere = dir.join("elsewhere");
+        std::fs::create_dir_all(&elsewhere).unwrap();
+        doc.save_as(&elsewhere.join("copy.toml")).unwrap();
+        assert!(Study::load(&elsewhere.join("copy.toml")).is_ok());
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_draft_the_loader_refuses_leaves_the_file_alone() {
+        let dir = scratch("refuse");
+        let path = copy_of_classic(&dir);
+        let before = std::fs::read_to_string(&path).unwrap();
+        let mut doc = Document::open(&path).unwrap();
+        doc.draft.params[0] = 100.0; // outside D1's box
+        let err = doc.save_as(&path).unwrap_err().to_string();
+        assert!(err.contains("parameters.D1.start"), "{err}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+        let leftovers = std::fs::read_dir(&dir).unwrap().count();
+        assert_eq!(leftovers, 2, "only classic.toml and aircraft/ remain");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}

@@ -1,0 +1,170 @@
+//! Simulate and Optimize on a background thread: the study's run events become updates on a channel that the
+//! window reads each frame, so the window never waits for the physics; Stop raises the optimizer's cancel flag.
+
+use crate::events::RunEvent;
+use crate::headless::Recording;
+use crate::optim::{Event, IterationRecord};
+use crate::study::optimize::Optimization;
+use crate::study::{Evaluation, Study};
+use crate::viz::recorder::Target;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
+use std::thread;
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Simulate,
+    Optimize,
+}
+
+/// What a finished run produced.
+pub enum Finished {
+    Simulation(Evaluation),
+    Optimization(Box<Optimization>),
+}
+
+enum Update {
+    /// The position of the flight being flown [m].
+    Distance(f64),
+    Evaluated,
+    Iteration(IterationRecord),
+    Notice(String),
+    Done(Result<Finished, String>),
+}
+
+/// How far a run has got.
+#[derive(Debug, Clone, Default)]
+pub struct Progress {
+    pub distance_m: f64,
+    pub evaluations: usize,
+    /// The optimizer's iterations so far (the start point is iteration 0).
+    pub iterations: Vec<IterationRecord>,
+}
+
+/// A run in progress.
+pub struct Job {
+    pub kind: Kind,
+    pub study: Arc<Study>,
+    pub progress: Progress,
+    pub notices: Vec<String>,
+    started: Instant,
+    cancel: Arc<AtomicBool>,
+    updates: mpsc::Receiver<Update>,
+}
+
+impl Job {
+    /// Starts `kind` on `study`, streaming to `record` as well when it is set. `ctx` is woken when there is news.
+    pub fn start(
+        kind: Kind,
+        study: Arc<Study>,
+        record: Option<Target>,
+        ctx: &egui::Context,
+    ) -> Job {
+        let (tx, updates) = mpsc::channel();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let (run_study, run_cancel, ctx) = (study.clone(), cancel.clone(), ctx.clone());
+        thread::Builder::new()
+            .name("run".into())
+            .spawn(move || {
+                let send = |u: Update| {
+                    let _ = tx.send(u);
+                    ctx.request_repaint();
+                };
+                let done = run(kind, &run_study, record.as_ref(), &run_cancel, &send);
+                send(Update::Done(done.map_err(|e| e.to_string())));
+            })
+            .expect("the run thread starts");
+        Job {
+            kind,
+            study,
+            progress: Progress::default(),
+            notices: Vec::new(),
+            started: Instant::now(),
+            cancel,
+            updates,
+        }
+    }
+
+    /// Asks the run to stop: an optimization ends at its next batch of flights and keeps its best point.
+    pub fn stop(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    pub fn is_stopping(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    pub fn elapsed(&self) -> Duration {
+        self.started.elapsed()
+    }
+
+    /// Reads what the run sent; returns its result once it has finished.
+    pub fn poll(&mut self) -> Option<Result<Finished, String>> {
+        loop {
+            match self.updates.try_recv() {
+                Ok(Update::Distance(x)) => self.progress.distance_m = x,
+                Ok(Update::Evaluated) => self.progress.evaluations += 1,
+                Ok(Update::Iteration(it)) => self.progress.iterations.push(it),
+                Ok(Update::Notice(n)) => self.notices.push(n),
+                Ok(Update::Done(result)) => return Some(result),
+                Err(mpsc::TryRecvError::Empty) => return None,
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    return Some(Err("the run stopped unexpectedly".into()));
+                }
+            }
+        }
+    }
+
+    /// The fraction done and the time left, estimated from the rate so far. A flight's progress is its distance
+    /// to the target; an optimization's is the larger share of its iteration and simulation budgets, so its
+    /// estimate is an upper bound (it usually converges well before).
+    pub fn estimate(&self) -> (f32, Option<Duration>) {
+        let fraction = match self.kind {
+            Kind::Simulate => self.progress.distance_m / self.study.sim.target_distance_m,
+            Kind::Optimize => {
+                let s = &self.study.optimizer;
+                let iterations = self.progress.iterations.len().saturating_sub(1);
+                (iterations as f64 / s.max_iterations as f64)
+                    .max(self.progress.evaluations as f64 / s.max_evaluations as f64)
+            }
+        }
+        .clamp(0.0, 1.0);
+        let left = (fraction > 0.0).then(|| self.elapsed().mul_f64((1.0 - fraction) / fraction));
+        (fraction as f32, left)
+    }
+}
+
+fn run(
+    kind: Kind,
+    study: &Study,
+    record: Option<&Target>,
+    cancel: &AtomicBool,
+    send: &dyn Fn(Update),
+) -> crate::Result<Finished> {
+    let warn = |m: String| send(Update::Notice(m));
+    let mut recording = Recording::open(record, study, &warn)?;
+    let result = {
+        let mut tee = Recording::sink(&mut recording);
+        let mut sink = |e: &RunEvent| {
+            match e {
+                RunEvent::Sample { sample, .. } => send(Update::Distance(sample.distance())),
+                RunEvent::Optimizer(Event::Evaluation(_)) => send(Update::Evaluated),
+                RunEvent::Optimizer(Event::Iteration(it)) => send(Update::Iteration((*it).clone())),
+                _ => {}
+            }
+            tee(e);
+        };
+        match kind {
+            Kind::Simulate => study
+                .fly("simulation", &study.parameter_values(), &mut sink)
+                .map(Finished::Simulation),
+            Kind::Optimize => study
+                .check_start()
+                .and_then(|()| study.optimize(&mut sink, cancel))
+                .map(|o| Finished::Optimization(Box::new(o))),
+        }
+    };
+    Recording::close(recording, result, &warn)
+}

@@ -1,0 +1,881 @@
+//! The workbench window (eframe): the study panel, the procedure editor with its live preview, Simulate /
+//! Optimize / Stop on a background thread, the results and the comparison of flights. The window only reads what
+//! the runs report ([`jobs`]) and never waits for them.
+
+pub mod document;
+pub mod editor;
+pub mod jobs;
+pub mod plots;
+pub mod preview;
+pub mod results;
+
+use crate::error::Error;
+use crate::viz::recorder::Target;
+use document::Document;
+use editor::Editor;
+use egui::{Key, KeyboardShortcut, Modifiers};
+use jobs::{Finished, Job, Kind};
+use preview::Preview;
+use results::Results;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// The central view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Tab {
+    #[default]
+    Editor,
+    Results,
+    Compare,
+}
+
+/// Where the runs are streamed for the Rerun viewer.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Rerun {
+    #[default]
+    Off,
+    /// The running viewer, or one spawned from `rerun` on PATH.
+    Viewer,
+    /// An `.rrd` file, rewritten by each run.
+    File(PathBuf),
+}
+
+/// What the window remembers between sessions (eframe also keeps the window's size and place).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Memory {
+    /// Presets opened, newest first.
+    pub recent: Vec<PathBuf>,
+    pub tab: Tab,
+    pub rerun: Rerun,
+}
+
+const RECENT: usize = 8;
+
+/// A file dialog's answer, from its thread.
+enum Picked {
+    Open(PathBuf),
+    SaveAs(PathBuf),
+    Export(PathBuf),
+    RecordTo(PathBuf),
+    /// The dialog returned at once with nothing: most likely no dialog service is installed.
+    Unavailable,
+    Cancelled,
+}
+
+/// A dialog that returns faster than this did not open.
+const DIALOG_FAILED_WITHIN: Duration = Duration::from_millis(150);
+
+const OPEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::O);
+const SAVE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::S);
+const UNDO: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Z);
+const REDO: KeyboardShortcut =
+    KeyboardShortcut::new(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z);
+const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Y);
+const SIMULATE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F5);
+const OPTIMIZE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F6);
+const STOP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
+const TABS: [(KeyboardShortcut, Tab); 3] = [
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND, Key::Num1),
+        Tab::Editor,
+    ),
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND, Key::Num2),
+        Tab::Results,
+    ),
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND, Key::Num3),
+        Tab::Compare,
+    ),
+];
+
+pub struct Workbench {
+    pub memory: Memory,
+    pub doc: Option<Document>,
+    /// The last error, shown until the next action succeeds.
+    pub error: Option<String>,
+    pub status: String,
+    pub editor: Editor,
+    pub preview: Preview,
+    pub job: Option<Job>,
+    pub results: Results,
+    /// Where the bundled presets are (the scenario list).
+    presets_dir: PathBuf,
+    picked_tx: mpsc::Sender<Picked>,
+    picked: mpsc::Receiver<Picked>,
+    dialog_open: bool,
+    /// The draft the preview last flew, to ask again only when it changes.
+    previewed: Option<(PathBuf, document::Draft)>,
+    /// A plots PNG waiting for the next frame's screenshot.
+    png_to: Option<PathBuf>,
+    title: String,
+}
+
+impl Workbench {
+    pub fn new(memory: Memory, presets_dir: &Path) -> Workbench {
+        let (picked_tx, picked) = mpsc::channel();
+        Workbench {
+            memory,
+            doc: None,
+            error: None,
+            status: String::new(),
+            editor: Editor::default(),
+            preview: Preview::default(),
+            job: None,
+            results: Results::default(),
+            presets_dir: presets_dir.to_path_buf(),
+            picked_tx,
+            picked,
+            dialog_open: false,
+            previewed: None,
+            png_to: None,
+            title: String::new(),
+        }
+    }
+
+    /// Opens a preset; a bad one leaves everything as it was and shows why.
+    pub fn open(&mut self, path: &Path) {
+        match Document::open(path) {
+            Ok(doc) => {
+                self.status = format!("opened {}", path.display());
+                self.error = None;
+                self.remember(path);
+                self.doc = Some(doc);
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Opens `preset`, else the newest recent file, else the bundled classic takeoff.
+    pub fn open_first(&mut self, preset: Option<PathBuf>) {
+        let candidates = preset
+            .into_iter()
+            .chain(self.memory.recent.first().cloned())
+            .chain(Some(self.presets_dir.join("classic.toml")));
+        for path in candidates {
+            self.open(&path);
+            if self.doc.is_some() {
+                return;
+            }
+        }
+    }
+
+    fn remember(&mut self, path: &Path) {
+        let path = path.canonicalize().unwrap_or(path.to_path_buf());
+        self.memory.recent.retain(|p| p != &path);
+        self.memory.recent.insert(0, path);
+        self.memory.recent.truncate(RECENT);
+    }
+
+    pub fn save_as(&mut self, path: &Path) {
+        let Some(doc) = &mut self.doc else { return };
+        match doc.save_as(path) {
+            Ok(()) => {
+                self.status = format!("saved {}", path.display());
+                self.error = None;
+                self.remember(path);
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Starts Simulate or Optimize on the draft.
+    pub fn start(&mut self, kind: Kind, ctx: &egui::Context) {
+        let Some(doc) = &mut self.doc else { return };
+        if self.job.is_some() {
+            return;
+        }
+        doc.checkpoint();
+        let record = match &self.memory.rerun {
+            Rerun::Off => None,
+            Rerun::Viewer => Some(Target::Viewer),
+            Rerun::File(path) => Some(Target::File(path.clone())),
+        };
+        self.error = None;
+        self.status = match kind {
+            Kind::Simulate => "simulating…".into(),
+            Kind::Optimize => "optimizing…".into(),
+        };
+        self.job = Some(Job::start(kind, Arc::new(doc.study()), record, ctx));
+    }
+
+    pub fn stop(&mut self) {
+        if let Some(job) = &self.job {
+            job.stop();
+            self.status = "stopping…".into();
+        }
+    }
+
+    /// Writes the latest results into `dir` (CSV and JSON now, the plots' PNG with the next frame).
+    pub fn export(&mut self, dir: &Path) {
+        match self.results.export(dir) {
+            Ok(()) => {
+                self.status = format!("results written to {}", dir.display());
+                self.memory.tab = Tab::Results;
+                self.png_to = Some(dir.join("plots.png"));
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// One frame of the window.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        self.take_news(ui.ctx());
+        self.shortcuts(ui);
+        egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
+        egui::Panel::bottom("run bar").show(ui, |ui| self.run_bar(ui));
+        egui::Panel::left("study")
+            .resizable(true)
+            .default_size(270.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.study_panel(ui))
+            });
+        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+        self.after_frame(ui.ctx());
+    }
+
+    /// Dialog answers, dropped files, the run's and the preview's news.
+    fn take_news(&mut self, ctx: &egui::Context) {
+        while let Ok(p) = self.picked.try_recv() {
+            self.dialog_open = false;
+            match p {
+                Picked::Open(path) => self.open(&path),
+                Picked::SaveAs(path) => self.save_as(&path),
+                Picked::Export(dir) => self.export(&dir),
+                Picked::RecordTo(path) => self.memory.rerun = Rerun::File(path),
+                Picked::Cancelled => {}
+                Picked::Unavailable => {
+                    self.error = Some(
+                        "no file dialog is available (it needs xdg-desktop-portal or zenity): drop a preset \
+                         file on the window, or pick one from the recent files"
+                            .into(),
+                    )
+                }
+            }
+        }
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.first() {
+            self.open(path);
+        }
+        if let Some(job) = &mut self.job {
+            let finished = job.poll();
+            self.status = job.notices.last().cloned().unwrap_or(self.status.clone());
+            if let Some(result) = finished {
+                let job = self.job.take().expect("a job");
+                self.finish(job, result);
+            }
+        }
+        self.preview.poll();
+    }
+
+    fn finish(&mut self, job: Job, result: Result<Finished, String>) {
+        match result {
+            Ok(Finished::Simulation(e)) => {
+                self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
+                self.results.add_simulation(job.study, e);
+                self.memory.tab = Tab::Results;
+            }
+            Ok(Finished::Optimization(o)) => {
+                self.status = format!(
+                    "optimized in {:.2} s: {}",
+                    o.wall_time_s,
+                    o.outcome.stop.describe()
+                );
+                self.results.add_optimization(job.study, o);
+                self.memory.tab = Tab::Results;
+            }
+            Err(e) => {
+                self.status = "the run failed".into();
+                self.error = Some(e);
+            }
+        }
+        if let Some(n) = job.notices.last() {
+            self.status = format!("{}; {n}", self.status);
+        }
+    }
+
+    fn shortcuts(&mut self, ui: &egui::Ui) {
+        if ui.ctx().text_edit_focused() {
+            return;
+        }
+        let ctx = ui.ctx().clone();
+        let pressed = |s: &KeyboardShortcut| ctx.input_mut(|i| i.consume_shortcut(s));
+        if pressed(&REDO) || pressed(&REDO_Y) {
+            self.redo();
+        } else if pressed(&UNDO) {
+            self.undo();
+        }
+        if pressed(&OPEN) {
+            self.pick(Dialog::Open, &ctx);
+        }
+        if pressed(&SAVE) {
+            self.save();
+        }
+        if pressed(&SIMULATE) {
+            self.start(Kind::Simulate, &ctx);
+        }
+        if pressed(&OPTIMIZE) {
+            self.start(Kind::Optimize, &ctx);
+        }
+        if pressed(&STOP) {
+            self.stop();
+        }
+        for (s, tab) in TABS {
+            if pressed(&s) {
+                self.memory.tab = tab;
+            }
+        }
+    }
+
+    pub fn undo(&mut self) {
+        if let Some(d) = &mut self.doc {
+            d.undo();
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if let Some(d) = &mut self.doc {
+            d.redo();
+        }
+    }
+
+    fn save(&mut self) {
+        if let Some(path) = self.doc.as_ref().map(|d| d.path.clone()) {
+            self.save_as(&path);
+        }
+    }
+
+    fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("Open preset…  Ctrl+O").clicked() {
+                    self.pick(Dialog::Open, &ctx);
+                    ui.close();
+                }
+                let has_doc = self.doc.is_some();
+                if ui
+                    .add_enabled(has_doc, egui::Button::new("Save  Ctrl+S"))
+                    .clicked()
+                {
+                    self.save();
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(has_doc, egui::Button::new("Save as…"))
+                    .clicked()
+                {
+                    self.pick(Dialog::SaveAs, &ctx);
+                    ui.close();
+                }
+                ui.menu_button("Recent", |ui| {
+                    if let Some(path) = self.recent_list(ui) {
+                        self.open(&path);
+                        ui.close();
+                    }
+                });
+                ui.separator();
+                let has_results = self.results.latest.is_some();
+                if ui
+                    .add_enabled(has_results, egui::Button::new("Export results…"))
+                    .clicked()
+                {
+                    self.pick(Dialog::Export, &ctx);
+                    ui.close();
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                let (undo, redo) = self
+                    .doc
+                    .as_ref()
+                    .map_or((false, false), |d| (d.can_undo(), d.can_redo()));
+                if ui
+                    .add_enabled(undo, egui::Button::new("Undo  Ctrl+Z"))
+                    .clicked()
+                {
+                    self.undo();
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(redo, egui::Button::new("Redo  Ctrl+Shift+Z"))
+                    .clicked()
+                {
+                    self.redo();
+                    ui.close();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for (name, tab) in [
+                    ("Editor  Ctrl+1", Tab::Editor),
+                    ("Results  Ctrl+2", Tab::Results),
+                    ("Compare  Ctrl+3", Tab::Compare),
+                ] {
+                    if ui.selectable_label(self.memory.tab == tab, name).clicked() {
+                        self.memory.tab = tab;
+                        ui.close();
+                    }
+                }
+            });
+        });
+    }
+
+    /// The recent files as buttons; returns the one clicked.
+    fn recent_list(&self, ui: &mut egui::Ui) -> Option<PathBuf> {
+        if self.memory.recent.is_empty() {
+            ui.weak("no recent files");
+        }
+        let mut clicked = None;
+        for path in &self.memory.recent {
+            let name = path
+                .file_name()
+                .map_or(path.display().to_string(), |n| n.to_string_lossy().into());
+            if ui
+                .button(name)
+                .on_hover_text(path.display().to_string())
+                .clicked()
+            {
+                clicked = Some(path.clone());
+            }
+        }
+        clicked
+    }
+
+    fn run_bar(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ui.horizontal(|ui| {
+            let idle = self.job.is_none() && self.doc.is_some();
+            if ui
+                .add_enabled(idle, egui::Button::new("Simulate"))
+                .on_hover_text("F5")
+                .clicked()
+            {
+                self.start(Kind::Simulate, &ctx);
+            }
+            if ui
+                .add_enabled(idle, egui::Button::new("Optimize"))
+                .on_hover_text("F6")
+                .clicked()
+            {
+                self.start(Kind::Optimize, &ctx);
+            }
+            let stoppable = self.job.as_ref().is_some_and(|j| !j.is_stopping());
+            if ui
+                .add_enabled(stoppable, egui::Button::new("Stop"))
+                .on_hover_text("Esc: an optimization keeps the best procedure found")
+                .clicked()
+            {
+                self.stop();
+            }
+            if let Some(job) = &self.job {
+                let (fraction, left) = job.estimate();
+                let p = &job.progress;
+                let text = match job.kind {
+                    Kind::Simulate => format!("flying: x = {:.0} m", p.distance_m),
+                    Kind::Optimize => {
+                        let best = p
+                            .iterations
+                            .last()
+                            .map_or("–".into(), |it| format!("{:.3} m", it.value));
+                        format!(
+                            "iteration {} · best H(X) {best} · {} simulations",
+                            p.iterations.len().saturating_sub(1),
+                            p.evaluations
+                        )
+                    }
+                };
+                let eta = left.map_or(String::new(), |d| match job.kind {
+                    Kind::Simulate => format!(" · {:.1} s left", d.as_secs_f64()),
+                    Kind::Optimize => format!(" · at most {:.0} s left", d.as_secs_f64()),
+                });
+                ui.add(
+                    egui::ProgressBar::new(fraction)
+                        .desired_width(520.0)
+                        .text(format!(
+                            "{text} · {:.1} s{eta}",
+                            job.elapsed().as_secs_f64()
+                        )),
+                );
+            }
+            ui.label(&self.status);
+        });
+        if let Some(e) = &self.error {
+            ui.horizontal(|ui| {
+                ui.colored_label(plots::LIMIT, format!("Error: {e}"));
+            });
+        }
+    }
+
+    fn study_panel(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ui.heading("Study");
+        let presets = bundled_presets(&self.presets_dir);
+        let current = self.doc.as_ref().map(|d| d.loaded().name.clone());
+        let mut chosen = None;
+        egui::ComboBox::from_label("Scenario")
+            .selected_text(current.clone().unwrap_or("none".into()))
+            .show_ui(ui, |ui| {
+                for (name, path) in &presets {
+                    if ui
+                        .selectable_label(current.as_ref() == Some(name), name)
+                        .clicked()
+                    {
+                        chosen = Some(path.clone());
+                    }
+                }
+            });
+        if let Some(path) = chosen {
+            self.open(&path);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Open…").clicked() {
+                self.pick(Dialog::Open, &ctx);
+            }
+            if ui
+                .add_enabled(self.doc.is_some(), egui::Button::new("Save"))
+                .clicked()
+            {
+                self.save();
+            }
+            if ui
+                .add_enabled(self.doc.is_some(), egui::Button::new("Save as…"))
+                .clicked()
+            {
+                self.pick(Dialog::SaveAs, &ctx);
+            }
+        });
+        if let Some(doc) = &mut self.doc {
+            let modified = if doc.is_modified() { " (modified)" } else { "" };
+            ui.weak(format!("{}{modified}", doc.path.display()));
+            let a = &doc.loaded().aircraft;
+            ui.label(format!("Aircraft: {}", a.name))
+                .on_hover_text("edit the aircraft preset the study names to change it");
+            ui.add(
+                egui::DragValue::new(&mut doc.draft.target_distance_m)
+                    .range(10.0..=2000.0)
+                    .speed(1.0)
+                    .prefix("Target distance X = ")
+                    .suffix(" m"),
+            );
+            ui.horizontal(|ui| {
+                ui.label("Fidelity:");
+                ui.selectable_label(true, "BET")
+                    .on_hover_text("blade element theory with momentum inflow");
+                ui.add_enabled(false, egui::Button::new("CFD"))
+                    .on_disabled_hover_text("the flow solver is not in this build yet");
+            });
+            ui.collapsing("Optimizer", |ui| {
+                optimizer_fields(ui, &mut doc.draft.optimizer)
+            });
+        }
+        ui.separator();
+        ui.strong("Rerun viewer");
+        let mut mode = match self.memory.rerun {
+            Rerun::Off => 0,
+            Rerun::Viewer => 1,
+            Rerun::File(_) => 2,
+        };
+        ui.radio_value(&mut mode, 0, "off (the window's own plots)");
+        ui.radio_value(&mut mode, 1, "stream to a viewer")
+            .on_hover_text("the viewer that is running, else one started from `rerun` on PATH");
+        ui.radio_value(&mut mode, 2, "record to a file");
+        match (mode, &self.memory.rerun) {
+            (0, _) => self.memory.rerun = Rerun::Off,
+            (1, _) => self.memory.rerun = Rerun::Viewer,
+            (2, Rerun::File(path)) => {
+                let path = path.clone();
+                ui.horizontal(|ui| {
+                    ui.weak(path.display().to_string());
+                    if ui.button("Choose…").clicked() {
+                        self.pick(Dialog::RecordTo, &ctx);
+                    }
+                });
+            }
+            (_, _) => self.memory.rerun = Rerun::File(PathBuf::from("gyrolab-run.rrd")),
+        }
+        ui.separator();
+        ui.strong("Recent files");
+        if let Some(path) = self.recent_list(ui) {
+            self.open(&path);
+        }
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            for (name, tab) in [
+                ("Editor", Tab::Editor),
+                ("Results", Tab::Results),
+                ("Compare", Tab::Compare),
+            ] {
+                ui.selectable_value(&mut self.memory.tab, tab, name);
+            }
+        });
+        ui.separator();
+        match self.memory.tab {
+            Tab::Editor => match &mut self.doc {
+                Some(doc) => {
+                    self.editor.ui(ui, doc, &self.preview);
+                }
+                None => {
+                    ui.label("Open a preset (Ctrl+O), or drop one on the window.");
+                }
+            },
+            Tab::Results => {
+                let live = self
+                    .job
+                    .as_ref()
+                    .filter(|j| j.kind == Kind::Optimize)
+                    .map(|j| j.progress.iterations.as_slice());
+                let rect = ui.available_rect_before_wrap();
+                if let Some(o) = self.results.optimized_params()
+                    && let Some(doc) = &mut self.doc
+                    && ui
+                        .button("Use the optimized procedure in the editor")
+                        .clicked()
+                {
+                    doc.draft.params = o;
+                    doc.checkpoint();
+                    self.memory.tab = Tab::Editor;
+                }
+                self.results.ui(ui, live);
+                if let Some(path) = self.png_to.take() {
+                    self.save_plots_png(ui.ctx(), rect, path);
+                }
+            }
+            Tab::Compare => self.results.compare_ui(ui),
+        }
+    }
+
+    /// Screenshots the next frame and writes the part inside `rect` as a PNG.
+    fn save_plots_png(&self, ctx: &egui::Context, rect: egui::Rect, path: PathBuf) {
+        let ppp = ctx.pixels_per_point();
+        ctx.request_screenshot(move |image| {
+            if let Err(e) = write_png(&image, rect, ppp, &path) {
+                eprintln!("gyrolab: {e}");
+            }
+        });
+    }
+
+    /// Undo points, the preview request and the window title, once the frame has applied the user's edits.
+    fn after_frame(&mut self, ctx: &egui::Context) {
+        let Some(doc) = &mut self.doc else { return };
+        let busy = ctx.egui_is_using_pointer()
+            || ctx.input(|i| i.pointer.any_down())
+            || ctx.memory(|m| m.focused().is_some());
+        if !busy {
+            doc.checkpoint();
+        }
+        let key = (doc.path.clone(), doc.draft.clone());
+        if self.previewed.as_ref() != Some(&key) {
+            self.preview
+                .request(ctx, Arc::new(doc.study()), &doc.draft.params);
+            self.previewed = Some(key);
+        }
+        let title = format!(
+            "gyrolab — {}{}",
+            doc.loaded().name,
+            if doc.is_modified() { " •" } else { "" }
+        );
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    fn pick(&mut self, dialog: Dialog, ctx: &egui::Context) {
+        if self.dialog_open {
+            return;
+        }
+        self.dialog_open = true;
+        let (tx, ctx) = (self.picked_tx.clone(), ctx.clone());
+        let folder = self
+            .doc
+            .as_ref()
+            .and_then(|d| d.path.parent().map(Path::to_path_buf))
+            .unwrap_or(self.presets_dir.clone());
+        std::thread::spawn(move || {
+            let asked = Instant::now();
+            let files = rfd::FileDialog::new().set_directory(&folder);
+            let toml = || files.clone().add_filter("gyrolab preset", &["toml"]);
+            let answer = match dialog {
+                Dialog::Open => toml()
+                    .set_title("Open a preset")
+                    .pick_file()
+                    .map(Picked::Open),
+                Dialog::SaveAs => toml()
+                    .set_title("Save the preset as")
+                    .save_file()
+                    .map(Picked::SaveAs),
+                Dialog::Export => files
+                    .set_title("Export the results into")
+                    .pick_folder()
+                    .map(Picked::Export),
+                Dialog::RecordTo => files
+                    .add_filter("Rerun recording", &["rrd"])
+                    .set_title("Record the runs to")
+                    .save_file()
+                    .map(Picked::RecordTo),
+            };
+            let answer = answer.unwrap_or(if asked.elapsed() < DIALOG_FAILED_WITHIN {
+                Picked::Unavailable
+            } else {
+                Picked::Cancelled
+            });
+            let _ = tx.send(answer);
+            ctx.request_repaint();
+        });
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Dialog {
+    Open,
+    SaveAs,
+    Export,
+    RecordTo,
+}
+
+fn optimizer_fields(ui: &mut egui::Ui, s: &mut crate::optim::Settings) {
+    use crate::optim::FdStep;
+    ui.add(
+        egui::DragValue::new(&mut s.max_iterations)
+            .range(1..=10_000)
+            .prefix("max iterations "),
+    );
+    ui.add(
+        egui::DragValue::new(&mut s.max_evaluations)
+            .range(1..=1_000_000)
+            .prefix("max simulations "),
+    );
+    ui.add(
+        egui::DragValue::new(&mut s.gradient_tolerance)
+            .range(0.0..=1.0)
+            .speed(1e-6)
+            .custom_formatter(|v, _| format!("{v:.1e}"))
+            .prefix("gradient tolerance "),
+    );
+    ui.add(
+        egui::DragValue::new(&mut s.objective_tolerance)
+            .range(0.0..=1.0)
+            .speed(1e-9)
+            .custom_formatter(|v, _| format!("{v:.1e}"))
+            .prefix("objective tolerance "),
+    );
+    let mut auto = s.fd_step == FdStep::Auto;
+    ui.checkbox(&mut auto, "finite-difference step from the noise")
+        .on_hover_text("measured at the start point (Moré & Wild); off: one fixed step");
+    match (auto, s.fd_step) {
+        (true, _) => s.fd_step = FdStep::Auto,
+        (false, FdStep::Auto) => s.fd_step = FdStep::Fixed(1e-3),
+        (false, FdStep::Fixed(mut h)) => {
+            ui.add(
+                egui::DragValue::new(&mut h)
+                    .range(1e-12..=1.0)
+                    .speed(1e-4)
+                    .custom_formatter(|v, _| format!("{v:.1e}"))
+                    .prefix("step "),
+            );
+            s.fd_step = FdStep::Fixed(h);
+        }
+    }
+}
+
+/// The bundled presets: (study name, path), by file name.
+fn bundled_presets(dir: &Path) -> Vec<(String, PathBuf)> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    paths
+        .into_iter()
+        .filter_map(|p| crate::study::Study::load(&p).ok().map(|s| (s.name, p)))
+        .collect()
+}
+
+/// Writes the part of a screenshot inside `rect` (points) as a PNG.
+fn write_png(
+    image: &egui::ColorImage,
+    rect: egui::Rect,
+    ppp: f32,
+    path: &Path,
+) -> crate::Result<()> {
+    let full = egui::Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(image.size[0] as f32, image.size[1] as f32) / ppp,
+    );
+    let part = image.region(&rect.intersect(full), Some(ppp));
+    let rgba: Vec<u8> = part.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let mut png = Vec::new();
+    use image::ImageEncoder;
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(
+            &rgba,
+            part.size[0] as u32,
+            part.size[1] as u32,
+            image::ExtendedColorType::Rgba8,
+        )
+        .map_err(|e| Error::in_file(path, None, format!("cannot encode the plots: {e}")))?;
+    crate::output::write_atomic(path, &png)
+}
+
+/// Whether a window can be opened (winit's own test: an X11 or Wayland display is named).
+pub fn display_available() -> bool {
+    let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());
+    set("DISPLAY") || set("WAYLAND_DISPLAY") || set("WAYLAND_SOCKET")
+}
+
+/// Opens the window on `preset` (else the last preset, else the bundled classic takeoff) and runs it until it is
+/// closed.
+pub fn run(preset: Option<PathBuf>) -> Result<(), String> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("gyrolab")
+            .with_app_id("gyrolab")
+            .with_inner_size([1440.0, 900.0])
+            .with_min_inner_size([960.0, 640.0])
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Glow,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "gyrolab",
+        options,
+        Box::new(move |cc| {
+            let memory = cc
+                .storage
+                .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
+                .unwrap_or_default();
+            let mut app = Workbench::new(memory, Path::new("presets"));
+            app.open_first(preset);
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| e.to_string())
+}
+
+impl eframe::App for Workbench {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        Workbench::ui(self, ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.memory);
+    }
+}

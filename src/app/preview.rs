@@ -1,0 +1,133 @@
+//! The live preview: the BET flight of the procedure being edited, flown on a thread of its own so that a drag
+//! never waits for it. Only the newest request is flown; requests that arrive meanwhile replace each other.
+
+use crate::study::{Evaluation, Study};
+use std::sync::mpsc;
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread;
+use std::time::{Duration, Instant};
+
+struct Request {
+    study: Arc<Study>,
+    params: Vec<f64>,
+    asked: Instant,
+    ctx: egui::Context,
+}
+
+#[derive(Default)]
+struct Slot {
+    request: Option<Request>,
+    closed: bool,
+}
+
+/// A previewed flight.
+pub struct Flown {
+    pub params: Vec<f64>,
+    pub result: Result<Evaluation, String>,
+    asked: Instant,
+}
+
+#[derive(Default)]
+pub struct Preview {
+    shared: Arc<(Mutex<Slot>, Condvar)>,
+    results: Option<mpsc::Receiver<Flown>>,
+    worker: Option<thread::JoinHandle<()>>,
+    /// The newest flight received.
+    pub latest: Option<Flown>,
+    /// From the edit to the first frame that shows its flight.
+    pub latency: Option<Duration>,
+    /// Parameters asked for and not yet shown.
+    pending: Option<Vec<f64>>,
+}
+
+impl Preview {
+    /// Asks for the flight of `params` (the worker starts on the first request).
+    pub fn request(&mut self, ctx: &egui::Context, study: Arc<Study>, params: &[f64]) {
+        if self.worker.is_none() {
+            let (tx, rx) = mpsc::channel();
+            let shared = self.shared.clone();
+            self.worker = Some(
+                thread::Builder::new()
+                    .name("preview".into())
+                    .spawn(move || fly_requests(&shared, &tx))
+                    .expect("the preview thread starts"),
+            );
+            self.results = Some(rx);
+        }
+        let (slot, wake) = &*self.shared;
+        slot.lock().expect("preview slot").request = Some(Request {
+            study,
+            params: params.to_vec(),
+            asked: Instant::now(),
+            ctx: ctx.clone(),
+        });
+        wake.notify_one();
+        self.pending = Some(params.to_vec());
+    }
+
+    /// Takes the flights that arrived; returns whether there was one.
+    pub fn poll(&mut self) -> bool {
+        let Some(rx) = &self.results else {
+            return false;
+        };
+        let mut arrived = false;
+        while let Ok(flown) = rx.try_recv() {
+            if self.pending.as_ref() == Some(&flown.params) {
+                self.pending = None;
+            }
+            self.latency = Some(flown.asked.elapsed());
+            self.latest = Some(flown);
+            arrived = true;
+        }
+        arrived
+    }
+
+    /// Whether a requested flight has not arrived yet.
+    pub fn is_busy(&self) -> bool {
+        self.pending.is_some()
+    }
+}
+
+impl Drop for Preview {
+    fn drop(&mut self) {
+        let (slot, wake) = &*self.shared;
+        if let Ok(mut s) = slot.lock() {
+            s.closed = true;
+        }
+        wake.notify_one();
+        if let Some(worker) = self.worker.take() {
+            let _ = worker.join();
+        }
+    }
+}
+
+fn fly_requests(shared: &(Mutex<Slot>, Condvar), results: &mpsc::Sender<Flown>) {
+    let (slot, wake) = shared;
+    loop {
+        let request = {
+            let mut s = slot.lock().expect("preview slot");
+            loop {
+                if s.closed {
+                    return;
+                }
+                if let Some(r) = s.request.take() {
+                    break r;
+                }
+                s = wake.wait(s).expect("preview slot");
+            }
+        };
+        let result = request
+            .study
+            .evaluate(&request.params)
+            .map_err(|e| e.to_string());
+        let flown = Flown {
+            params: request.params,
+            result,
+            asked: request.asked,
+        };
+        if results.send(flown).is_err() {
+            return;
+        }
+        request.ctx.request_repaint();
+    }
+}

@@ -1,0 +1,466 @@
+//! What the runs produced: the flights kept for comparison, the latest simulation or optimization with its
+//! plots and table, the comparison of two flights as the paper's figures, and the export of the results.
+
+use super::plots::{
+    self, COLLECTIVE, HEIGHT, OPTIMIZED, PATH, ROTOR_SPEED, SHAFT_TILT, START, Series,
+};
+use crate::error::Result;
+use crate::headless::{self, Fidelity};
+use crate::optim::IterationRecord;
+use crate::output::prepare_dir;
+use crate::study::optimize::Optimization;
+use crate::study::{Evaluation, Study};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Most flights kept for comparison.
+const KEPT: usize = 24;
+
+/// A flown procedure, kept for comparison.
+pub struct Flight {
+    pub name: String,
+    pub study: Arc<Study>,
+    pub evaluation: Evaluation,
+}
+
+/// The latest finished run.
+pub enum Latest {
+    Simulation {
+        study: Arc<Study>,
+        evaluation: Evaluation,
+    },
+    Optimization {
+        study: Arc<Study>,
+        optimization: Box<Optimization>,
+    },
+}
+
+#[derive(Default)]
+pub struct Results {
+    pub flights: Vec<Flight>,
+    pub latest: Option<Latest>,
+    /// The two flights compared (indices into `flights`).
+    pub compare: (usize, usize),
+    runs: usize,
+}
+
+impl Results {
+    pub fn add_simulation(&mut self, study: Arc<Study>, evaluation: Evaluation) {
+        self.runs += 1;
+        let name = format!("simulation {}", self.runs);
+        self.keep(name, &study, evaluation.clone());
+        let last = self.flights.len() - 1;
+        self.compare = (last.saturating_sub(1), last);
+        self.latest = Some(Latest::Simulation { study, evaluation });
+    }
+
+    pub fn add_optimization(&mut self, study: Arc<Study>, optimization: Box<Optimization>) {
+        self.runs += 1;
+        let n = self.runs;
+        self.keep(format!("start {n}"), &study, optimization.initial.clone());
+        self.keep(
+            format!("optimized {n}"),
+            &study,
+            optimization.optimized.clone(),
+        );
+        let last = self.flights.len() - 1;
+        self.compare = (last - 1, last);
+        self.latest = Some(Latest::Optimization {
+            study,
+            optimization,
+        });
+    }
+
+    /// The optimum of the latest run, when it was an optimization.
+    pub fn optimized_params(&self) -> Option<Vec<f64>> {
+        match &self.latest {
+            Some(Latest::Optimization { optimization, .. }) => {
+                Some(optimization.optimized.params.clone())
+            }
+            _ => None,
+        }
+    }
+
+    fn keep(&mut self, name: String, study: &Arc<Study>, evaluation: Evaluation) {
+        if self.flights.len() == KEPT {
+            self.flights.remove(0);
+        }
+        self.flights.push(Flight {
+            name,
+            study: study.clone(),
+            evaluation,
+        });
+    }
+
+    /// Writes the latest run's files into `dir`, as the headless command would: summary.json and
+    /// trajectory.csv for a simulation; result.json and the two trajectories for an optimization.
+    pub fn export(&self, dir: &Path) -> Result<()> {
+        prepare_dir(dir)?;
+        match &self.latest {
+            None => Err(crate::Error::input("there is no result to export yet")),
+            Some(Latest::Simulation { study, evaluation }) => {
+                headless::write_simulation(dir, study, evaluation, Fidelity::Bet)
+            }
+            Some(Latest::Optimization {
+                study,
+                optimization,
+            }) => headless::write_optimization(dir, study, optimization),
+        }
+    }
+
+    /// The latest run's plots and table; `live` is the objective history of an optimization still running.
+    pub fn ui(&self, ui: &mut egui::Ui, live: Option<&[IterationRecord]>) {
+        let Some(latest) = &self.latest else {
+            if let Some(history) = live {
+                objective_plot(ui, history, 300.0);
+            } else {
+                ui.label("Run a simulation (F5) or an optimization (F6) to see its results here.");
+            }
+            return;
+        };
+        let (study, flights, history): (&Study, Vec<Series>, &[IterationRecord]) = match latest {
+            Latest::Simulation { study, evaluation } => (
+                study,
+                vec![Series {
+                    name: "simulation",
+                    trajectory: &evaluation.trajectory,
+                    color: plots::SIMULATION,
+                }],
+                &[],
+            ),
+            Latest::Optimization {
+                study,
+                optimization,
+            } => (
+                study,
+                vec![
+                    Series {
+                        name: "start",
+                        trajectory: &optimization.initial.trajectory,
+                        color: START,
+                    },
+                    Series {
+                        name: "optimized",
+                        trajectory: &optimization.optimized.trajectory,
+                        color: OPTIMIZED,
+                    },
+                ],
+                &optimization.outcome.iterations,
+            ),
+        };
+        let history = live.unwrap_or(history);
+        summary_line(ui, latest);
+        let target = study.sim.target_distance_m;
+        let h = plots::row_height(ui, 3, 150.0);
+        ui.columns(2, |cols| {
+            plots::flight_plot(&mut cols[0], "results path", h, PATH, &flights, |p| {
+                plots::target_line(p, target)
+            });
+            plots::flight_plot(&mut cols[1], "results height", h, HEIGHT, &flights, |_| {});
+            plots::flight_plot(
+                &mut cols[0],
+                "results rotor",
+                h,
+                ROTOR_SPEED,
+                &flights,
+                |_| {},
+            );
+            forces_plot(&mut cols[1], &flights, h);
+            controls_plot(&mut cols[0], &flights, h);
+            objective_plot(&mut cols[1], history, h);
+        });
+        egui::ScrollArea::vertical()
+            .id_salt("results table")
+            .show(ui, |ui| table(ui, latest));
+    }
+
+    /// Two flights side by side, as the paper's figures: the procedures, the paths, the heights, the rotor.
+    pub fn compare_ui(&mut self, ui: &mut egui::Ui) {
+        if self.flights.is_empty() {
+            ui.label("Flights appear here as you run them; pick two to compare.");
+            return;
+        }
+        let last = self.flights.len() - 1;
+        let (mut a, mut b) = (self.compare.0.min(last), self.compare.1.min(last));
+        ui.horizontal(|ui| {
+            for (label, pick) in [("Flight A", &mut a), ("Flight B", &mut b)] {
+                egui::ComboBox::from_label(label)
+                    .selected_text(&self.flights[*pick].name)
+                    .show_ui(ui, |ui| {
+                        for (i, f) in self.flights.iter().enumerate() {
+                            ui.selectable_value(pick, i, &f.name);
+                        }
+                    });
+            }
+        });
+        self.compare = (a, b);
+        let (fa, fb) = (&self.flights[a], &self.flights[b]);
+        let flights = [
+            Series {
+                name: &fa.name,
+                trajectory: &fa.evaluation.trajectory,
+                color: START,
+            },
+            Series {
+                name: &fb.name,
+                trajectory: &fb.evaluation.trajectory,
+                color: OPTIMIZED,
+            },
+        ];
+        let h = plots::row_height(ui, 3, 120.0);
+        let target = fb.study.sim.target_distance_m;
+        ui.columns(2, |cols| {
+            plots::flight_plot(
+                &mut cols[0],
+                "compare tilt",
+                h,
+                SHAFT_TILT,
+                &flights,
+                |_| {},
+            );
+            plots::flight_plot(
+                &mut cols[1],
+                "compare collective",
+                h,
+                COLLECTIVE,
+                &flights,
+                |_| {},
+            );
+            plots::flight_plot(&mut cols[0], "compare path", h, PATH, &flights, |p| {
+                plots::target_line(p, target)
+            });
+            plots::flight_plot(&mut cols[1], "compare height", h, HEIGHT, &flights, |_| {});
+            plots::flight_plot(
+                &mut cols[0],
+                "compare rotor",
+                h,
+                ROTOR_SPEED,
+                &flights,
+                |_| {},
+            );
+            cols[1].vertical(|ui| comparison_table(ui, fa, fb));
+        });
+    }
+}
+
+fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
+    match latest {
+        Latest::Simulation { study, evaluation } => {
+            ui.heading(format!(
+                "Simulation: H({:.0} m) = {:.3} m",
+                study.sim.target_distance_m, evaluation.objective_m
+            ));
+        }
+        Latest::Optimization {
+            study,
+            optimization: o,
+        } => {
+            ui.heading(format!(
+                "Optimization: H({:.0} m) {:.3} m to {:.3} m ({:+.3} m)",
+                study.sim.target_distance_m,
+                o.initial.objective_m,
+                o.optimized.objective_m,
+                o.optimized.objective_m - o.initial.objective_m
+            ));
+            ui.label(format!(
+                "{} iterations, {} simulations, {:.2} s; stopped: {}",
+                o.outcome.iterations.len().saturating_sub(1),
+                o.outcome.evaluations,
+                o.wall_time_s,
+                o.outcome.stop.describe()
+            ));
+        }
+    }
+}
+
+fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
+    ui.vertical(|ui| {
+        ui.strong("Forces");
+        Plot::new("results forces")
+            .height(height)
+            .legend(Legend::default())
+            .x_axis_label("t [s]")
+            .y_axis_label("force [N]")
+            .show(ui, |plot| {
+                let styles = [
+                    egui_plot::LineStyle::Solid,
+                    egui_plot::LineStyle::dashed_loose(),
+                ];
+                for (f, style) in flights.iter().rev().zip(styles) {
+                    for (k, (name, force)) in plots::FORCES.iter().enumerate() {
+                        let points: PlotPoints = f
+                            .trajectory
+                            .samples
+                            .iter()
+                            .map(|s| [s.t, force(s)])
+                            .collect();
+                        let shade = [1.0, 0.75, 0.5][k];
+                        plot.line(
+                            Line::new(format!("{name} ({})", f.name), points)
+                                .color(f.color.gamma_multiply(shade))
+                                .style(style),
+                        );
+                    }
+                }
+            });
+    });
+}
+
+fn controls_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
+    ui.vertical(|ui| {
+        ui.strong("Procedure φ_R(t), θ₀(t)");
+        Plot::new("results controls")
+            .height(height)
+            .legend(Legend::default())
+            .x_axis_label("t [s]")
+            .y_axis_label("[deg]")
+            .show(ui, |plot| {
+                for f in flights {
+                    plot.line(
+                        plots::line(format!("φ_R ({})", f.name), f.trajectory, SHAFT_TILT.point)
+                            .color(f.color),
+                    );
+                    plot.line(
+                        plots::line(format!("θ₀ ({})", f.name), f.trajectory, COLLECTIVE.point)
+                            .color(f.color)
+                            .style(egui_plot::LineStyle::dashed_loose()),
+                    );
+                }
+            });
+    });
+}
+
+fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
+    ui.vertical(|ui| {
+        ui.strong("Objective per iteration");
+        Plot::new("results objective")
+            .height(height)
+            .x_axis_label("iteration")
+            .y_axis_label("H(X) [m]")
+            .show(ui, |plot| {
+                let points: Vec<[f64; 2]> = history
+                    .iter()
+                    .map(|it| [it.iteration as f64, it.value])
+                    .collect();
+                plot.line(Line::new("H(X)", points.clone()).color(OPTIMIZED));
+                plot.points(
+                    Points::new("iterations", points)
+                        .radius(3.0)
+                        .color(OPTIMIZED),
+                );
+            });
+    });
+}
+
+fn table(ui: &mut egui::Ui, latest: &Latest) {
+    match latest {
+        Latest::Simulation { study, evaluation } => {
+            egui::Grid::new("simulation table")
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.strong("parameter");
+                    ui.strong("value");
+                    ui.end_row();
+                    for (p, v) in study.parameters.iter().zip(&evaluation.params) {
+                        ui.label(&p.name);
+                        ui.label(format!("{v:.3}"));
+                        ui.end_row();
+                    }
+                    flight_rows(ui, study, &[evaluation]);
+                });
+        }
+        Latest::Optimization {
+            study,
+            optimization: o,
+        } => {
+            egui::Grid::new("optimization table")
+                .striped(true)
+                .show(ui, |ui| {
+                    for head in ["parameter", "start", "optimized", "∂H/∂p [m/unit]", "box"] {
+                        ui.strong(head);
+                    }
+                    ui.end_row();
+                    for (i, p) in study.parameters.iter().enumerate() {
+                        ui.label(&p.name);
+                        ui.label(format!("{:.3}", o.initial.params[i]));
+                        ui.label(format!("{:.3}", o.optimized.params[i]));
+                        ui.label(
+                            o.outcome
+                                .gradient
+                                .as_ref()
+                                .map_or("–".into(), |g| format!("{:.2e}", g[i])),
+                        );
+                        ui.label(format!("{} … {}", p.min, p.max));
+                        ui.end_row();
+                    }
+                    flight_rows(ui, study, &[&o.initial, &o.optimized]);
+                    for a in &o.outcome.active {
+                        ui.label("active constraint");
+                        ui.label(&a.name);
+                        ui.label(format!("multiplier {:.4} m/unit", a.multiplier));
+                        ui.end_row();
+                    }
+                });
+        }
+    }
+}
+
+/// Rows of the numbers a pilot reads off a flight.
+fn flight_rows(ui: &mut egui::Ui, study: &Study, evals: &[&Evaluation]) {
+    let rows: [(String, fn(&Evaluation) -> String); 4] = [
+        (
+            format!("H({:.0} m) [m]", study.sim.target_distance_m),
+            |e| format!("{:.3}", e.objective_m),
+        ),
+        ("liftoff [m]".into(), |e| {
+            e.trajectory
+                .liftoff
+                .map_or("none".into(), |c| format!("{:.1}", c.x))
+        }),
+        ("rotor min–max [rpm]".into(), |e| {
+            format!(
+                "{:.0}–{:.0}",
+                e.trajectory.min_rotor_rpm(),
+                e.trajectory.max_rotor_rpm()
+            )
+        }),
+        ("constraints".into(), |e| {
+            if e.feasible {
+                "hold".into()
+            } else {
+                "broken".into()
+            }
+        }),
+    ];
+    for (name, value) in rows {
+        ui.label(name);
+        for e in evals {
+            ui.label(value(e));
+        }
+        ui.end_row();
+    }
+}
+
+fn comparison_table(ui: &mut egui::Ui, a: &Flight, b: &Flight) {
+    ui.strong("Comparison");
+    egui::Grid::new("comparison table")
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("");
+            ui.strong(&a.name);
+            ui.strong(&b.name);
+            ui.end_row();
+            let names: Vec<&str> = a.study.parameters.iter().map(|p| p.name.as_str()).collect();
+            let same = names.iter().eq(b.study.parameters.iter().map(|p| &p.name));
+            if same {
+                for (i, n) in names.iter().enumerate() {
+                    ui.label(*n);
+                    ui.label(format!("{:.3}", a.evaluation.params[i]));
+                    ui.label(format!("{:.3}", b.evaluation.params[i]));
+                    ui.end_row();
+                }
+            }
+            flight_rows(ui, &b.study, &[&a.evaluation, &b.evaluation]);
+        });
+}

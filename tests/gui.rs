@@ -1,0 +1,278 @@
+//! The workbench driven as a user drives it (egui_kittest): pick a preset, press Simulate, drag a handle, undo,
+//! optimize, stop, drop a broken preset on the window. The numbers it shows are checked against the headless
+//! study, which the rest of the suite checks against physics.
+
+use egui::{Key, Modifiers, Pos2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use gyrolab::app::results::Latest;
+use gyrolab::app::{Memory, Rerun, Tab, Workbench};
+use gyrolab::control::Curve;
+use gyrolab::optim::StopReason;
+use gyrolab::study::Study;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+fn presets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("presets")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gyrolab-gui-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The window on the classic takeoff, 1440 × 900 points.
+fn workbench() -> Harness<'static, Workbench> {
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.open(&presets().join("classic.toml"));
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    h.run_ok();
+    h
+}
+
+/// Steps frames until `done` holds (the runs are on other threads); two minutes at most.
+fn wait_for(h: &mut Harness<Workbench>, what: &str, done: impl Fn(&Workbench) -> bool) {
+    let start = Instant::now();
+    loop {
+        h.step();
+        if done(h.state()) {
+            break;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "timed out waiting for {what}"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.run_ok();
+}
+
+fn wait_for_preview(h: &mut Harness<Workbench>) {
+    wait_for(h, "the preview", |w| {
+        !w.preview.is_busy() && w.preview.latest.is_some()
+    });
+}
+
+fn params(h: &Harness<Workbench>) -> Vec<f64> {
+    h.state().doc.as_ref().unwrap().draft.params.clone()
+}
+
+#[test]
+fn picking_a_scenario_and_simulating_shows_the_flight() {
+    let mut h = workbench();
+    h.get_by_label("Scenario").click();
+    h.run_ok();
+    h.get_by_label("Jump takeoff").click();
+    h.run_ok();
+    let doc = h.state().doc.as_ref().unwrap();
+    assert_eq!(doc.loaded().name, "Jump takeoff");
+
+    h.get_by_label("Simulate").click();
+    wait_for(&mut h, "the simulation", |w| !w.is_running());
+    assert_eq!(h.state().memory.tab, Tab::Results);
+    let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
+        panic!("no simulation result: {:?}", h.state().error);
+    };
+    // The window flies exactly what the headless command flies.
+    let study = Study::load(&presets().join("jump.toml")).unwrap();
+    let expected = study.evaluate(&study.parameter_values()).unwrap();
+    assert_eq!(evaluation.objective_m, expected.objective_m);
+    let heading = format!("Simulation: H(100 m) = {:.3} m", expected.objective_m);
+    h.get_by_label(&heading);
+}
+
+#[test]
+fn dragging_the_ramp_handle_sets_d1_and_f1_and_undo_takes_it_back() {
+    let mut h = workbench();
+    wait_for_preview(&mut h);
+    let start = params(&h);
+    assert_eq!(start, vec![4.0, 16.0, 3.0]);
+    let transform = h
+        .state()
+        .editor
+        .transforms
+        .iter()
+        .find(|(c, _)| *c == Curve::PhiR)
+        .map(|(_, t)| *t)
+        .expect("the φ_R plot is drawn");
+    let at = |t: f64, v: f64| transform.position_from_point(&egui_plot::PlotPoint::new(t, v));
+    let (from, to): (Pos2, Pos2) = (at(4.0, 16.0), at(6.0, 12.0));
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=8 {
+        h.hover_at(from.lerp(to, k as f32 / 8.0));
+        h.step();
+    }
+    h.drop_at(to);
+    h.step();
+    h.run_ok();
+
+    // One screen point is about 0.02 s and 0.05 deg at this size; the handle snaps to 0.01.
+    let moved = params(&h);
+    assert!((moved[0] - 6.0).abs() < 0.05, "D1 = {}", moved[0]);
+    assert!((moved[1] - 12.0).abs() < 0.1, "F1 = {}", moved[1]);
+    assert_eq!(moved[2], start[2], "F2 is not on this handle");
+    // The numeric field follows the handle, and the preview flies the new procedure.
+    h.get_by_value(&format!("D1 = {:.2} s", moved[0]));
+    wait_for_preview(&mut h);
+    let flown = h.state().preview.latest.as_ref().unwrap();
+    assert_eq!(flown.params, moved);
+    let study = Study::load(&presets().join("classic.toml")).unwrap();
+    let expected = study.evaluate(&moved).unwrap().objective_m;
+    assert_eq!(flown.result.as_ref().unwrap().objective_m, expected);
+
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(
+        params(&h),
+        start,
+        "undo restores the procedure before the drag"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run_ok();
+    assert_eq!(params(&h), moved, "redo replays the drag");
+}
+
+#[test]
+fn optimizing_improves_the_objective_and_the_table_shows_it() {
+    let mut h = workbench();
+    h.get_by_label("Optimize").click();
+    h.step();
+    assert!(h.state().is_running());
+    wait_for(&mut h, "the optimization", |w| !w.is_running());
+    let Some(Latest::Optimization {
+        optimization: o, ..
+    }) = &h.state().results.latest
+    else {
+        panic!("no optimization result: {:?}", h.state().error);
+    };
+    let (start, end) = (o.initial.objective_m, o.optimized.objective_m);
+    assert!(end > start + 1.0, "H(X) {start} -> {end}");
+    let values: Vec<f64> = o.outcome.iterations.iter().map(|it| it.value).collect();
+    assert!(values.windows(2).all(|w| w[1] >= w[0]), "{values:?}");
+    assert!(o.optimized.feasible);
+    let optimum = o.optimized.params.clone();
+    h.get_by_label_contains(&format!("{start:.3} m to {end:.3} m"));
+    // The comparison pairs the start and the optimum.
+    h.get_by_label("Compare").click();
+    h.run_ok();
+    for flight in ["start 1", "optimized 1"] {
+        assert!(h.query_all_by_label(flight).count() >= 1, "{flight} is listed");
+    }
+    // Taking the optimum into the editor makes it the draft.
+    h.get_by_label("Results").click();
+    h.run_ok();
+    h.get_by_label("Use the optimized procedure in the editor")
+        .click();
+    h.run_ok();
+    assert_eq!(params(&h), optimum);
+}
+
+#[test]
+fn stop_ends_an_optimization_with_the_best_procedure_found() {
+    let mut h = workbench();
+    h.state_mut().open(&presets().join("jump.toml"));
+    h.run_ok();
+    h.get_by_label("Optimize").click();
+    wait_for(&mut h, "two iterations", |w| {
+        w.job
+            .as_ref()
+            .is_some_and(|j| j.progress.iterations.len() >= 3)
+    });
+    let asked = Instant::now();
+    h.get_by_label("Stop").click();
+    wait_for(&mut h, "the stop", |w| !w.is_running());
+    eprintln!(
+        "stopped {:.0} ms after Stop",
+        asked.elapsed().as_secs_f64() * 1e3
+    );
+    let Some(Latest::Optimization {
+        optimization: o, ..
+    }) = &h.state().results.latest
+    else {
+        panic!("no result kept: {:?}", h.state().error);
+    };
+    assert_eq!(o.outcome.stop, StopReason::Cancelled);
+    assert!(o.optimized.objective_m > o.initial.objective_m);
+    // The best point found, which may be a line-search point beyond the last iteration.
+    let last = o.outcome.iterations.last().unwrap().value;
+    assert!(o.outcome.value >= last, "{} < {last}", o.outcome.value);
+    assert_eq!(o.optimized.params, o.outcome.x);
+}
+
+/// A file dropped on the window.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_malformed_preset_shows_its_error_and_changes_nothing() {
+    let mut h = workbench();
+    h.state_mut().doc.as_mut().unwrap().draft.params[0] = 5.0;
+    h.run_ok();
+    let dir = scratch("malformed");
+    let bad = dir.join("broken.toml");
+    let good = std::fs::read_to_string(presets().join("classic.toml")).unwrap();
+    let line = 1 + good
+        .lines()
+        .position(|l| l.starts_with("target_distance_m"))
+        .unwrap();
+    let text = good.replace("target_distance_m = 200.0", "target_distance_m = \"far\"");
+    std::fs::write(&bad, text).unwrap();
+
+    h.input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(Dropped(bad.clone())));
+    h.run_ok();
+    let w = h.state();
+    let error = w.error.as_ref().expect("an error is shown");
+    let place = format!("broken.toml:{line}");
+    assert!(error.contains(&place), "{error}");
+    h.get_by_label_contains(&place);
+    let doc = w.doc.as_ref().unwrap();
+    assert!(doc.path.ends_with("classic.toml"), "the open study stays");
+    assert_eq!(doc.draft.params, vec![5.0, 16.0, 3.0], "the edit stays");
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_run_is_recorded_for_rerun_when_asked_and_exported_as_files() {
+    let dir = scratch("record");
+    let mut h = workbench();
+    let rrd = dir.join("run.rrd");
+    h.state_mut().memory.rerun = Rerun::File(rrd.clone());
+    h.get_by_label("Simulate").click();
+    wait_for(&mut h, "the simulation", |w| !w.is_running());
+    assert!(h.state().error.is_none(), "{:?}", h.state().error);
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
+
+    let out = dir.join("export");
+    h.state_mut().export(&out);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    assert!(csv.starts_with("t_s,x_m,z_m"));
+    let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
+        panic!("no simulation");
+    };
+    assert_eq!(
+        summary["objective_m"].as_f64(),
+        Some(evaluation.objective_m)
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
