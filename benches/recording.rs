@@ -17,13 +17,14 @@ fn recording(c: &mut Criterion) {
     let params = study.parameter_values();
     let file = std::env::temp_dir().join(format!("gyrolab-bench-{}.rrd", std::process::id()));
     let target = Target::File(file.clone());
+    let go = AtomicBool::new(false);
     let mut group = c.benchmark_group("recording");
     group.sample_size(20);
     group.bench_function("classic flight, no sink", |b| {
         b.iter(|| {
             black_box(
                 study
-                    .fly("simulation", &params, &mut |_: &RunEvent| {})
+                    .fly("simulation", &params, &mut |_: &RunEvent| {}, &go)
                     .unwrap(),
             )
         })
@@ -31,7 +32,9 @@ fn recording(c: &mut Criterion) {
     group.bench_function("classic flight, recorded", |b| {
         b.iter(|| {
             let mut recorder = Recorder::open(&target, &study).unwrap();
-            let e = study.fly("simulation", &params, &mut recorder).unwrap();
+            let e = study
+                .fly("simulation", &params, &mut recorder, &go)
+                .unwrap();
             recorder.close().unwrap();
             black_box(e)
         })

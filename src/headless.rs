@@ -233,6 +233,7 @@ pub fn simulate(
         "simulation",
         &study.parameter_values(),
         &mut Recording::sink(&mut recording),
+        &AtomicBool::new(false),
     );
     let eval = Recording::close(recording, run, &warn)?;
     write_simulation(out, &study, &eval, fidelity)?;

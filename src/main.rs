@@ -11,8 +11,7 @@ use std::process::ExitCode;
 #[command(
     name = "gyrolab",
     version,
-    about = "Simulate and optimize the takeoff of a light gyroplane",
-    args_conflicts_with_subcommands = true
+    about = "Simulate and optimize the takeoff of a light gyroplane"
 )]
 struct Cli {
     /// Run a study without a window.
@@ -130,6 +129,11 @@ fn run(cli: Cli) -> Result<()> {
         }
         return run_default_study(cli.preset);
     };
+    if cli.preset.is_some() {
+        return Err(Error::input(
+            "a subcommand takes its preset after it: gyrolab --headless simulate PRESET --out DIR",
+        ));
+    }
     if !cli.headless {
         return Err(Error::input(
             "subcommands run without a window: add --headless",

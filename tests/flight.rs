@@ -96,6 +96,7 @@ fn energy_is_conserved_with_aerodynamics_off() {
         aircraft: &s.aircraft,
         scenario: &run,
         procedure: &procedure,
+        stop: None,
     };
     let ac = &s.aircraft;
     let energy = |y: &[f64; 6]| {
@@ -146,6 +147,7 @@ fn rotor_spin_down_matches_the_energy_balance() {
         aircraft: &s.aircraft,
         scenario: &run,
         procedure: &procedure,
+        stop: None,
     };
     let t = sim.run().expect("runs");
     let inertia = s.aircraft.rotor.spec.inertia_kgm2;

@@ -164,7 +164,10 @@ fn optimizing_improves_the_objective_and_the_table_shows_it() {
     h.get_by_label("Compare").click();
     h.run_ok();
     for flight in ["start 1", "optimized 1"] {
-        assert!(h.query_all_by_label(flight).count() >= 1, "{flight} is listed");
+        assert!(
+            h.query_all_by_label(flight).count() >= 1,
+            "{flight} is listed"
+        );
     }
     // Taking the optimum into the editor makes it the draft.
     h.get_by_label("Results").click();

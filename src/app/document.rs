@@ -69,6 +69,11 @@ impl Document {
         &self.loaded
     }
 
+    /// The study as loaded, beside the draft to edit.
+    pub fn loaded_and_draft(&mut self) -> (&Study, &mut Draft) {
+        (&self.loaded, &mut self.draft)
+    }
+
     /// Whether the draft differs from the file.
     pub fn is_modified(&self) -> bool {
         self.draft.params != self.loaded.parameter_values()
@@ -190,15 +195,18 @@ impl Document {
 mod tests {
     use super::*;
 
+    /// A copy of the classic preset with its aircraft and airfoils, laid out as in the repository.
     fn copy_of_classic(dir: &Path) -> PathBuf {
-        let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
-        std::fs::create_dir_all(dir.join("aircraft")).unwrap();
-        for f in std::fs::read_dir(presets.join("aircraft")).unwrap() {
-            let f = f.unwrap().path();
-            std::fs::copy(&f, dir.join("aircraft").join(f.file_name().unwrap())).unwrap();
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+        for folder in ["presets/aircraft", "assets/airfoils"] {
+            std::fs::create_dir_all(dir.join(folder)).unwrap();
+            for f in std::fs::read_dir(repo.join(folder)).unwrap() {
+                let f = f.unwrap().path();
+                std::fs::copy(&f, dir.join(folder).join(f.file_name().unwrap())).unwrap();
+            }
         }
-        let path = dir.join("classic.toml");
-        std::fs::copy(presets.join("classic.toml"), &path).unwrap();
+        let path = dir.join("presets/classic.toml");
+        std::fs::copy(repo.join("presets/classic.toml"), &path).unwrap();
         path
     }
 
@@ -264,7 +272,7 @@ mod tests {
         let err = doc.save_as(&path).unwrap_err().to_string();
         assert!(err.contains("parameters.D1.start"), "{err}");
         assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
-        let leftovers = std::fs::read_dir(&dir).unwrap().count();
+        let leftovers = std::fs::read_dir(path.parent().unwrap()).unwrap().count();
         assert_eq!(leftovers, 2, "only classic.toml and aircraft/ remain");
         std::fs::remove_dir_all(dir).unwrap();
     }

@@ -110,7 +110,7 @@ impl Editor {
                         .width(2.0),
                 );
                 plot.points(
-                    Points::new("handles", positions.clone())
+                    Points::new("", positions.clone())
                         .radius(6.0)
                         .filled(true)
                         .color(HANDLE)
@@ -133,9 +133,7 @@ impl Editor {
                             positions[i][0],
                             positions[i][1] - (n as f64 + 1.0) * view.line_height(),
                         );
-                        plot.text(
-                            Text::new("", p, format!("{name}: +{excess:.2}")).color(LIMIT),
-                        );
+                        plot.text(Text::new("", p, format!("{name}: +{excess:.2}")).color(LIMIT));
                     }
                 }
                 let near = |p: egui::Pos2| {
@@ -281,14 +279,11 @@ fn box_of(study: &Study, h: &Handle, at: [f64; 2]) -> Polygon<'static> {
     let (v0, v1) = h
         .value_param
         .map_or((at[1] - 0.2, at[1] + 0.2), |j| (p[j].min, p[j].max));
-    let names: Vec<&str> = h.params().map(|i| p[i].name.as_str()).collect();
-    Polygon::new(
-        format!("box of {}", names.join(", ")),
-        vec![[t0, v0], [t1, v0], [t1, v1], [t0, v1]],
-    )
-    .fill_color(BOX)
-    .stroke(egui::Stroke::NONE)
-    .allow_hover(false)
+    // Unnamed, so that it stays out of the legend; the fields' hover text names the boxes.
+    Polygon::new("", vec![[t0, v0], [t1, v0], [t1, v1], [t0, v1]])
+        .fill_color(BOX)
+        .stroke(egui::Stroke::NONE)
+        .allow_hover(false)
 }
 
 /// The steepest ramps the rate limit allows from the start of the ramp that `h` ends, up and down.
@@ -365,7 +360,7 @@ fn snap(x: f64) -> f64 {
 /// The numeric fields of the parameters, the broken constraints and the preview's numbers.
 fn parameter_fields(ui: &mut egui::Ui, doc: &mut Document, preview: &Preview) {
     ui.heading("Design parameters");
-    let study = doc.loaded().clone();
+    let (study, draft) = doc.loaded_and_draft();
     egui::Grid::new("parameter fields")
         .num_columns(2)
         .striped(true)
@@ -375,7 +370,7 @@ fn parameter_fields(ui: &mut egui::Ui, doc: &mut Document, preview: &Preview) {
                 ui.label(&p.name)
                     .on_hover_text(study.scenario.describe(&p.name));
                 ui.add(
-                    DragValue::new(&mut doc.draft.params[i])
+                    DragValue::new(&mut draft.params[i])
                         .range(p.min..=p.max)
                         .speed(0.02)
                         .fixed_decimals(2)
@@ -392,7 +387,7 @@ fn parameter_fields(ui: &mut egui::Ui, doc: &mut Document, preview: &Preview) {
             }
         });
     ui.separator();
-    let broken = study.problem().violations(&doc.draft.params);
+    let broken = study.problem().violations(&draft.params);
     if broken.is_empty() {
         ui.label("All constraints hold.");
     } else {

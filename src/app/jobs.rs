@@ -158,7 +158,7 @@ fn run(
         };
         match kind {
             Kind::Simulate => study
-                .fly("simulation", &study.parameter_values(), &mut sink)
+                .fly("simulation", &study.parameter_values(), &mut sink, cancel)
                 .map(Finished::Simulation),
             Kind::Optimize => study
                 .check_start()

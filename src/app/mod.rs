@@ -103,8 +103,9 @@ pub struct Workbench {
     pub preview: Preview,
     pub job: Option<Job>,
     pub results: Results,
-    /// Where the bundled presets are (the scenario list).
+    /// Where the bundled presets are, and their (study name, path).
     presets_dir: PathBuf,
+    presets: Vec<(String, PathBuf)>,
     picked_tx: mpsc::Sender<Picked>,
     picked: mpsc::Receiver<Picked>,
     dialog_open: bool,
@@ -113,6 +114,8 @@ pub struct Workbench {
     /// A plots PNG waiting for the next frame's screenshot.
     png_to: Option<PathBuf>,
     title: String,
+    /// CPU time of the last frame (UI pass, tessellation, paint call), from eframe.
+    pub frame_cpu: Option<f32>,
 }
 
 impl Workbench {
@@ -128,12 +131,14 @@ impl Workbench {
             job: None,
             results: Results::default(),
             presets_dir: presets_dir.to_path_buf(),
+            presets: bundled_presets(presets_dir),
             picked_tx,
             picked,
             dialog_open: false,
             previewed: None,
             png_to: None,
             title: String::new(),
+            frame_cpu: None,
         }
     }
 
@@ -511,6 +516,13 @@ impl Workbench {
                 );
             }
             ui.label(&self.status);
+            if let Some(cpu) = self.frame_cpu {
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    ui.weak(format!("frame {:.1} ms", cpu * 1e3)).on_hover_text(
+                        "CPU time of the last frame: layout, tessellation and the paint call",
+                    );
+                });
+            }
         });
         if let Some(e) = &self.error {
             ui.horizontal(|ui| {
@@ -522,13 +534,12 @@ impl Workbench {
     fn study_panel(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         ui.heading("Study");
-        let presets = bundled_presets(&self.presets_dir);
         let current = self.doc.as_ref().map(|d| d.loaded().name.clone());
         let mut chosen = None;
         egui::ComboBox::from_label("Scenario")
             .selected_text(current.clone().unwrap_or("none".into()))
             .show_ui(ui, |ui| {
-                for (name, path) in &presets {
+                for (name, path) in &self.presets {
                     if ui
                         .selectable_label(current.as_ref() == Some(name), name)
                         .clicked()
@@ -871,7 +882,8 @@ pub fn run(preset: Option<PathBuf>) -> Result<(), String> {
 }
 
 impl eframe::App for Workbench {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frame_cpu = frame.info().cpu_usage;
         Workbench::ui(self, ui);
     }
 

@@ -59,8 +59,11 @@ pub const COLLECTIVE: Quantity = Quantity {
     point: |s| [s.t, s.controls.theta0.to_degrees()],
 };
 
+/// A named number of a sample.
+pub type Reading = (&'static str, fn(&Sample) -> f64);
+
 /// The forces of a flight, each a line.
-pub const FORCES: [(&str, fn(&Sample) -> f64); 3] = [
+pub const FORCES: [Reading; 3] = [
     ("rotor thrust", |s| s.rotor.thrust),
     ("propeller thrust", |s| s.propeller.thrust),
     ("gear reaction", |s| s.gear_force),

@@ -1,5 +1,6 @@
-//! The live preview: the BET flight of the procedure being edited, flown on a thread of its own so that a drag
-//! never waits for it. Only the newest request is flown; requests that arrive meanwhile replace each other.
+//! The live preview: the BET flight of the procedure being edited, flown on threads of its own so that a drag
+//! never waits for it. Only the newest request is flown; requests that arrive while the threads are busy replace
+//! each other. Two threads take turns, so that an edit does not wait for the flight of the edit before it.
 
 use crate::study::{Evaluation, Study};
 use std::sync::mpsc;
@@ -7,7 +8,11 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread;
 use std::time::{Duration, Instant};
 
+/// Threads flying previews.
+const WORKERS: usize = 2;
+
 struct Request {
+    id: u64,
     study: Arc<Study>,
     params: Vec<f64>,
     asked: Instant,
@@ -22,6 +27,7 @@ struct Slot {
 
 /// A previewed flight.
 pub struct Flown {
+    id: u64,
     pub params: Vec<f64>,
     pub result: Result<Evaluation, String>,
     asked: Instant,
@@ -31,7 +37,9 @@ pub struct Flown {
 pub struct Preview {
     shared: Arc<(Mutex<Slot>, Condvar)>,
     results: Option<mpsc::Receiver<Flown>>,
-    worker: Option<thread::JoinHandle<()>>,
+    workers: Vec<thread::JoinHandle<()>>,
+    /// The id of the newest request.
+    asked: u64,
     /// The newest flight received.
     pub latest: Option<Flown>,
     /// From the edit to the first frame that shows its flight.
@@ -43,19 +51,23 @@ pub struct Preview {
 impl Preview {
     /// Asks for the flight of `params` (the worker starts on the first request).
     pub fn request(&mut self, ctx: &egui::Context, study: Arc<Study>, params: &[f64]) {
-        if self.worker.is_none() {
+        if self.workers.is_empty() {
             let (tx, rx) = mpsc::channel();
-            let shared = self.shared.clone();
-            self.worker = Some(
-                thread::Builder::new()
-                    .name("preview".into())
-                    .spawn(move || fly_requests(&shared, &tx))
-                    .expect("the preview thread starts"),
-            );
+            self.workers = (0..WORKERS)
+                .map(|_| {
+                    let (shared, tx) = (self.shared.clone(), tx.clone());
+                    thread::Builder::new()
+                        .name("preview".into())
+                        .spawn(move || fly_requests(&shared, &tx))
+                        .expect("the preview threads start")
+                })
+                .collect();
             self.results = Some(rx);
         }
+        self.asked += 1;
         let (slot, wake) = &*self.shared;
         slot.lock().expect("preview slot").request = Some(Request {
+            id: self.asked,
             study,
             params: params.to_vec(),
             asked: Instant::now(),
@@ -65,13 +77,17 @@ impl Preview {
         self.pending = Some(params.to_vec());
     }
 
-    /// Takes the flights that arrived; returns whether there was one.
+    /// Takes the flights that arrived (a flight that finishes after a newer one is dropped); returns whether
+    /// there was one.
     pub fn poll(&mut self) -> bool {
         let Some(rx) = &self.results else {
             return false;
         };
         let mut arrived = false;
         while let Ok(flown) = rx.try_recv() {
+            if self.latest.as_ref().is_some_and(|l| l.id > flown.id) {
+                continue;
+            }
             if self.pending.as_ref() == Some(&flown.params) {
                 self.pending = None;
             }
@@ -94,8 +110,8 @@ impl Drop for Preview {
         if let Ok(mut s) = slot.lock() {
             s.closed = true;
         }
-        wake.notify_one();
-        if let Some(worker) = self.worker.take() {
+        wake.notify_all();
+        for worker in self.workers.drain(..) {
             let _ = worker.join();
         }
     }
@@ -121,6 +137,7 @@ fn fly_requests(shared: &(Mutex<Slot>, Condvar), results: &mpsc::Sender<Flown>) 
             .evaluate(&request.params)
             .map_err(|e| e.to_string());
         let flown = Flown {
+            id: request.id,
             params: request.params,
             result,
             asked: request.asked,

@@ -408,7 +408,8 @@ fn table(ui: &mut egui::Ui, latest: &Latest) {
 
 /// Rows of the numbers a pilot reads off a flight.
 fn flight_rows(ui: &mut egui::Ui, study: &Study, evals: &[&Evaluation]) {
-    let rows: [(String, fn(&Evaluation) -> String); 4] = [
+    type Row = (String, fn(&Evaluation) -> String);
+    let rows: [Row; 4] = [
         (
             format!("H({:.0} m) [m]", study.sim.target_distance_m),
             |e| format!("{:.3}", e.objective_m),

@@ -12,6 +12,7 @@ use crate::model::Aircraft;
 use crate::model::propeller::PropellerLoads;
 use crate::model::rotor::{RotorCondition, RotorLoads};
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The state vector: x, z (wheels' contact point of the unloaded gear) [m], vx, vz [m/s], rotor speed Ω [rad/s],
 /// induced-velocity state v [m/s].
@@ -132,6 +133,8 @@ pub struct Simulator<'a> {
     pub aircraft: &'a Aircraft,
     pub scenario: &'a Scenario,
     pub procedure: &'a Procedure,
+    /// When set, the flight ends with an error at the next step (a superseded preview, a stopped run).
+    pub stop: Option<&'a AtomicBool>,
 }
 
 impl Simulator<'_> {
@@ -252,6 +255,9 @@ impl Simulator<'_> {
         let steps = (sc.max_time_s / dt).ceil() as usize;
         let mut kinks = self.kinks().into_iter().peekable();
         for step in 1..=steps {
+            if self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return Err(Error::run("the flight was stopped"));
+            }
             let t1 = step as f64 * dt;
             // A kink of the forcing inside the step would cost RK4 its order and make H(X) wiggle as the kink
             // moves across the step grid: integrate up to the kink and on from it.

@@ -20,6 +20,7 @@ use preset::PresetText;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 
 /// The aircraft preset file (`presets/aircraft/*.toml`).
 #[derive(Debug, Deserialize)]
@@ -330,13 +331,20 @@ impl Study {
 
     /// Simulates with other run settings (e.g. stopping at the target, for an optimizer).
     pub fn evaluate_with(&self, params: &[f64], run: &sim::Scenario) -> Result<Evaluation> {
-        self.evaluate_observed(params, run, |_| {})
+        self.evaluate_observed(params, run, None, |_| {})
     }
 
-    /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes.
-    pub fn fly(&self, label: &str, params: &[f64], sink: &mut dyn Sink) -> Result<Evaluation> {
+    /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes;
+    /// raising `stop` ends the flight with an error.
+    pub fn fly(
+        &self,
+        label: &str,
+        params: &[f64],
+        sink: &mut dyn Sink,
+        stop: &AtomicBool,
+    ) -> Result<Evaluation> {
         sink.event(&RunEvent::FlightStarted { label });
-        let evaluation = self.evaluate_observed(params, &self.sim, |sample| {
+        let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), |sample| {
             sink.event(&RunEvent::Sample { label, sample })
         })?;
         sink.event(&RunEvent::FlightFinished {
@@ -350,6 +358,7 @@ impl Study {
         &self,
         params: &[f64],
         run: &sim::Scenario,
+        stop: Option<&AtomicBool>,
         observe: impl FnMut(&sim::Sample),
     ) -> Result<Evaluation> {
         let procedure = self.procedure(params);
@@ -357,6 +366,7 @@ impl Study {
             aircraft: &self.aircraft,
             scenario: run,
             procedure: &procedure,
+            stop,
         };
         let trajectory = simulator.run_from(simulator.initial_state(), observe)?;
         let objective_m = trajectory

@@ -184,8 +184,10 @@ impl Study {
             cancel,
         )
         .map_err(|e| self.start_error(e))?;
-        let initial = self.fly("initial", &start, sink)?;
-        let optimized = self.fly("optimized", &outcome.x, sink)?;
+        // The two flights of the result are flown whole, even after a stop.
+        let fly_whole = AtomicBool::new(false);
+        let initial = self.fly("initial", &start, sink, &fly_whole)?;
+        let optimized = self.fly("optimized", &outcome.x, sink, &fly_whole)?;
         let optimization = Optimization {
             outcome,
             initial,

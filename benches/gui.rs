@@ -1,0 +1,120 @@
+//! The workbench's frame time while an optimization runs in the background, and the live preview's latency
+//! after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
+//! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
+//! under 16 ms while optimizing, a preview within about 50 ms of the edit.
+//!
+//! `cargo bench --bench gui` prints the distributions.
+
+use egui_kittest::Harness;
+use gyrolab::app::{Memory, Tab, Workbench};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// A frame: the UI pass, then tessellation of what it drew.
+fn frame(h: &mut Harness<Workbench>) -> Duration {
+    let start = Instant::now();
+    h.step();
+    let shapes = h.output().shapes.clone();
+    let ppp = h.output().pixels_per_point;
+    std::hint::black_box(h.ctx.tessellate(shapes, ppp));
+    start.elapsed()
+}
+
+fn report(what: &str, mut samples: Vec<Duration>) {
+    samples.sort();
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let at = |q: f64| ms(samples[((samples.len() - 1) as f64 * q).round() as usize]);
+    println!(
+        "{what}: {} samples, median {:.2} ms, p95 {:.2} ms, max {:.2} ms",
+        samples.len(),
+        at(0.5),
+        at(0.95),
+        at(1.0)
+    );
+}
+
+/// Frames while `preset` is optimized a second time, the window showing `tab` with the first optimization's
+/// results (the Results view redraws its six plots and the live objective every frame).
+fn frames_while_optimizing(preset: &Path, tab: Tab) -> Vec<Duration> {
+    let mut h = harness(preset);
+    let ctx = h.ctx.clone();
+    let mut frames = Vec::new();
+    for measured in [false, true] {
+        h.state_mut()
+            .start(gyrolab::app::jobs::Kind::Optimize, &ctx);
+        while h.state().is_running() {
+            h.state_mut().memory.tab = tab;
+            let f = frame(&mut h);
+            if measured {
+                frames.push(f);
+            }
+            std::thread::sleep(Duration::from_millis(16));
+        }
+    }
+    frames
+}
+
+/// Drags D1 across its box at 60 frames a second, as a hand does; returns the preview's latency for each
+/// flight it showed.
+fn preview_latencies(preset: &Path) -> Vec<Duration> {
+    let mut h = harness(preset);
+    let mut latencies = Vec::new();
+    let (lo, hi) = {
+        let p = &h.state().doc.as_ref().unwrap().loaded().parameters[0];
+        (p.min, p.max)
+    };
+    for k in 0..=240 {
+        let d1 = lo + (hi - lo) * (k % 120) as f64 / 120.0;
+        h.state_mut().doc.as_mut().unwrap().draft.params[0] = (d1 * 100.0).round() / 100.0;
+        let shown_before = h.state().preview.latency;
+        frame(&mut h);
+        let shown = h.state().preview.latency;
+        if shown != shown_before
+            && let Some(l) = shown
+        {
+            latencies.push(l);
+        }
+        std::thread::sleep(Duration::from_millis(16));
+    }
+    latencies
+}
+
+fn harness(preset: &Path) -> Harness<'static, Workbench> {
+    let presets = preset.parent().unwrap();
+    let mut app = Workbench::new(Memory::default(), presets);
+    app.open(preset);
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    for _ in 0..10 {
+        frame(&mut h);
+    }
+    h
+}
+
+fn main() {
+    // `cargo bench` passes --bench; a filter argument is not supported by this plain harness.
+    let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("presets");
+    println!(
+        "{} threads; 1440 x 900 points",
+        rayon::current_num_threads()
+    );
+    for (preset, tab) in [
+        ("jump.toml", Tab::Results),
+        ("jump.toml", Tab::Editor),
+        ("classic.toml", Tab::Results),
+    ] {
+        let frames = frames_while_optimizing(&presets.join(preset), tab);
+        report(
+            &format!("frame while optimizing {preset}, {tab:?} view"),
+            frames,
+        );
+    }
+    for preset in ["classic.toml", "jump.toml"] {
+        let latencies = preview_latencies(&presets.join(preset));
+        report(
+            &format!("preview latency, dragging D1 of {preset}"),
+            latencies,
+        );
+    }
+}
