@@ -1,7 +1,7 @@
 //! The workbench's frame time while an optimization runs in the background, and the live preview's latency
 //! after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
 //! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
-//! under 16 ms while optimizing, a preview within about 50 ms of the edit.
+//! under 16 ms while optimizing, a preview within about 50 ms of the edit, a Stop within a fraction of a second.
 //!
 //! `cargo bench --bench gui` prints the distributions.
 
@@ -79,6 +79,35 @@ fn preview_latencies(preset: &Path) -> Vec<Duration> {
     latencies
 }
 
+/// From Stop, pressed after the optimizer's third iteration, to the frame that shows the kept result (which
+/// includes flying the start and the best procedure whole).
+fn stop_latencies(preset: &Path, runs: usize) -> Vec<Duration> {
+    let mut h = harness(preset);
+    let ctx = h.ctx.clone();
+    (0..runs)
+        .map(|_| {
+            h.state_mut()
+                .start(gyrolab::app::jobs::Kind::Optimize, &ctx);
+            while h
+                .state()
+                .job
+                .as_ref()
+                .is_some_and(|j| j.progress.iterations.len() < 4)
+            {
+                frame(&mut h);
+                std::thread::sleep(Duration::from_millis(16));
+            }
+            let pressed = Instant::now();
+            h.state_mut().stop();
+            while h.state().is_running() {
+                frame(&mut h);
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            pressed.elapsed()
+        })
+        .collect()
+}
+
 fn harness(preset: &Path) -> Harness<'static, Workbench> {
     let presets = preset.parent().unwrap();
     let mut app = Workbench::new(Memory::default(), presets);
@@ -117,4 +146,8 @@ fn main() {
             latencies,
         );
     }
+    report(
+        "stop of a jump optimization, to the result shown",
+        stop_latencies(&presets.join("jump.toml"), 5),
+    );
 }

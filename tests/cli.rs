@@ -485,3 +485,27 @@ fn sweep_writes_a_grid_and_rejects_bad_axes() {
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn without_a_display_the_window_says_so_and_runs_the_study_headless() {
+    let dir = scratch("nodisplay");
+    let preset = repo().join("presets/jump.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .current_dir(&dir)
+        .arg(&preset)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("runs");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no display"), "{}", stderr(&o));
+    let summary = read_json(&dir.join("gyrolab-out/jump/summary.json"));
+    let study = gyrolab::study::Study::load(&preset).unwrap();
+    let expected = study.evaluate(&study.parameter_values()).unwrap();
+    assert_eq!(summary["objective_m"].as_f64(), Some(expected.objective_m));
+
+    let both = gyrolab(&["presets/classic.toml", "simulate"]);
+    assert_eq!(both.status.code(), Some(2), "{}", stderr(&both));
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -279,3 +279,54 @@ fn a_run_is_recorded_for_rerun_when_asked_and_exported_as_files() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// A copy of the classic preset with its aircraft and airfoils, laid out as in the repository.
+fn copy_of_classic(dir: &Path) -> PathBuf {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for folder in ["presets/aircraft", "assets/airfoils"] {
+        std::fs::create_dir_all(dir.join(folder)).unwrap();
+        for f in std::fs::read_dir(repo.join(folder)).unwrap() {
+            let f = f.unwrap().path();
+            std::fs::copy(&f, dir.join(folder).join(f.file_name().unwrap())).unwrap();
+        }
+    }
+    let path = dir.join("presets/classic.toml");
+    std::fs::copy(repo.join("presets/classic.toml"), &path).unwrap();
+    path
+}
+
+#[test]
+fn a_typed_value_past_a_limit_is_shown_broken_and_ctrl_s_saves_it() {
+    let dir = scratch("typed");
+    let path = copy_of_classic(&dir);
+    let mut h = workbench();
+    h.state_mut().open(&path);
+    h.run_ok();
+    h.get_by_value("F1 = 16.00°").focus();
+    h.run_ok();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.event(egui::Event::Text("24".into()));
+    h.key_press(Key::Enter);
+    h.run_ok();
+    assert_eq!(params(&h)[1], 24.0);
+    // F1 = 24° is inside its box but above φ_R max (20°) and, over D1 = 4 s, faster than λ₁ (20°/s: 6°/s).
+    h.get_by_label("violated: F1 <= phi_r_max by 4.000");
+
+    h.key_press_modifiers(Modifiers::COMMAND, Key::S);
+    h.run_ok();
+    assert!(h.state().error.is_none(), "{:?}", h.state().error);
+    let saved = Study::load(&path).unwrap();
+    assert_eq!(saved.parameter_values(), vec![4.0, 24.0, 3.0]);
+    assert!(!h.state().doc.as_ref().unwrap().is_modified());
+
+    // The recent files list opens what it lists.
+    h.state_mut().open(&presets().join("jump.toml"));
+    h.run_ok();
+    h.get_by_label(&path.display().to_string()).click();
+    h.run_ok();
+    assert_eq!(
+        h.state().doc.as_ref().unwrap().loaded().parameter_values(),
+        vec![4.0, 24.0, 3.0]
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

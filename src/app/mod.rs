@@ -78,6 +78,7 @@ const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::
 const SIMULATE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F5);
 const OPTIMIZE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F6);
 const STOP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
+const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
 const TABS: [(KeyboardShortcut, Tab); 3] = [
     (
         KeyboardShortcut::new(Modifiers::COMMAND, Key::Num1),
@@ -146,7 +147,7 @@ impl Workbench {
     pub fn open(&mut self, path: &Path) {
         match Document::open(path) {
             Ok(doc) => {
-                self.status = format!("opened {}", path.display());
+                self.status = format!("opened {}", shown(path));
                 self.error = None;
                 self.remember(path);
                 self.doc = Some(doc);
@@ -180,7 +181,7 @@ impl Workbench {
         let Some(doc) = &mut self.doc else { return };
         match doc.save_as(path) {
             Ok(()) => {
-                self.status = format!("saved {}", path.display());
+                self.status = format!("saved {}", shown(path));
                 self.error = None;
                 self.remember(path);
             }
@@ -223,7 +224,7 @@ impl Workbench {
     pub fn export(&mut self, dir: &Path) {
         match self.results.export(dir) {
             Ok(()) => {
-                self.status = format!("results written to {}", dir.display());
+                self.status = format!("results written to {}", shown(dir));
                 self.memory.tab = Tab::Results;
                 self.png_to = Some(dir.join("plots.png"));
             }
@@ -339,6 +340,9 @@ impl Workbench {
         if pressed(&STOP) {
             self.stop();
         }
+        if pressed(&QUIT) {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
         for (s, tab) in TABS {
             if pressed(&s) {
                 self.memory.tab = tab;
@@ -402,6 +406,10 @@ impl Workbench {
                     self.pick(Dialog::Export, &ctx);
                     ui.close();
                 }
+                ui.separator();
+                if ui.button("Quit  Ctrl+Q").clicked() {
+                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                }
             });
             ui.menu_button("Edit", |ui| {
                 let (undo, redo) = self
@@ -445,12 +453,10 @@ impl Workbench {
         }
         let mut clicked = None;
         for path in &self.memory.recent {
-            let name = path
-                .file_name()
-                .map_or(path.display().to_string(), |n| n.to_string_lossy().into());
+            let name = shown(path);
             if ui
-                .button(name)
-                .on_hover_text(path.display().to_string())
+                .add(egui::Button::new(&name).truncate())
+                .on_hover_text(&name)
                 .clicked()
             {
                 clicked = Some(path.clone());
@@ -570,7 +576,7 @@ impl Workbench {
         });
         if let Some(doc) = &mut self.doc {
             let modified = if doc.is_modified() { " (modified)" } else { "" };
-            ui.weak(format!("{}{modified}", doc.path.display()));
+            ui.weak(format!("{}{modified}", shown(&doc.path)));
             let a = &doc.loaded().aircraft;
             ui.label(format!("Aircraft: {}", a.name))
                 .on_hover_text("edit the aircraft preset the study names to change it");
@@ -609,7 +615,7 @@ impl Workbench {
             (2, Rerun::File(path)) => {
                 let path = path.clone();
                 ui.horizontal(|ui| {
-                    ui.weak(path.display().to_string());
+                    ui.weak(shown(&path));
                     if ui.button("Choose…").clicked() {
                         self.pick(Dialog::RecordTo, &ctx);
                     }
@@ -804,6 +810,16 @@ fn optimizer_fields(ui: &mut egui::Ui, s: &mut crate::optim::Settings) {
     }
 }
 
+/// A path as the user reads it: relative to the working folder when it is inside it.
+fn shown(path: &Path) -> String {
+    let here = std::env::current_dir().ok();
+    here.as_deref()
+        .and_then(|d| path.strip_prefix(d).ok())
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
+
 /// The bundled presets: (study name, path), by file name.
 fn bundled_presets(dir: &Path) -> Vec<(String, PathBuf)> {
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -889,5 +905,28 @@ impl eframe::App for Workbench {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.memory);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_plots_png_is_the_screenshot_cut_to_the_plots() {
+        // 2 pixels per point: an 80 × 40 pixel screen, red on the left half, blue on the right.
+        let (red, blue) = (egui::Color32::RED, egui::Color32::BLUE);
+        let pixels = (0..40)
+            .flat_map(|_| (0..80).map(move |x| if x < 40 { red } else { blue }))
+            .collect();
+        let screen = egui::ColorImage::new([80, 40], pixels);
+        let path = std::env::temp_dir().join(format!("gyrolab-plots-{}.png", std::process::id()));
+        // The right half in points, reaching past the screen's edge (clipped).
+        let rect = egui::Rect::from_min_max(egui::pos2(20.0, 5.0), egui::pos2(60.0, 15.0));
+        write_png(&screen, rect, 2.0, &path).unwrap();
+        let png = image::open(&path).unwrap().to_rgba8();
+        assert_eq!(png.dimensions(), (40, 20));
+        assert!(png.pixels().all(|p| p.0 == [0, 0, 255, 255]));
+        std::fs::remove_file(path).unwrap();
     }
 }

@@ -152,7 +152,7 @@ impl Results {
         let history = live.unwrap_or(history);
         summary_line(ui, latest);
         let target = study.sim.target_distance_m;
-        let h = plots::row_height(ui, 3, 150.0);
+        let h = plots::row_height(ui, 3, 210.0);
         ui.columns(2, |cols| {
             plots::flight_plot(&mut cols[0], "results path", h, PATH, &flights, |p| {
                 plots::target_line(p, target)
@@ -281,7 +281,7 @@ fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
             .height(height)
             .legend(Legend::default())
             .x_axis_label("t [s]")
-            .y_axis_label("force [N]")
+            .y_axis_label("force [kN]")
             .show(ui, |plot| {
                 let styles = [
                     egui_plot::LineStyle::Solid,
@@ -293,7 +293,7 @@ fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
                             .trajectory
                             .samples
                             .iter()
-                            .map(|s| [s.t, force(s)])
+                            .map(|s| [s.t, 1e-3 * force(s)])
                             .collect();
                         let shade = [1.0, 0.75, 0.5][k];
                         plot.line(

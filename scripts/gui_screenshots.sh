@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
+# screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
+# start and optimized procedures, and the jump takeoff's editor.
+#
+#   apt-get install xvfb xdotool imagemagick     # the X server, the keyboard, `import`
+#   cargo build --release
+#   scripts/gui_screenshots.sh [OUT_DIR]           # default: screenshots/
+#
+# The window state is kept in a fresh temporary folder, so the user's own recent files and layout are neither
+# used nor changed.
+set -euo pipefail
+
+OUT=${1:-screenshots}
+BIN=${BIN:-target/release/gyrolab}
+SIZE=${SIZE:-1440x900}
+for tool in Xvfb xdotool import; do
+    command -v "$tool" > /dev/null || { echo "needs $tool (apt-get install xvfb xdotool imagemagick)" >&2; exit 2; }
+done
+[ -x "$BIN" ] || { echo "no $BIN: run cargo build --release first" >&2; exit 2; }
+mkdir -p "$OUT"
+
+# A free display number.
+N=90
+while [ -e /tmp/.X11-unix/X$N ] || [ -e /tmp/.X$N-lock ]; do N=$((N + 1)); done
+export DISPLAY=:$N
+STATE=$(mktemp -d)
+export XDG_DATA_HOME=$STATE
+Xvfb "$DISPLAY" -screen 0 "${SIZE}x24" -nolisten tcp > "$STATE/xvfb.log" 2>&1 &
+XVFB=$!
+APP=
+cleanup() {
+    [ -n "$APP" ] && kill "$APP" 2> /dev/null || true
+    kill "$XVFB" 2> /dev/null || true
+    rm -rf "$STATE"
+}
+trap cleanup EXIT
+sleep 1
+
+# Opens the window (on PRESET when one is given), waits for it to draw, and gives it the keyboard.
+open_window() {
+    "$BIN" "$@" > "$STATE/app.log" 2>&1 &
+    APP=$!
+    WINDOW=$(xdotool search --sync --name gyrolab | head -1)
+    xdotool windowmove "$WINDOW" 0 0 windowsize "$WINDOW" "${SIZE%x*}" "${SIZE#*x}" windowfocus --sync "$WINDOW"
+    xdotool mousemove 1000 $((${SIZE#*x} - 10)) # on the run bar: no crosshair on a plot, no menu lit
+    sleep 3
+}
+
+shot() {
+    sleep "${2:-1}"
+    import -window root "$OUT/$1.png"
+    echo "$OUT/$1.png"
+}
+
+# Ctrl+Q closes the window as a user does, which saves its state.
+close_window() {
+    xdotool key ctrl+q
+    wait "$APP" 2> /dev/null || { cat "$STATE/app.log" >&2; exit 1; }
+    APP=
+}
+
+# The window remembers the last preset: opened without one, it comes back on the jump takeoff.
+open_window presets/jump.toml
+close_window
+[ -s "$STATE/gyrolab/app.ron" ] || { echo "the window state was not saved" >&2; exit 1; }
+open_window
+shot workbench_jump_editor
+xdotool key F6 ctrl+2 # Optimize, and watch the objective on the results
+shot workbench_jump_optimizing 1.5
+sleep "${OPTIMIZE_WAIT:-8}"
+close_window
+
+open_window presets/classic.toml
+shot workbench_editor
+xdotool key F6 # Optimize; the window shows the results when it ends (about 2 s here)
+shot workbench_results "${OPTIMIZE_WAIT:-8}"
+xdotool key ctrl+3 # Compare
+shot workbench_compare
+close_window
