@@ -10,8 +10,7 @@ use crate::optim::LinearConstraint;
 use crate::study::Study;
 use egui::{Color32, CursorIcon, DragValue, PointerButton};
 use egui_plot::{
-    HLine, Legend, Line, LineStyle, Plot, PlotPoint, PlotPoints, PlotTransform, Points, Polygon,
-    Text,
+    HLine, Line, LineStyle, PlotPoint, PlotPoints, PlotTransform, Points, Polygon, Text,
 };
 
 /// How close to a handle the pointer grabs it [points].
@@ -77,9 +76,8 @@ impl Editor {
             Curve::PhiR => "Rotor shaft tilt φ_R(t)",
             Curve::Theta0 => "Blade collective θ₀(t)",
         });
-        let response = Plot::new(("curve", curve))
+        let response = plots::plot(("curve", curve))
             .height(height)
-            .legend(Legend::default())
             .default_x_bounds(0.0, view.t_end)
             .default_y_bounds(view.y_range.0, view.y_range.1)
             .allow_drag(!lock)
@@ -432,7 +430,7 @@ fn propeller_plot(ui: &mut egui::Ui, doc: &Document, height: f32) {
     let procedure = study.procedure(&doc.draft.params);
     let t_end = ViewOf::new(study, Curve::PhiR).t_end;
     ui.strong("Propeller pitch θ_P(t) (from the preset)");
-    Plot::new("propeller pitch")
+    plots::plot("propeller pitch")
         .height(height)
         .default_x_bounds(0.0, t_end)
         .include_y(0.0)

@@ -3,7 +3,7 @@
 
 use crate::sim::{Sample, Trajectory};
 use egui::Color32;
-use egui_plot::{Legend, Line, Plot, PlotPoints, PlotUi, VLine};
+use egui_plot::{GridInput, Legend, Line, Plot, PlotPoints, PlotUi, VLine, uniform_grid_spacer};
 
 /// Colours of the flights: the start procedure, the optimized one, a single simulation, the second of a
 /// comparison.
@@ -69,6 +69,31 @@ pub const FORCES: [Reading; 3] = [
     ("gear reaction", |s| s.gear_force),
 ];
 
+/// A plot with the window's style: grid lines and labels at 1-2-5 steps (egui_plot's default powers of ten
+/// leave a 0-6 kN axis with a single label), a translucent legend.
+pub fn plot(id: impl egui::AsIdSalt) -> Plot<'static> {
+    Plot::new(id)
+        .legend(Legend::default().background_alpha(0.6))
+        .x_grid_spacer(uniform_grid_spacer(one_two_five))
+        .y_grid_spacer(uniform_grid_spacer(one_two_five))
+}
+
+/// Three grid steps from the sequence 1, 2, 5, 10, 20, …: the finest at least the smallest step egui_plot can
+/// draw, each next one at least four times the one before.
+fn one_two_five(input: GridInput) -> [f64; 3] {
+    let nice = |x: f64| {
+        let decade = 10f64.powf(x.log10().floor());
+        [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .map(|m| m * decade)
+            .find(|&s| s >= x * (1.0 - 1e-9))
+            .unwrap_or(10.0 * decade)
+    };
+    let fine = nice(input.base_step_size);
+    let medium = nice(4.0 * fine);
+    [fine, medium, nice(4.0 * medium)]
+}
+
 pub fn line(
     name: impl Into<String>,
     t: &Trajectory,
@@ -89,9 +114,8 @@ pub fn flight_plot(
 ) {
     ui.vertical(|ui| {
         ui.strong(quantity.title);
-        Plot::new(id)
+        plot(id)
             .height(height)
-            .legend(Legend::default())
             .x_axis_label(quantity.x_label)
             .y_axis_label(quantity.y_label)
             .show(ui, |plot| {

@@ -10,7 +10,7 @@ use crate::optim::IterationRecord;
 use crate::output::prepare_dir;
 use crate::study::optimize::Optimization;
 use crate::study::{Evaluation, Study};
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{Line, PlotPoints, Points};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -277,9 +277,8 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
 fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
     ui.vertical(|ui| {
         ui.strong("Forces");
-        Plot::new("results forces")
+        plots::plot("results forces")
             .height(height)
-            .legend(Legend::default())
             .x_axis_label("t [s]")
             .y_axis_label("force [kN]")
             .show(ui, |plot| {
@@ -310,9 +309,8 @@ fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
 fn controls_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
     ui.vertical(|ui| {
         ui.strong("Procedure φ_R(t), θ₀(t)");
-        Plot::new("results controls")
+        plots::plot("results controls")
             .height(height)
-            .legend(Legend::default())
             .x_axis_label("t [s]")
             .y_axis_label("[deg]")
             .show(ui, |plot| {
@@ -334,7 +332,7 @@ fn controls_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
 fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
     ui.vertical(|ui| {
         ui.strong("Objective per iteration");
-        Plot::new("results objective")
+        plots::plot("results objective")
             .height(height)
             .x_axis_label("iteration")
             .y_axis_label("H(X) [m]")
@@ -344,11 +342,7 @@ fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
                     .map(|it| [it.iteration as f64, it.value])
                     .collect();
                 plot.line(Line::new("H(X)", points.clone()).color(OPTIMIZED));
-                plot.points(
-                    Points::new("iterations", points)
-                        .radius(3.0)
-                        .color(OPTIMIZED),
-                );
+                plot.points(Points::new("", points).radius(3.0).color(OPTIMIZED));
             });
     });
 }
