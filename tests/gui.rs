@@ -176,6 +176,14 @@ fn optimizing_improves_the_objective_and_the_table_shows_it() {
         .click();
     h.run_ok();
     assert_eq!(params(&h), optimum);
+    // Another takeoff's editor has other parameters: the optimum is not offered there.
+    h.state_mut().open(&presets().join("jump.toml"));
+    h.get_by_label("Results").click();
+    h.run_ok();
+    assert!(
+        h.query_by_label("Use the optimized procedure in the editor")
+            .is_none()
+    );
 }
 
 #[test]

@@ -657,8 +657,8 @@ impl Workbench {
                     .filter(|j| j.kind == Kind::Optimize)
                     .map(|j| j.progress.iterations.as_slice());
                 let rect = ui.available_rect_before_wrap();
-                if let Some(o) = self.results.optimized_params()
-                    && let Some(doc) = &mut self.doc
+                if let Some(doc) = &mut self.doc
+                    && let Some(o) = self.results.optimum_for(doc.loaded())
                     && ui
                         .button("Use the optimized procedure in the editor")
                         .clicked()

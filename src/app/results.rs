@@ -72,10 +72,18 @@ impl Results {
         });
     }
 
-    /// The optimum of the latest run, when it was an optimization.
-    pub fn optimized_params(&self) -> Option<Vec<f64>> {
+    /// The optimum of the latest run, when it was an optimization of a study with the parameters of `study`.
+    pub fn optimum_for(&self, study: &Study) -> Option<Vec<f64>> {
         match &self.latest {
-            Some(Latest::Optimization { optimization, .. }) => {
+            Some(Latest::Optimization {
+                study: optimized,
+                optimization,
+            }) if optimized
+                .parameters
+                .iter()
+                .map(|p| &p.name)
+                .eq(study.parameters.iter().map(|p| &p.name)) =>
+            {
                 Some(optimization.optimized.params.clone())
             }
             _ => None,
