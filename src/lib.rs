@@ -9,6 +9,7 @@ pub mod app;
 pub mod control;
 pub mod error;
 pub mod events;
+pub mod flow;
 pub mod headless;
 pub mod model;
 pub mod optim;

@@ -1,0 +1,11 @@
+//! The flow solver: unsteady incompressible Navier–Stokes on a uniform staggered grid, with the boundary
+//! conditions of a box that travels with the aircraft, a direct pressure solve, and the Smagorinsky model.
+
+pub mod boundary;
+pub mod grid;
+pub mod pressure;
+pub mod solver;
+
+pub use boundary::{Boundaries, Boundary};
+pub use grid::{Field, Grid};
+pub use solver::Flow;

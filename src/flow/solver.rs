@@ -1,0 +1,350 @@
+//! The incompressible Navier–Stokes equations on the staggered grid: second-order central differences in
+//! divergence form (they conserve momentum and, with the projection, kinetic energy up to the time
+//! integration), the viscous stress of a constant viscosity plus the Smagorinsky eddy viscosity, a body force
+//! per unit mass (the rotor's momentum sources), Wray's low-storage third-order Runge–Kutta, and an exact
+//! projection onto divergence-free fields at each stage.
+
+use super::boundary::Boundaries;
+use super::grid::{Field, Grid};
+use super::pressure::Poisson;
+use rayon::prelude::*;
+
+/// Wray's RK3: stage weights of the new and the previous right-hand side.
+const GAMMA: [f64; 3] = [8.0 / 15.0, 5.0 / 12.0, 3.0 / 4.0];
+const RHO: [f64; 3] = [0.0, -17.0 / 60.0, -5.0 / 12.0];
+
+/// The flow in a box.
+pub struct Flow {
+    pub grid: Grid,
+    pub boundaries: Boundaries,
+    /// Kinematic viscosity [m²/s].
+    pub viscosity: f64,
+    /// The Smagorinsky constant C_s (the eddy viscosity is (C_s h)² |S|), or none for a laminar flow.
+    pub smagorinsky: Option<f64>,
+    /// Velocity components on their faces [m/s].
+    pub u: [Field; 3],
+    /// Kinematic pressure p/ρ at the cell centres [m²/s²].
+    pub p: Field,
+    /// Body force per unit mass on the faces [m/s²], added to every stage (zero unless a caller sets it).
+    pub force: [Field; 3],
+    pub time: f64,
+    rhs: [Field; 3],
+    previous: [Field; 3],
+    eddy: Field,
+    poisson: Poisson,
+}
+
+impl Flow {
+    pub fn new(grid: Grid, boundaries: Boundaries, viscosity: f64) -> Result<Flow, String> {
+        boundaries.check()?;
+        if grid.n.iter().enumerate().any(|(d, &n)| n < 2 && !boundaries.is_periodic(d)) {
+            return Err("a bounded direction needs at least 2 cells".into());
+        }
+        let zeros = || [0, 1, 2].map(|_| Field::zeros(&grid));
+        Ok(Flow {
+            poisson: Poisson::new(grid.n, grid.h, boundaries.pressure_ends()),
+            grid,
+            boundaries,
+            viscosity,
+            smagorinsky: None,
+            u: zeros(),
+            p: Field::zeros(&grid),
+            force: zeros(),
+            time: 0.0,
+            rhs: zeros(),
+            previous: zeros(),
+            eddy: Field::zeros(&grid),
+        })
+    }
+
+    /// Sets every face value of component `c` from `velocity(position)`, then applies the boundary conditions.
+    pub fn set_velocity(&mut self, c: usize, velocity: impl Fn([f64; 3]) -> f64) {
+        let g = self.grid;
+        let f = &mut self.u[c];
+        for k in 0..f.dims[2] {
+            for j in 0..f.dims[1] {
+                for i in 0..f.dims[0] {
+                    let x = g.face(c, i, j, k);
+                    f.set(i, j, k, velocity(x));
+                }
+            }
+        }
+        self.boundaries.fill_velocity(&g, c, &mut self.u[c]);
+    }
+
+    /// The largest time step that keeps the explicit scheme stable: an advective Courant number `cfl` (RK3 is
+    /// stable to about 1.7) and the viscous limit.
+    pub fn stable_step(&self, cfl: f64) -> f64 {
+        let h = self.grid.h;
+        let speed: f64 = (0..3).map(|c| max_abs(&self.u[c].data)).sum();
+        let nu = self.viscosity + max_abs(&self.eddy.data);
+        let advective = if speed > 0.0 { cfl * h / speed } else { f64::INFINITY };
+        let viscous = if nu > 0.0 { 0.2 * h * h / nu } else { f64::INFINITY };
+        advective.min(viscous)
+    }
+
+    /// Advances the flow by `dt`. A flow that blows up (a value not finite) is an error naming the time.
+    pub fn step(&mut self, dt: f64) -> Result<(), String> {
+        for stage in 0..3 {
+            if let Some(cs) = self.smagorinsky {
+                self.update_eddy_viscosity(cs);
+            }
+            for c in 0..3 {
+                self.momentum_rhs(c);
+            }
+            let alpha = GAMMA[stage] + RHO[stage];
+            for c in 0..3 {
+                let (gamma, rho) = (GAMMA[stage] * dt, RHO[stage] * dt);
+                let (u, rhs, previous) = (&mut self.u[c], &self.rhs[c], &mut self.previous[c]);
+                u.data
+                    .par_iter_mut()
+                    .zip(rhs.data.par_iter())
+                    .zip(previous.data.par_iter_mut())
+                    .for_each(|((u, r), prev)| {
+                        *u += gamma * r + rho * *prev;
+                        *prev = *r;
+                    });
+                self.boundaries.fill_velocity(&self.grid, c, &mut self.u[c]);
+            }
+            self.project(alpha * dt);
+            self.time += alpha * dt;
+        }
+        if !self.u.iter().all(|f| f.data.iter().all(|v| v.is_finite())) {
+            return Err(format!(
+                "the flow diverged at t = {:.4} s: reduce the time step or refine the grid",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    /// The largest |∇·u| over the cells [1/s].
+    pub fn max_divergence(&self) -> f64 {
+        let g = &self.grid;
+        let mut worst = 0.0f64;
+        for k in 1..=g.n[2] {
+            for j in 1..=g.n[1] {
+                for i in 1..=g.n[0] {
+                    worst = worst.max(self.divergence(i, j, k).abs());
+                }
+            }
+        }
+        worst
+    }
+
+    /// Kinetic energy per unit mass summed over the cells, ½ Σ |u|² h³ (face values averaged to the centres)
+    /// [m⁵/s²].
+    pub fn kinetic_energy(&self) -> f64 {
+        let g = &self.grid;
+        let mut e = 0.0;
+        for k in 1..=g.n[2] {
+            for j in 1..=g.n[1] {
+                for i in 1..=g.n[0] {
+                    e += self.centre_velocity(i, j, k).iter().map(|v| v * v).sum::<f64>();
+                }
+            }
+        }
+        0.5 * e * g.h.powi(3)
+    }
+
+    /// The velocity at the centre of cell (i, j, k), averaged from its faces [m/s].
+    pub fn centre_velocity(&self, i: usize, j: usize, k: usize) -> [f64; 3] {
+        [0, 1, 2].map(|c| {
+            let f = &self.u[c];
+            let n = f.index(i, j, k);
+            0.5 * (f.data[n] + f.data[n - f.stride(c)])
+        })
+    }
+
+    fn divergence(&self, i: usize, j: usize, k: usize) -> f64 {
+        let n = self.u[0].index(i, j, k);
+        (0..3)
+            .map(|c| self.u[c].data[n] - self.u[c].data[n - self.u[c].stride(c)])
+            .sum::<f64>()
+            / self.grid.h
+    }
+
+    /// Makes u divergence-free: ∇²φ = ∇·u / τ, u ← u − τ ∇φ, where τ = α dt of the stage; φ is the stage's
+    /// pressure.
+    fn project(&mut self, tau: f64) {
+        let g = self.grid;
+        let [nx, ny, _] = g.n;
+        let h = g.h;
+        {
+            let u = &self.u;
+            let rhs = self.poisson.rhs_mut();
+            rhs.par_chunks_mut(nx * ny).enumerate().for_each(|(k, layer)| {
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let n = u[0].index(i + 1, j + 1, k + 1);
+                        let div: f64 = (0..3)
+                            .map(|c| u[c].data[n] - u[c].data[n - u[c].stride(c)])
+                            .sum();
+                        layer[i + nx * j] = div / (h * tau);
+                    }
+                }
+            });
+        }
+        self.poisson.solve();
+        let solution = self.poisson.solution();
+        let p = &mut self.p;
+        for k in 0..g.n[2] {
+            for j in 0..ny {
+                for i in 0..nx {
+                    p.set(i + 1, j + 1, k + 1, solution[i + nx * (j + ny * k)]);
+                }
+            }
+        }
+        self.boundaries.fill_pressure(&g, &mut self.p);
+        for c in 0..3 {
+            let (first, last) = self.boundaries.normal_unknowns(&g, c);
+            let p = &self.p;
+            let s = p.stride(c);
+            let f = &mut self.u[c];
+            let dims = f.dims;
+            f.data
+                .par_chunks_mut(dims[0] * dims[1])
+                .enumerate()
+                .for_each(|(k, layer)| {
+                    if !(1..=g.n[2]).contains(&k) && c != 2 {
+                        return;
+                    }
+                    for j in 0..dims[1] {
+                        for i in 0..dims[0] {
+                            let ijk = [i, j, k];
+                            let inside = (0..3).all(|d| {
+                                if d == c {
+                                    (first..=last).contains(&ijk[d])
+                                } else {
+                                    (1..=g.n[d]).contains(&ijk[d])
+                                }
+                            });
+                            if inside {
+                                let n = p.index(i, j, k);
+                                layer[i + dims[0] * j] -= tau * (p.data[n + s] - p.data[n]) / h;
+                            }
+                        }
+                    }
+                });
+            self.boundaries.fill_velocity(&g, c, &mut self.u[c]);
+        }
+    }
+
+    /// The Smagorinsky eddy viscosity (C_s h)² |S| at the cell centres, |S| = √(2 S_ij S_ij).
+    fn update_eddy_viscosity(&mut self, cs: f64) {
+        let g = self.grid;
+        let h = g.h;
+        let u = &self.u;
+        let dims = self.eddy.dims;
+        let scale = (cs * h).powi(2);
+        self.eddy
+            .data
+            .par_chunks_mut(dims[0] * dims[1])
+            .enumerate()
+            .for_each(|(k, layer)| {
+                if !(1..=g.n[2]).contains(&k) {
+                    return;
+                }
+                for j in 1..=g.n[1] {
+                    for i in 1..=g.n[0] {
+                        let n = u[0].index(i, j, k);
+                        // ∂u_c/∂x_d at the centre: the face difference for c = d, else the average of the four
+                        // edge differences around the centre.
+                        let grad = |c: usize, d: usize| {
+                            let f = &u[c];
+                            let (sc, sd) = (f.stride(c), f.stride(d));
+                            if c == d {
+                                return (f.data[n] - f.data[n - sc]) / h;
+                            }
+                            let face = |m: usize| (f.data[m + sd] - f.data[m - sd]) / (2.0 * h);
+                            0.5 * (face(n) + face(n - sc))
+                        };
+                        let mut s2 = 0.0;
+                        for c in 0..3 {
+                            for d in 0..3 {
+                                let s = 0.5 * (grad(c, d) + grad(d, c));
+                                s2 += s * s;
+                            }
+                        }
+                        layer[i + dims[0] * j] = scale * (2.0 * s2).sqrt();
+                    }
+                }
+            });
+        self.boundaries.fill_mirrored(&g, &mut self.eddy);
+    }
+
+    /// The right-hand side of the momentum equation of component `c` at its unknown faces: −∇·(u u_c), the
+    /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force.
+    fn momentum_rhs(&mut self, c: usize) {
+        let g = self.grid;
+        let h = g.h;
+        let (first, last) = self.boundaries.normal_unknowns(&g, c);
+        let (u, force, eddy, nu) = (&self.u, &self.force[c], &self.eddy, self.viscosity);
+        let laminar = self.smagorinsky.is_none();
+        let fc = &u[c];
+        let dims = fc.dims;
+        let sc = fc.stride(c);
+        self.rhs[c]
+            .data
+            .par_chunks_mut(dims[0] * dims[1])
+            .enumerate()
+            .for_each(|(k, layer)| {
+                let k_range = if c == 2 { first..=last } else { 1..=g.n[2] };
+                if !k_range.contains(&k) {
+                    return;
+                }
+                let range = |d: usize| if d == c { first..=last } else { 1..=g.n[d] };
+                for j in range(1) {
+                    for i in range(0) {
+                        let n = fc.index(i, j, k);
+                        // The eddy viscosity at a cell centre and on the edge between the c-face and its
+                        // neighbour along d (the four cells around it).
+                        let nu_cell = |m: usize| if laminar { nu } else { nu + eddy.data[m] };
+                        let mut total = force.data[n];
+                        for d in 0..3 {
+                            let fd = &u[d];
+                            let sd = fd.stride(d);
+                            if d == c {
+                                let centre_plus = 0.5 * (fc.data[n + sc] + fc.data[n]);
+                                let centre_minus = 0.5 * (fc.data[n] + fc.data[n - sc]);
+                                let advection = (centre_plus * centre_plus
+                                    - centre_minus * centre_minus)
+                                    / h;
+                                let tau_plus = 2.0 * nu_cell(n + sc) * (fc.data[n + sc] - fc.data[n]) / h;
+                                let tau_minus = 2.0 * nu_cell(n) * (fc.data[n] - fc.data[n - sc]) / h;
+                                total += (tau_plus - tau_minus) / h - advection;
+                            } else {
+                                let ud_plus = 0.5 * (fd.data[n] + fd.data[n + sc]);
+                                let uc_plus = 0.5 * (fc.data[n] + fc.data[n + sd]);
+                                let ud_minus = 0.5 * (fd.data[n - sd] + fd.data[n - sd + sc]);
+                                let uc_minus = 0.5 * (fc.data[n] + fc.data[n - sd]);
+                                let advection = (ud_plus * uc_plus - ud_minus * uc_minus) / h;
+                                let edge = |m: usize| {
+                                    if laminar {
+                                        nu
+                                    } else {
+                                        0.25 * (nu_cell(m)
+                                            + nu_cell(m + sc)
+                                            + nu_cell(m + sd)
+                                            + nu_cell(m + sc + sd))
+                                    }
+                                };
+                                let tau_plus = edge(n)
+                                    * ((fc.data[n + sd] - fc.data[n]) / h
+                                        + (fd.data[n + sc] - fd.data[n]) / h);
+                                let tau_minus = edge(n - sd)
+                                    * ((fc.data[n] - fc.data[n - sd]) / h
+                                        + (fd.data[n - sd + sc] - fd.data[n - sd]) / h);
+                                total += (tau_plus - tau_minus) / h - advection;
+                            }
+                        }
+                        layer[i + dims[0] * j] = total;
+                    }
+                }
+            });
+    }
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
