@@ -111,7 +111,10 @@ fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
 fn compare(name: &str, got: &[f64], reference: &[f64]) -> f64 {
     let mut worst = 0.0f64;
     for ((y, g), r) in GHIA_Y.iter().zip(got).zip(reference) {
-        eprintln!("{name}: y = {y:.4}  u = {g:+.5}  Ghia {r:+.5}  ({:+.5})", g - r);
+        eprintln!(
+            "{name}: y = {y:.4}  u = {g:+.5}  Ghia {r:+.5}  ({:+.5})",
+            g - r
+        );
         worst = worst.max((g - r).abs());
     }
     worst
@@ -131,4 +134,63 @@ fn lid_driven_cavity_at_re_1000_matches_ghia() {
     let u = cavity(128, 1000.0, 80.0);
     let worst = compare("Re 1000", &u, &GHIA_RE1000);
     assert!(worst < 0.02, "largest difference from Ghia: {worst}");
+}
+
+/// A hovering actuator disc of radius 1 m carrying a uniform loading, in a box open at the top and the bottom:
+/// momentum theory gives the induced velocity at the disc v = √(T / 2ρA), twice that far downstream, and a
+/// wake contracted to R/√2.
+#[test]
+fn hovering_actuator_disc_follows_momentum_theory() {
+    use gyrolab::flow::disc::{Disc, Zone};
+    let (radius, density, v_h) = (1.0, 1.0, 1.0);
+    let thrust = 2.0 * density * PI * radius * radius * v_h * v_h;
+    let h = radius / 6.0;
+    let grid = Grid {
+        n: [30, 30, 48],
+        h,
+        origin: [-2.5, -2.5, -5.5],
+    };
+    let open = Boundary::Outflow;
+    let boundaries = Boundaries([[Boundary::Slip; 2], [Boundary::Slip; 2], [open, open]]);
+    let mut flow = Flow::new(grid, boundaries, 0.01).unwrap();
+    let disc = Disc {
+        hub: [0.0; 3],
+        axis: [0.0, 0.0, 1.0],
+        radius,
+        root: 0.0,
+        thickness: 2.0 * h,
+    };
+    let zone = Zone::new(&grid, disc).unwrap();
+    let area: f64 = zone.cells.iter().map(|c| c.area).sum();
+    // Uniform loading: the air in each cell is pushed down by its share of the thrust.
+    let forces: Vec<[f64; 3]> = zone
+        .cells
+        .iter()
+        .map(|c| [0.0, 0.0, -thrust * c.area / area])
+        .collect();
+    let (mut sum_disc, mut samples) = (0.0, 0);
+    let end = 24.0;
+    while flow.time < end {
+        flow.clear_force();
+        zone.apply(&mut flow, density, &forces);
+        let dt = flow.stable_step(0.8);
+        flow.step(dt).unwrap();
+        if flow.time > end - 8.0 {
+            // The mean axial velocity through the disc, area-weighted.
+            let through: f64 = zone
+                .velocities(&flow)
+                .zip(&zone.cells)
+                .map(|(v, c)| -v[2] * c.area)
+                .sum::<f64>()
+                / area;
+            sum_disc += through;
+            samples += 1;
+        }
+    }
+    let v_disc = sum_disc / samples as f64;
+    eprintln!(
+        "actuator disc: induced velocity {v_disc:.3} m/s against momentum theory {v_h:.3} ({:+.1} %)",
+        100.0 * (v_disc / v_h - 1.0)
+    );
+    assert!((v_disc / v_h - 1.0).abs() < 0.1, "{v_disc}");
 }

@@ -53,16 +53,29 @@ impl Boundaries {
         })
     }
 
-    /// The faces of component `c` along its own direction that the solution decides (the others are boundary
-    /// values): indices `first..=last`.
-    pub fn normal_unknowns(&self, grid: &Grid, c: usize) -> (usize, usize) {
+    /// The faces of component `c` along its own direction where its momentum equation is solved: indices
+    /// `first..=last` (the boundary faces take their values from the conditions).
+    pub fn interior_faces(&self, grid: &Grid, c: usize) -> (usize, usize) {
         let n = grid.n[c];
         if self.is_periodic(c) {
-            return (1, n);
+            (1, n)
+        } else {
+            (1, n - 1)
         }
-        let first = if self.0[c][0] == Boundary::Outflow { 0 } else { 1 };
-        let last = if self.0[c][1] == Boundary::Outflow { n } else { n - 1 };
-        (first, last)
+    }
+
+    /// The faces of component `c` that the projection corrects: the interior ones, and an outflow's, where the
+    /// pressure is set rather than the velocity.
+    pub fn projected_faces(&self, grid: &Grid, c: usize) -> (usize, usize) {
+        let (first, last) = self.interior_faces(grid, c);
+        if self.is_periodic(c) {
+            return (first, last);
+        }
+        let outflow = |side: usize| self.0[c][side] == Boundary::Outflow;
+        (
+            if outflow(0) { 0 } else { first },
+            if outflow(1) { grid.n[c] } else { last },
+        )
     }
 
     /// Fills the ghost values (and boundary-face values) of velocity component `c`.

@@ -2,6 +2,7 @@
 //! conditions of a box that travels with the aircraft, a direct pressure solve, and the Smagorinsky model.
 
 pub mod boundary;
+pub mod disc;
 pub mod grid;
 pub mod pressure;
 pub mod solver;

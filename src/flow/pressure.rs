@@ -105,8 +105,9 @@ impl Poisson {
         left_multiply(&ex.vectors_t, &self.a, &mut self.b, nx, ny * nz);
         right_multiply_layers(&self.b, &ey.vectors, &mut self.a, nx, ny, nz);
         right_multiply_layers(&self.a, &ez.vectors, &mut self.b, nx * ny, nz, 1);
-        let scale = 1e-12 * (ex.values.iter().chain(&ey.values).chain(&ez.values))
-            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = 1e-12
+            * (ex.values.iter().chain(&ey.values).chain(&ez.values))
+                .fold(0.0f64, |m, v| m.max(v.abs()));
         self.b
             .par_chunks_mut(nx * ny)
             .enumerate()
@@ -115,7 +116,11 @@ impl Poisson {
                     for i in 0..nx {
                         let lambda = ex.values[i] + ey.values[j] + ez.values[k];
                         let v = &mut layer[i + nx * j];
-                        *v = if lambda.abs() > scale { *v / lambda } else { 0.0 };
+                        *v = if lambda.abs() > scale {
+                            *v / lambda
+                        } else {
+                            0.0
+                        };
                     }
                 }
             });

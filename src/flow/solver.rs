@@ -37,7 +37,12 @@ pub struct Flow {
 impl Flow {
     pub fn new(grid: Grid, boundaries: Boundaries, viscosity: f64) -> Result<Flow, String> {
         boundaries.check()?;
-        if grid.n.iter().enumerate().any(|(d, &n)| n < 2 && !boundaries.is_periodic(d)) {
+        if grid
+            .n
+            .iter()
+            .enumerate()
+            .any(|(d, &n)| n < 2 && !boundaries.is_periodic(d))
+        {
             return Err("a bounded direction needs at least 2 cells".into());
         }
         let zeros = || [0, 1, 2].map(|_| Field::zeros(&grid));
@@ -72,25 +77,45 @@ impl Flow {
         self.boundaries.fill_velocity(&g, c, &mut self.u[c]);
     }
 
+    /// Sets the body force to zero (before the zones add theirs for a step).
+    pub fn clear_force(&mut self) {
+        for f in &mut self.force {
+            f.data.fill(0.0);
+        }
+    }
+
     /// The largest time step that keeps the explicit scheme stable: an advective Courant number `cfl` (RK3 is
     /// stable to about 1.7) and the viscous limit.
     pub fn stable_step(&self, cfl: f64) -> f64 {
         let h = self.grid.h;
         let speed: f64 = (0..3).map(|c| max_abs(&self.u[c].data)).sum();
         let nu = self.viscosity + max_abs(&self.eddy.data);
-        let advective = if speed > 0.0 { cfl * h / speed } else { f64::INFINITY };
-        let viscous = if nu > 0.0 { 0.2 * h * h / nu } else { f64::INFINITY };
+        let advective = if speed > 0.0 {
+            cfl * h / speed
+        } else {
+            f64::INFINITY
+        };
+        let viscous = if nu > 0.0 {
+            0.2 * h * h / nu
+        } else {
+            f64::INFINITY
+        };
         advective.min(viscous)
     }
 
     /// Advances the flow by `dt`. A flow that blows up (a value not finite) is an error naming the time.
     pub fn step(&mut self, dt: f64) -> Result<(), String> {
+        // The eddy viscosity is held over the step's three stages.
+        if let Some(cs) = self.smagorinsky {
+            self.update_eddy_viscosity(cs);
+        }
         for stage in 0..3 {
-            if let Some(cs) = self.smagorinsky {
-                self.update_eddy_viscosity(cs);
-            }
             for c in 0..3 {
-                self.momentum_rhs(c);
+                if self.smagorinsky.is_some() {
+                    self.momentum_rhs::<true>(c);
+                } else {
+                    self.momentum_rhs::<false>(c);
+                }
             }
             let alpha = GAMMA[stage] + RHO[stage];
             for c in 0..3 {
@@ -140,7 +165,11 @@ impl Flow {
         for k in 1..=g.n[2] {
             for j in 1..=g.n[1] {
                 for i in 1..=g.n[0] {
-                    e += self.centre_velocity(i, j, k).iter().map(|v| v * v).sum::<f64>();
+                    e += self
+                        .centre_velocity(i, j, k)
+                        .iter()
+                        .map(|v| v * v)
+                        .sum::<f64>();
                 }
             }
         }
@@ -173,17 +202,19 @@ impl Flow {
         {
             let u = &self.u;
             let rhs = self.poisson.rhs_mut();
-            rhs.par_chunks_mut(nx * ny).enumerate().for_each(|(k, layer)| {
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let n = u[0].index(i + 1, j + 1, k + 1);
-                        let div: f64 = (0..3)
-                            .map(|c| u[c].data[n] - u[c].data[n - u[c].stride(c)])
-                            .sum();
-                        layer[i + nx * j] = div / (h * tau);
+            rhs.par_chunks_mut(nx * ny)
+                .enumerate()
+                .for_each(|(k, layer)| {
+                    for j in 0..ny {
+                        for i in 0..nx {
+                            let n = u[0].index(i + 1, j + 1, k + 1);
+                            let div: f64 = (0..3)
+                                .map(|c| u[c].data[n] - u[c].data[n - u[c].stride(c)])
+                                .sum();
+                            layer[i + nx * j] = div / (h * tau);
+                        }
                     }
-                }
-            });
+                });
         }
         self.poisson.solve();
         let solution = self.poisson.solution();
@@ -197,7 +228,7 @@ impl Flow {
         }
         self.boundaries.fill_pressure(&g, &mut self.p);
         for c in 0..3 {
-            let (first, last) = self.boundaries.normal_unknowns(&g, c);
+            let (first, last) = self.boundaries.projected_faces(&g, c);
             let p = &self.p;
             let s = p.stride(c);
             let f = &mut self.u[c];
@@ -206,23 +237,17 @@ impl Flow {
                 .par_chunks_mut(dims[0] * dims[1])
                 .enumerate()
                 .for_each(|(k, layer)| {
-                    if !(1..=g.n[2]).contains(&k) && c != 2 {
+                    let range = |d: usize| if d == c { first..=last } else { 1..=g.n[d] };
+                    if !range(2).contains(&k) {
                         return;
                     }
-                    for j in 0..dims[1] {
-                        for i in 0..dims[0] {
-                            let ijk = [i, j, k];
-                            let inside = (0..3).all(|d| {
-                                if d == c {
-                                    (first..=last).contains(&ijk[d])
-                                } else {
-                                    (1..=g.n[d]).contains(&ijk[d])
-                                }
-                            });
-                            if inside {
-                                let n = p.index(i, j, k);
-                                layer[i + dims[0] * j] -= tau * (p.data[n + s] - p.data[n]) / h;
-                            }
+                    let factor = tau / h;
+                    for j in range(1) {
+                        let row = dims[0] * j;
+                        let base = p.index(0, j, k);
+                        for i in range(0) {
+                            let n = base + i;
+                            layer[row + i] -= factor * (p.data[n + s] - p.data[n]);
                         }
                     }
                 });
@@ -275,12 +300,12 @@ impl Flow {
 
     /// The right-hand side of the momentum equation of component `c` at its unknown faces: −∇·(u u_c), the
     /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force.
-    fn momentum_rhs(&mut self, c: usize) {
+    /// `TURBULENT` adds the eddy viscosity (a constant, so that the laminar loop does not test it).
+    fn momentum_rhs<const TURBULENT: bool>(&mut self, c: usize) {
         let g = self.grid;
         let h = g.h;
-        let (first, last) = self.boundaries.normal_unknowns(&g, c);
+        let (first, last) = self.boundaries.interior_faces(&g, c);
         let (u, force, eddy, nu) = (&self.u, &self.force[c], &self.eddy, self.viscosity);
-        let laminar = self.smagorinsky.is_none();
         let fc = &u[c];
         let dims = fc.dims;
         let sc = fc.stride(c);
@@ -295,11 +320,12 @@ impl Flow {
                 }
                 let range = |d: usize| if d == c { first..=last } else { 1..=g.n[d] };
                 for j in range(1) {
+                    let base = fc.index(0, j, k);
                     for i in range(0) {
-                        let n = fc.index(i, j, k);
+                        let n = base + i;
                         // The eddy viscosity at a cell centre and on the edge between the c-face and its
                         // neighbour along d (the four cells around it).
-                        let nu_cell = |m: usize| if laminar { nu } else { nu + eddy.data[m] };
+                        let nu_cell = |m: usize| if TURBULENT { nu + eddy.data[m] } else { nu };
                         let mut total = force.data[n];
                         for d in 0..3 {
                             let fd = &u[d];
@@ -307,11 +333,12 @@ impl Flow {
                             if d == c {
                                 let centre_plus = 0.5 * (fc.data[n + sc] + fc.data[n]);
                                 let centre_minus = 0.5 * (fc.data[n] + fc.data[n - sc]);
-                                let advection = (centre_plus * centre_plus
-                                    - centre_minus * centre_minus)
-                                    / h;
-                                let tau_plus = 2.0 * nu_cell(n + sc) * (fc.data[n + sc] - fc.data[n]) / h;
-                                let tau_minus = 2.0 * nu_cell(n) * (fc.data[n] - fc.data[n - sc]) / h;
+                                let advection =
+                                    (centre_plus * centre_plus - centre_minus * centre_minus) / h;
+                                let tau_plus =
+                                    2.0 * nu_cell(n + sc) * (fc.data[n + sc] - fc.data[n]) / h;
+                                let tau_minus =
+                                    2.0 * nu_cell(n) * (fc.data[n] - fc.data[n - sc]) / h;
                                 total += (tau_plus - tau_minus) / h - advection;
                             } else {
                                 let ud_plus = 0.5 * (fd.data[n] + fd.data[n + sc]);
@@ -320,7 +347,7 @@ impl Flow {
                                 let uc_minus = 0.5 * (fc.data[n] + fc.data[n - sd]);
                                 let advection = (ud_plus * uc_plus - ud_minus * uc_minus) / h;
                                 let edge = |m: usize| {
-                                    if laminar {
+                                    if !TURBULENT {
                                         nu
                                     } else {
                                         0.25 * (nu_cell(m)

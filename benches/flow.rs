@@ -1,0 +1,42 @@
+//! The flow solver's speed: one time step (three Runge–Kutta stages, each with its pressure solve) on a box with
+//! the boundaries of a takeoff (inflow, outflow, a moving ground, slip sides and top) and the Smagorinsky model,
+//! reported as cell updates per second (cells / time per step). Target: at least 5 million per second on 2 cores.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
+
+fn takeoff_box(n: [usize; 3]) -> Flow {
+    let grid = Grid {
+        n,
+        h: 0.5,
+        origin: [0.0; 3],
+    };
+    let wind = [20.0, 0.0, 0.0];
+    let boundaries = Boundaries([
+        [Boundary::Inflow(wind), Boundary::Outflow],
+        [Boundary::Slip, Boundary::Slip],
+        [Boundary::Wall(wind), Boundary::Slip],
+    ]);
+    let mut flow = Flow::new(grid, boundaries, 1.5e-5).unwrap();
+    flow.smagorinsky = Some(0.17);
+    flow.set_velocity(0, |x| 20.0 + (x[1] * 0.7).sin() * (x[2] * 0.3).cos());
+    flow.set_velocity(2, |x| (x[0] * 0.5).sin());
+    flow
+}
+
+fn step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("flow step");
+    group.sample_size(10);
+    for n in [[64, 32, 32], [96, 64, 48], [128, 64, 64]] {
+        let mut flow = takeoff_box(n);
+        let dt = 0.5 * flow.stable_step(0.8);
+        group.throughput(Throughput::Elements(flow.grid.cells() as u64));
+        group.bench_function(format!("{}x{}x{} cells", n[0], n[1], n[2]), |b| {
+            b.iter(|| flow.step(dt).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);
