@@ -61,7 +61,7 @@ const GHIA_RE1000: [f64; 8] = [
 
 /// The unit cavity, its lid at y = 1 moving at 1 m/s, run until steady; returns u on x = 0.5 at Ghia's points.
 fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
-    assert!(n % 2 == 0);
+    assert!(n.is_multiple_of(2), "the centreline is a face line");
     let grid = plane(n, 1.0);
     let still = Boundary::Wall([0.0; 3]);
     let lid = Boundary::Wall([1.0, 0.0, 0.0]);
@@ -193,4 +193,79 @@ fn hovering_actuator_disc_follows_momentum_theory() {
         100.0 * (v_disc / v_h - 1.0)
     );
     assert!((v_disc / v_h - 1.0).abs() < 0.1, "{v_disc}");
+}
+
+/// The G600 rotor hovering out of ground effect as virtual blades in the flow, against the BET model at the same
+/// rotor speed and collective: the same section tables, but the flow solver's own induced velocity instead of
+/// uniform momentum inflow.
+#[test]
+fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
+    use gyrolab::flow::blades::Blades;
+    use gyrolab::flow::disc::{Disc, Zone};
+    use gyrolab::model::rotor::RotorCondition;
+    let ac =
+        gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
+    let spec = &ac.rotor.spec;
+    let (radius, omega, collective) = (spec.radius_m, 400.0 * PI / 30.0, 4f64.to_radians());
+    let (bet, v_bet) = ac.rotor.steady(&RotorCondition {
+        omega,
+        collective,
+        shaft_tilt: 0.0,
+        velocity: [0.0, 0.0],
+        height: 1000.0,
+    });
+    let h = radius / 6.0;
+    let grid = Grid {
+        n: [30, 30, 48],
+        h,
+        origin: [-15.0 * h, -15.0 * h, -33.0 * h],
+    };
+    let open = Boundary::Outflow;
+    let boundaries = Boundaries([[Boundary::Slip; 2], [Boundary::Slip; 2], [open, open]]);
+    let mut flow = Flow::new(grid, boundaries, ac.air.viscosity / ac.air.density).unwrap();
+    flow.smagorinsky = Some(0.17);
+    let disc = Disc {
+        hub: [0.0; 3],
+        axis: [0.0, 0.0, 1.0],
+        radius,
+        root: spec.root_cutout_m,
+        thickness: 2.0 * h,
+    };
+    let zone = Zone::new(&grid, disc).unwrap();
+    let blades = Blades {
+        section: ac.rotor.section(),
+        count: spec.blades,
+        collective,
+        omega,
+        lifting_radius: spec.tip_loss_factor * radius,
+    };
+    let mut forces = vec![[0.0; 3]; zone.cells.len()];
+    let (mut thrust, mut torque, mut inflow, mut samples) = (0.0, 0.0, 0.0, 0);
+    let end = 14.0;
+    while flow.time < end {
+        let loads = zone.blade_forces(&flow, &blades, &mut forces);
+        flow.clear_force();
+        zone.apply(&mut flow, ac.air.density, &forces);
+        let dt = flow.stable_step(0.8);
+        flow.step(dt).unwrap();
+        if flow.time > end - 5.0 {
+            thrust += loads.thrust;
+            torque += loads.torque;
+            inflow += loads.inflow;
+            samples += 1;
+        }
+    }
+    let m = samples as f64;
+    let (thrust, torque, inflow) = (thrust / m, torque / m, inflow / m);
+    eprintln!(
+        "virtual blades in hover: thrust {thrust:.0} N (BET {:.0}, {:+.1} %), torque {torque:.0} N m (BET {:.0}, \
+         {:+.1} %), inflow {inflow:.2} m/s (BET {v_bet:.2})",
+        bet.thrust,
+        100.0 * (thrust / bet.thrust - 1.0),
+        bet.torque,
+        100.0 * (torque / bet.torque - 1.0)
+    );
+    // The flow's induced velocity is not uniform (it is highest near the tip): a few per cent either way.
+    assert!((thrust / bet.thrust - 1.0).abs() < 0.06);
+    assert!((torque / bet.torque - 1.0).abs() < 0.06);
 }

@@ -1,6 +1,7 @@
 //! The flow solver: unsteady incompressible Navier–Stokes on a uniform staggered grid, with the boundary
 //! conditions of a box that travels with the aircraft, a direct pressure solve, and the Smagorinsky model.
 
+pub mod blades;
 pub mod boundary;
 pub mod disc;
 pub mod grid;

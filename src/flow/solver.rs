@@ -85,22 +85,17 @@ impl Flow {
     }
 
     /// The largest time step that keeps the explicit scheme stable: an advective Courant number `cfl` (RK3 is
-    /// stable to about 1.7) and the viscous limit.
+    /// stable to about 1.7), the viscous limit, and no more than `cfl` cells travelled from rest under the
+    /// body force (which sets the step while a rotor starts a still flow).
     pub fn stable_step(&self, cfl: f64) -> f64 {
         let h = self.grid.h;
         let speed: f64 = (0..3).map(|c| max_abs(&self.u[c].data)).sum();
         let nu = self.viscosity + max_abs(&self.eddy.data);
-        let advective = if speed > 0.0 {
-            cfl * h / speed
-        } else {
-            f64::INFINITY
-        };
-        let viscous = if nu > 0.0 {
-            0.2 * h * h / nu
-        } else {
-            f64::INFINITY
-        };
-        advective.min(viscous)
+        let push: f64 = (0..3).map(|c| max_abs(&self.force[c].data)).sum();
+        let limit = |rate: f64, step: f64| if rate > 0.0 { step } else { f64::INFINITY };
+        limit(speed, cfl * h / speed)
+            .min(limit(nu, 0.2 * h * h / nu))
+            .min(limit(push, (2.0 * cfl * h / push).sqrt()))
     }
 
     /// Advances the flow by `dt`. A flow that blows up (a value not finite) is an error naming the time.
@@ -327,8 +322,7 @@ impl Flow {
                         // neighbour along d (the four cells around it).
                         let nu_cell = |m: usize| if TURBULENT { nu + eddy.data[m] } else { nu };
                         let mut total = force.data[n];
-                        for d in 0..3 {
-                            let fd = &u[d];
+                        for (d, fd) in u.iter().enumerate() {
                             let sd = fd.stride(d);
                             if d == c {
                                 let centre_plus = 0.5 * (fc.data[n + sc] + fc.data[n]);

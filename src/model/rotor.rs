@@ -92,6 +92,59 @@ pub struct RotorLoads {
     pub flap_residual: f64,
 }
 
+/// A blade section in its air: the forces per unit span of a blade element from the velocities it meets. The
+/// BET rotor and the flow solver's virtual blades both use it.
+#[derive(Debug, Clone, Copy)]
+pub struct Section<'a> {
+    pub airfoil: &'a Airfoil,
+    /// ½ ρ c [kg/m²].
+    pub half_rho_c: f64,
+    /// Reynolds number per unit speed, ρ c / μ [s/m].
+    pub re_per_speed: f64,
+}
+
+/// What a blade element feels.
+#[derive(Debug, Clone, Copy)]
+pub struct ElementForces {
+    pub alpha: f64,
+    /// Speed of the air over the section in its plane [m/s].
+    pub speed: f64,
+    /// Lift (zero outboard of the tip-loss radius), its slope, and drag coefficients.
+    pub cl: f64,
+    pub cl_alpha: f64,
+    pub cd: f64,
+    /// Force per unit span along the shaft (thrust) and against the rotation [N/m].
+    pub normal: f64,
+    pub retarding: f64,
+}
+
+impl Section<'_> {
+    /// The element at pitch `theta` [rad] in the in-plane velocity `ut` (along the chord, towards the leading
+    /// edge) and `up` (through the disc, down) [m/s]: lift is normal to the local relative wind, drag along it.
+    /// `lifting` is false outboard of the tip-loss radius, where only drag acts.
+    #[inline]
+    pub fn forces(&self, theta: f64, ut: f64, up: f64, lifting: bool) -> ElementForces {
+        let speed = (ut * ut + up * up).sqrt();
+        let alpha = theta - up.atan2(ut);
+        let k = self.airfoil.coefficients(alpha, self.re_per_speed * speed);
+        let (cl, cl_alpha) = if lifting {
+            (k.cl, k.cl_alpha)
+        } else {
+            (0.0, 0.0)
+        };
+        let q = self.half_rho_c * speed;
+        ElementForces {
+            alpha,
+            speed,
+            cl,
+            cl_alpha,
+            cd: k.cd,
+            normal: q * (cl * ut - k.cd * up),
+            retarding: q * (cl * up + k.cd * ut),
+        }
+    }
+}
+
 /// The rotor model: geometry, section tables and the integration stations.
 #[derive(Debug, Clone)]
 pub struct BetRotor {
@@ -146,6 +199,15 @@ impl BetRotor {
             stations,
             azimuth,
             zero_lift_angle,
+        }
+    }
+
+    /// The blade section at this rotor's chord in its air.
+    pub fn section(&self) -> Section<'_> {
+        Section {
+            airfoil: &self.airfoil,
+            half_rho_c: 0.5 * self.air.density * self.spec.chord_m,
+            re_per_speed: self.air.density * self.spec.chord_m / self.air.viscosity,
         }
     }
 
@@ -278,10 +340,8 @@ impl BetRotor {
         (azimuth, stations): (&[Azimuth], &[Station]),
         mut visit: impl FnMut(usize, usize, &Element),
     ) -> Pass {
-        let rho = self.air.density;
-        let chord = self.spec.chord_m;
-        let half_rho_c = 0.5 * rho * chord;
-        let re_per_speed = rho * chord / self.air.viscosity;
+        let section = self.section();
+        let half_rho_c = section.half_rho_c;
         let omega = c.omega;
         let theta = c.collective;
         let mut p = Pass::default();
@@ -299,20 +359,18 @@ impl BetRotor {
             for (j, &(r, w, lifting)) in stations.iter().enumerate() {
                 let ut = omega * r + ut_base;
                 let up = up_base + r * omega * beta_rate;
-                let speed = (ut * ut + up * up).sqrt();
-                let alpha = theta - up.atan2(ut);
-                let k = self.airfoil.coefficients(alpha, re_per_speed * speed);
-                let (cl, cl_a) = if lifting {
-                    (k.cl, k.cl_alpha)
-                } else {
-                    (0.0, 0.0)
-                };
-                let q = half_rho_c * speed;
-                let f_n = q * (cl * ut - k.cd * up);
-                let f_ret = q * (cl * up + k.cd * ut);
+                let ElementForces {
+                    alpha,
+                    speed,
+                    cl,
+                    cl_alpha: cl_a,
+                    cd,
+                    normal: f_n,
+                    retarding: f_ret,
+                } = section.forces(theta, ut, up, lifting);
                 let inv = 1.0 / speed.max(1e-9);
                 let dfn_dup = half_rho_c
-                    * (-cl_a * ut * ut * inv + cl * ut * up * inv - k.cd * (speed + up * up * inv));
+                    * (-cl_a * ut * ut * inv + cl * ut * up * inv - cd * (speed + up * up * inv));
                 visit(
                     i,
                     j,
