@@ -195,77 +195,138 @@ fn hovering_actuator_disc_follows_momentum_theory() {
     assert!((v_disc / v_h - 1.0).abs() < 0.1, "{v_disc}");
 }
 
-/// The G600 rotor hovering out of ground effect as virtual blades in the flow, against the BET model at the same
-/// rotor speed and collective: the same section tables, but the flow solver's own induced velocity instead of
+/// The G600 rotor as virtual blades in the flow (default grid: 6 cells per radius) and the BET model at the same
+/// condition: the same section tables and flap balance, but the flow solver's own induced velocity instead of
 /// uniform momentum inflow.
-#[test]
-fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
-    use gyrolab::flow::blades::Blades;
-    use gyrolab::flow::disc::{Disc, Zone};
+fn virtual_blades_and_bet(
+    rpm: f64,
+    collective_deg: f64,
+    shaft_deg: f64,
+    airspeed: f64,
+) -> (
+    gyrolab::model::rotor::RotorLoads,
+    gyrolab::model::rotor::RotorLoads,
+) {
+    use gyrolab::flow::rotor_flow::{FlowSettings, RotorFlow};
     use gyrolab::model::rotor::RotorCondition;
     let ac =
         gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
-    let spec = &ac.rotor.spec;
-    let (radius, omega, collective) = (spec.radius_m, 400.0 * PI / 30.0, 4f64.to_radians());
-    let (bet, v_bet) = ac.rotor.steady(&RotorCondition {
-        omega,
-        collective,
-        shaft_tilt: 0.0,
-        velocity: [0.0, 0.0],
+    let condition = RotorCondition {
+        omega: rpm * PI / 30.0,
+        collective: collective_deg.to_radians(),
+        shaft_tilt: shaft_deg.to_radians(),
+        velocity: [airspeed, 0.0],
         height: 1000.0,
-    });
-    let h = radius / 6.0;
-    let grid = Grid {
-        n: [30, 30, 48],
-        h,
-        origin: [-15.0 * h, -15.0 * h, -33.0 * h],
     };
-    let open = Boundary::Outflow;
-    let boundaries = Boundaries([[Boundary::Slip; 2], [Boundary::Slip; 2], [open, open]]);
-    let mut flow = Flow::new(grid, boundaries, ac.air.viscosity / ac.air.density).unwrap();
-    flow.smagorinsky = Some(0.17);
-    let disc = Disc {
-        hub: [0.0; 3],
-        axis: [0.0, 0.0, 1.0],
-        radius,
-        root: spec.root_cutout_m,
-        thickness: 2.0 * h,
+    let (bet, induced) = ac.rotor.steady(&condition);
+    let mut case =
+        RotorFlow::new(&ac.rotor, &ac.air, &condition, &FlowSettings::default()).unwrap();
+    let crossing = case.crossing_time(induced);
+    let cfd = case
+        .averaged(
+            condition.omega,
+            condition.collective,
+            1.3 * crossing,
+            0.7 * crossing,
+        )
+        .unwrap();
+    let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
+    eprintln!(
+        "virtual blades at {rpm} rpm, θ {collective_deg}°, shaft {shaft_deg}°, {airspeed} m/s: thrust {:.0} N \
+         (BET {:.0}, {:+.1} %), H {:.0} N (BET {:.0}), torque {:.0} N m (BET {:.0}, {:+.1} %), induced {:.2} m/s \
+         (BET {:.2}), a1 {:.2}° (BET {:.2}°), b1 {:.2}° (BET {:.2}°)",
+        cfd.thrust,
+        bet.thrust,
+        pct(cfd.thrust, bet.thrust),
+        cfd.h_force,
+        bet.h_force,
+        cfd.torque,
+        bet.torque,
+        pct(cfd.torque, bet.torque),
+        cfd.induced_velocity,
+        bet.induced_velocity,
+        cfd.flap_a1.to_degrees(),
+        bet.flap_a1.to_degrees(),
+        cfd.flap_b1.to_degrees(),
+        bet.flap_b1.to_degrees(),
+    );
+    (cfd, bet)
+}
+
+#[test]
+fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
+    let (cfd, bet) = virtual_blades_and_bet(400.0, 4.0, 0.0, 0.0);
+    // The flow's induced velocity is not uniform (it is highest near the tip): a few per cent either way.
+    assert!((cfd.thrust / bet.thrust - 1.0).abs() < 0.06);
+    assert!((cfd.torque / bet.torque - 1.0).abs() < 0.06);
+    assert!(
+        cfd.flap_a1.abs() < 0.2f64.to_radians(),
+        "no flapping in hover"
+    );
+}
+
+#[test]
+fn virtual_blades_in_forward_flight_agree_with_the_bet() {
+    let (cfd, bet) = virtual_blades_and_bet(350.0, 2.0, 8.0, 25.0);
+    assert!((cfd.thrust / bet.thrust - 1.0).abs() < 0.1);
+    assert!((cfd.flap_a1 - bet.flap_a1).abs() < 1f64.to_radians());
+    // The flow's induced velocity is lower than Glauert's uniform value and highest at the back of the disc
+    // (which also flaps the disc sideways, b1 > 0, where uniform inflow gives none): the driving torque differs
+    // by more than the thrust.
+    assert!(cfd.torque > 0.0 && (cfd.torque / bet.torque - 1.0).abs() < 0.2);
+}
+
+/// A free rotor in forward flight, I dΩ/dt = Q, settles where its torque vanishes: the autorotation speed of
+/// the virtual blades against the BET model's at the same airspeed, shaft tilt and collective.
+#[test]
+fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
+    use gyrolab::flow::rotor_flow::{FlowSettings, RotorFlow};
+    use gyrolab::model::rotor::RotorCondition;
+    let ac =
+        gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
+    let condition = |rpm: f64| RotorCondition {
+        omega: rpm * PI / 30.0,
+        collective: 2f64.to_radians(),
+        shaft_tilt: 8f64.to_radians(),
+        velocity: [25.0, 0.0],
+        height: 1000.0,
     };
-    let zone = Zone::new(&grid, disc).unwrap();
-    let blades = Blades {
-        section: ac.rotor.section(),
-        count: spec.blades,
-        collective,
-        omega,
-        lifting_radius: spec.tip_loss_factor * radius,
-    };
-    let mut forces = vec![[0.0; 3]; zone.cells.len()];
-    let (mut thrust, mut torque, mut inflow, mut samples) = (0.0, 0.0, 0.0, 0);
-    let end = 14.0;
-    while flow.time < end {
-        let loads = zone.blade_forces(&flow, &blades, &mut forces);
-        flow.clear_force();
-        zone.apply(&mut flow, ac.air.density, &forces);
-        let dt = flow.stable_step(0.8);
-        flow.step(dt).unwrap();
-        if flow.time > end - 5.0 {
-            thrust += loads.thrust;
-            torque += loads.torque;
-            inflow += loads.inflow;
-            samples += 1;
+    // The BET's autorotation speed, by bisection on the torque.
+    let (mut lo, mut hi) = (150.0, 700.0);
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if ac.rotor.steady(&condition(mid)).0.torque > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
         }
     }
-    let m = samples as f64;
-    let (thrust, torque, inflow) = (thrust / m, torque / m, inflow / m);
+    let bet_rpm = 0.5 * (lo + hi);
+    let bet_induced = ac.rotor.steady(&condition(bet_rpm)).1;
+    // The flow's: a tenth of the rotor's inertia, so that it settles in a few crossings of the box (the speed it
+    // settles at does not depend on the inertia).
+    let inertia = 0.1 * ac.rotor.spec.inertia_kgm2;
+    let start = condition(300.0);
+    let mut case = RotorFlow::new(&ac.rotor, &ac.air, &start, &FlowSettings::default()).unwrap();
+    let crossing = case.crossing_time(1.0);
+    let mut omega = start.omega;
+    let (mut sum, mut induced, mut span) = (0.0, 0.0, 0.0);
+    while case.flow.time < 8.0 * crossing {
+        let (loads, dt) = case.step(omega, start.collective).unwrap();
+        omega += dt * loads.torque / inertia;
+        if case.flow.time > 6.0 * crossing {
+            sum += omega * dt;
+            induced += loads.induced_velocity * dt;
+            span += dt;
+        }
+    }
+    let (cfd_rpm, induced) = (sum / span * 30.0 / PI, induced / span);
     eprintln!(
-        "virtual blades in hover: thrust {thrust:.0} N (BET {:.0}, {:+.1} %), torque {torque:.0} N m (BET {:.0}, \
-         {:+.1} %), inflow {inflow:.2} m/s (BET {v_bet:.2})",
-        bet.thrust,
-        100.0 * (thrust / bet.thrust - 1.0),
-        bet.torque,
-        100.0 * (torque / bet.torque - 1.0)
+        "autorotation at 25 m/s, shaft 8°, θ 2°: virtual blades {cfd_rpm:.0} rpm, {induced:.2} m/s induced; \
+         BET {bet_rpm:.0} rpm, {bet_induced:.2} m/s ({:+.1} %)",
+        100.0 * (cfd_rpm / bet_rpm - 1.0)
     );
-    // The flow's induced velocity is not uniform (it is highest near the tip): a few per cent either way.
-    assert!((thrust / bet.thrust - 1.0).abs() < 0.06);
-    assert!((torque / bet.torque - 1.0).abs() < 0.06);
+    // Autorotation balances small driving and retarding torques, so its speed is sensitive to how the inflow is
+    // spread over the disc, which the flow resolves and uniform momentum inflow does not: within 10 %.
+    assert!((cfd_rpm / bet_rpm - 1.0).abs() < 0.1);
 }

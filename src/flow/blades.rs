@@ -2,9 +2,10 @@
 //! sweeping through them. A cell's air velocity gives the blade element's in-plane and through-disc velocities,
 //! the same section tables as the BET model give lift and drag normal to and along the local relative wind, and
 //! N_b / (2π r) of the element's force per unit span, times the disc area the cell stands for, goes into the
-//! air, with the opposite sign on the rotor.
+//! air, with the opposite sign on the rotor. A teetering rotor's blades flap, β = −a₁ cos ψ − b₁ sin ψ, with a₁,
+//! b₁ such that the first harmonic of the aerodynamic flap moment over the zone vanishes, as in the BET model.
 
-use super::disc::{Zone, dot};
+use super::disc::{Zone, cross, dot};
 use super::solver::Flow;
 use crate::model::rotor::Section;
 
@@ -19,6 +20,9 @@ pub struct Blades<'a> {
     pub omega: f64,
     /// Lift acts inboard of this radius only (the Wheatley tip-loss radius B R of the BET model) [m].
     pub lifting_radius: f64,
+    /// The flap: for a teetering rotor, the disc's forward direction (in its plane, grid axes), from which the
+    /// azimuth ψ is counted (ψ = 0 downwind); `None` for rigid blades (a propeller).
+    pub teetering_forward: Option<[f64; 3]>,
 }
 
 /// The loads of a blade zone on the rotor.
@@ -32,40 +36,107 @@ pub struct ZoneLoads {
     pub torque: f64,
     /// Mean velocity of the air through the disc, down the shaft, disc-area weighted [m/s].
     pub inflow: f64,
+    /// Flap harmonics a₁ (disc back), b₁ [rad].
+    pub flap: [f64; 2],
+}
+
+/// Newton steps of the flap balance per call (started from the last solution, which changes little in a step).
+const FLAP_ITERATIONS: usize = 3;
+
+/// One pass over the zone at given flap harmonics.
+#[derive(Default)]
+struct Pass {
+    loads: ZoneLoads,
+    /// First harmonics of the flap moment, Σ r f_n (cos ψ, sin ψ), and their Jacobian in (a₁, b₁).
+    moment: [f64; 2],
+    jacobian: [[f64; 2]; 2],
 }
 
 impl Zone {
     /// The blades' force on the air of each cell into `forces` (one per zone cell), from the flow as it is, and
-    /// the loads on the rotor, which are their opposite.
-    pub fn blade_forces(&self, flow: &Flow, blades: &Blades, forces: &mut [[f64; 3]]) -> ZoneLoads {
+    /// the loads on the rotor, which are their opposite. `flap` is the last solution, the starting point of the
+    /// flap balance.
+    pub fn blade_forces(
+        &self,
+        flow: &Flow,
+        blades: &Blades,
+        flap: [f64; 2],
+        forces: &mut [[f64; 3]],
+    ) -> ZoneLoads {
+        let mut flap = flap;
+        if let Some(forward) = blades.teetering_forward {
+            for _ in 0..FLAP_ITERATIONS {
+                let p = self.pass(flow, blades, flap, forward, None);
+                let [[j11, j12], [j21, j22]] = p.jacobian;
+                let det = j11 * j22 - j12 * j21;
+                if det.abs() < 1e-30 || !det.is_finite() {
+                    break;
+                }
+                let [m1, m2] = p.moment;
+                flap[0] = (flap[0] - (j22 * m1 - j12 * m2) / det).clamp(-0.5, 0.5);
+                flap[1] = (flap[1] - (-j21 * m1 + j11 * m2) / det).clamp(-0.5, 0.5);
+            }
+        } else {
+            flap = [0.0; 2];
+        }
+        let forward = blades.teetering_forward.unwrap_or([0.0; 3]);
+        self.pass(flow, blades, flap, forward, Some(forces)).loads
+    }
+
+    fn pass(
+        &self,
+        flow: &Flow,
+        blades: &Blades,
+        [a1, b1]: [f64; 2],
+        forward: [f64; 3],
+        mut forces: Option<&mut [[f64; 3]]>,
+    ) -> Pass {
         let n = self.disc.axis;
-        let mut loads = ZoneLoads::default();
+        let aft = forward.map(|v| -v);
+        let advancing = cross(forward, n);
+        let omega = blades.omega;
+        let mut p = Pass::default();
         let mut area = 0.0;
-        for ((cell, v), out) in self
-            .cells
-            .iter()
-            .zip(self.velocities(flow))
-            .zip(forces.iter_mut())
-        {
+        for (m, (cell, v)) in self.cells.iter().zip(self.velocities(flow)).enumerate() {
             let r = cell.radius;
-            let ut = blades.omega * r - dot(v, cell.tangential);
-            let up = -dot(v, n);
+            let (c_psi, s_psi) = (dot(cell.radial, aft), dot(cell.radial, advancing));
+            let beta = -a1 * c_psi - b1 * s_psi;
+            let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
+            let (s_b, c_b) = beta.sin_cos();
+            // The blade's normal, coned up by β, and its flapping velocity r Ω β'.
+            let normal = [0, 1, 2].map(|c| n[c] * c_b - cell.radial[c] * s_b);
+            let ut = omega * r - dot(v, cell.tangential);
+            let up = -dot(v, normal) + r * omega * beta_rate;
             let lifting = r <= blades.lifting_radius;
             let e = blades.section.forces(blades.collective, ut, up, lifting);
-            // N_b blades, each in the cell for its share dψ / 2π of a turn: force per unit area of disc.
+            // N_b blades, each in the cell for its share dψ / 2π of a turn.
             let share = blades.count as f64 * cell.area / (2.0 * std::f64::consts::PI * r);
-            let on_rotor =
-                [0, 1, 2].map(|c| share * (e.normal * n[c] - e.retarding * cell.tangential[c]));
-            *out = on_rotor.map(|f| -f);
-            for (total, f) in loads.force.iter_mut().zip(on_rotor) {
+            let on_rotor = [0, 1, 2]
+                .map(|c| share * (e.normal * normal[c] - e.retarding * cell.tangential[c]));
+            if let Some(out) = forces.as_deref_mut() {
+                out[m] = on_rotor.map(|f| -f);
+            }
+            for (total, f) in p.loads.force.iter_mut().zip(on_rotor) {
                 *total += f;
             }
-            loads.torque -= share * r * e.retarding;
-            loads.inflow += up * cell.area;
+            p.loads.torque -= share * r * e.retarding;
+            p.loads.inflow += up * cell.area;
             area += cell.area;
+            let radial_speed = dot(v, cell.radial);
+            let slope = share * r * blades.section.normal_slope(&e, ut, up);
+            let dup_da1 = -radial_speed * c_psi + r * omega * s_psi;
+            let dup_db1 = -radial_speed * s_psi - r * omega * c_psi;
+            let m_n = share * r * e.normal;
+            p.moment[0] += m_n * c_psi;
+            p.moment[1] += m_n * s_psi;
+            p.jacobian[0][0] += slope * dup_da1 * c_psi;
+            p.jacobian[0][1] += slope * dup_db1 * c_psi;
+            p.jacobian[1][0] += slope * dup_da1 * s_psi;
+            p.jacobian[1][1] += slope * dup_db1 * s_psi;
         }
-        loads.thrust = dot(loads.force, n);
-        loads.inflow /= area;
-        loads
+        p.loads.thrust = dot(p.loads.force, n);
+        p.loads.inflow /= area;
+        p.loads.flap = [a1, b1];
+        p
     }
 }

@@ -6,6 +6,7 @@ pub mod boundary;
 pub mod disc;
 pub mod grid;
 pub mod pressure;
+pub mod rotor_flow;
 pub mod solver;
 
 pub use boundary::{Boundaries, Boundary};

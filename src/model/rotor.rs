@@ -143,6 +143,15 @@ impl Section<'_> {
             retarding: q * (cl * up + k.cd * ut),
         }
     }
+
+    /// ∂(normal force)/∂up of an element, for the Newton iterations of the flap balance.
+    #[inline]
+    pub fn normal_slope(&self, e: &ElementForces, ut: f64, up: f64) -> f64 {
+        let inv = 1.0 / e.speed.max(1e-9);
+        self.half_rho_c
+            * (-e.cl_alpha * ut * ut * inv + e.cl * ut * up * inv
+                - e.cd * (e.speed + up * up * inv))
+    }
 }
 
 /// The rotor model: geometry, section tables and the integration stations.
@@ -341,7 +350,6 @@ impl BetRotor {
         mut visit: impl FnMut(usize, usize, &Element),
     ) -> Pass {
         let section = self.section();
-        let half_rho_c = section.half_rho_c;
         let omega = c.omega;
         let theta = c.collective;
         let mut p = Pass::default();
@@ -359,18 +367,9 @@ impl BetRotor {
             for (j, &(r, w, lifting)) in stations.iter().enumerate() {
                 let ut = omega * r + ut_base;
                 let up = up_base + r * omega * beta_rate;
-                let ElementForces {
-                    alpha,
-                    speed,
-                    cl,
-                    cl_alpha: cl_a,
-                    cd,
-                    normal: f_n,
-                    retarding: f_ret,
-                } = section.forces(theta, ut, up, lifting);
-                let inv = 1.0 / speed.max(1e-9);
-                let dfn_dup = half_rho_c
-                    * (-cl_a * ut * ut * inv + cl * ut * up * inv - cd * (speed + up * up * inv));
+                let e = section.forces(theta, ut, up, lifting);
+                let (alpha, f_n, f_ret) = (e.alpha, e.normal, e.retarding);
+                let dfn_dup = section.normal_slope(&e, ut, up);
                 visit(
                     i,
                     j,

@@ -1,0 +1,244 @@
+//! A rotor in a box of air that travels with its hub: the relative wind enters ahead and leaves behind, the sides
+//! slip, the top is open, and the ground, when it is inside the box, is a no-slip wall moving back at the ground
+//! speed. The rotor is a zone of virtual blades on the shaft plane, tilted back by the shaft angle.
+
+use super::blades::{Blades, ZoneLoads};
+use super::boundary::{Boundaries, Boundary};
+use super::disc::{Disc, Zone, cross, dot};
+use super::grid::Grid;
+use super::solver::Flow;
+use crate::model::atmosphere::Air;
+use crate::model::rotor::{BetRotor, RotorCondition, RotorLoads};
+use serde::Deserialize;
+
+/// The grid of the flow solver, in rotor radii, and its run settings (preset `[flow]`, all optional).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FlowSettings {
+    /// Cells across a rotor radius.
+    pub cells_per_radius: usize,
+    /// Extent of the box from the hub: ahead, behind, to each side, above, below (when the ground is further).
+    pub ahead_radii: f64,
+    pub behind_radii: f64,
+    pub side_radii: f64,
+    pub above_radii: f64,
+    pub below_radii: f64,
+    /// Smagorinsky constant of the eddy viscosity.
+    pub smagorinsky: f64,
+    /// Courant number of the time step.
+    pub courant: f64,
+}
+
+impl Default for FlowSettings {
+    fn default() -> Self {
+        FlowSettings {
+            cells_per_radius: 6,
+            ahead_radii: 2.5,
+            behind_radii: 5.5,
+            side_radii: 2.5,
+            above_radii: 2.5,
+            below_radii: 5.5,
+            smagorinsky: 0.17,
+            courant: 0.8,
+        }
+    }
+}
+
+/// A rotor and the flow around it.
+pub struct RotorFlow<'a> {
+    pub flow: Flow,
+    pub zone: Zone,
+    rotor: &'a BetRotor,
+    density: f64,
+    /// The disc's forward direction (in its plane) and the direction to its left.
+    forward: [f64; 3],
+    left: [f64; 3],
+    /// The wind the hub feels, through the disc, down the shaft [m/s].
+    free_inflow: f64,
+    forces: Vec<[f64; 3]>,
+    flap: [f64; 2],
+    courant: f64,
+    wind_speed: f64,
+}
+
+impl<'a> RotorFlow<'a> {
+    /// The box around the rotor of `rotor` at `condition` (its hub velocity and height; its rotor speed and
+    /// collective are given to each step).
+    pub fn new(
+        rotor: &'a BetRotor,
+        air: &Air,
+        condition: &RotorCondition,
+        settings: &FlowSettings,
+    ) -> Result<RotorFlow<'a>, String> {
+        let radius = rotor.spec.radius_m;
+        let h = radius / settings.cells_per_radius.max(2) as f64;
+        let cells = |radii: f64| (radii * radius / h).round().max(2.0) as usize;
+        let below = cells(settings.below_radii);
+        let ground = condition.height / h;
+        let (below, ground_inside) = if ground < below as f64 {
+            let n = ground.round() as usize;
+            if n < 2 {
+                return Err(format!(
+                    "the hub is {:.2} m above the ground, under two cells of {h:.2} m: refine the grid",
+                    condition.height
+                ));
+            }
+            (n, true)
+        } else {
+            (below, false)
+        };
+        let (behind, side, above) = (
+            cells(settings.behind_radii),
+            cells(settings.side_radii),
+            cells(settings.above_radii),
+        );
+        let grid = Grid {
+            n: [
+                behind + cells(settings.ahead_radii),
+                2 * side,
+                below + above,
+            ],
+            h,
+            origin: [
+                -(behind as f64) * h,
+                -(side as f64) * h,
+                -(below as f64) * h,
+            ],
+        };
+        let [vx, vz] = condition.velocity;
+        let wind = [-vx, 0.0, -vz];
+        let top = if wind[2] < 0.0 {
+            Boundary::Inflow(wind)
+        } else {
+            Boundary::Outflow
+        };
+        let bottom = if ground_inside {
+            Boundary::Wall([-vx, 0.0, 0.0])
+        } else {
+            Boundary::Outflow
+        };
+        let boundaries = Boundaries([
+            [Boundary::Outflow, Boundary::Inflow(wind)],
+            [Boundary::Slip, Boundary::Slip],
+            [bottom, top],
+        ]);
+        let mut flow = Flow::new(grid, boundaries, air.viscosity / air.density)?;
+        flow.smagorinsky = Some(settings.smagorinsky);
+        for (c, w) in wind.iter().enumerate() {
+            flow.set_velocity(c, |_| *w);
+        }
+        let (s, co) = condition.shaft_tilt.sin_cos();
+        let axis = [-s, 0.0, co];
+        let forward = [co, 0.0, s];
+        let zone = Zone::new(
+            &grid,
+            Disc {
+                hub: [0.0; 3],
+                axis,
+                radius,
+                root: rotor.spec.root_cutout_m,
+                thickness: 2.0 * h,
+            },
+        )?;
+        Ok(RotorFlow {
+            forces: vec![[0.0; 3]; zone.cells.len()],
+            flow,
+            zone,
+            rotor,
+            density: air.density,
+            forward,
+            left: cross(axis, forward),
+            free_inflow: -dot(wind, axis),
+            flap: [0.0; 2],
+            courant: settings.courant,
+            wind_speed: dot(wind, wind).sqrt(),
+        })
+    }
+
+    /// One step of the flow with the blades at `omega` [rad/s] and `collective` [rad]: the blade forces from
+    /// the flow as it is, then the flow advanced under them by the stable step. Returns the loads and the step.
+    pub fn step(&mut self, omega: f64, collective: f64) -> Result<(RotorLoads, f64), String> {
+        let spec = &self.rotor.spec;
+        let blades = Blades {
+            section: self.rotor.section(),
+            count: spec.blades,
+            collective,
+            omega,
+            lifting_radius: spec.tip_loss_factor * spec.radius_m,
+            teetering_forward: Some(self.forward),
+        };
+        let loads = self
+            .zone
+            .blade_forces(&self.flow, &blades, self.flap, &mut self.forces);
+        self.flap = loads.flap;
+        self.flow.clear_force();
+        self.zone.apply(&mut self.flow, self.density, &self.forces);
+        let dt = self.flow.stable_step(self.courant);
+        self.flow.step(dt)?;
+        Ok((self.rotor_loads(&loads), dt))
+    }
+
+    /// Holds the rotor at `omega` and `collective` for `settle` seconds of flow, then returns its loads averaged
+    /// over `average` seconds more (the wake of a rotor in a flow is never quite still).
+    pub fn averaged(
+        &mut self,
+        omega: f64,
+        collective: f64,
+        settle: f64,
+        average: f64,
+    ) -> Result<RotorLoads, String> {
+        let start = self.flow.time;
+        while self.flow.time < start + settle {
+            self.step(omega, collective)?;
+        }
+        let mut sum = RotorLoads::default();
+        let mut span = 0.0;
+        while self.flow.time < start + settle + average {
+            let (l, dt) = self.step(omega, collective)?;
+            let add = |a: &mut f64, b: f64| *a += b * dt;
+            add(&mut sum.thrust, l.thrust);
+            add(&mut sum.h_force, l.h_force);
+            add(&mut sum.side_force, l.side_force);
+            add(&mut sum.torque, l.torque);
+            add(&mut sum.flap_a1, l.flap_a1);
+            add(&mut sum.flap_b1, l.flap_b1);
+            add(&mut sum.induced_velocity, l.induced_velocity);
+            add(&mut sum.force[0], l.force[0]);
+            add(&mut sum.force[1], l.force[1]);
+            span += dt;
+        }
+        let mean = |v: f64| v / span;
+        Ok(RotorLoads {
+            thrust: mean(sum.thrust),
+            h_force: mean(sum.h_force),
+            side_force: mean(sum.side_force),
+            torque: mean(sum.torque),
+            flap_a1: mean(sum.flap_a1),
+            flap_b1: mean(sum.flap_b1),
+            induced_velocity: mean(sum.induced_velocity),
+            force: sum.force.map(mean),
+            flap_residual: 0.0,
+        })
+    }
+
+    /// Seconds for the air to cross the box at the larger of the wind and `induced` [m/s].
+    pub fn crossing_time(&self, induced: f64) -> f64 {
+        let extent = self.flow.grid.extent();
+        extent[0].max(extent[2]) / self.wind_speed.max(induced).max(0.5)
+    }
+
+    /// The zone's loads in the rotor model's terms.
+    fn rotor_loads(&self, l: &ZoneLoads) -> RotorLoads {
+        RotorLoads {
+            thrust: l.thrust,
+            h_force: -dot(l.force, self.forward),
+            side_force: dot(l.force, self.left),
+            torque: l.torque,
+            flap_a1: l.flap[0],
+            flap_b1: l.flap[1],
+            induced_velocity: l.inflow - self.free_inflow,
+            force: [l.force[0], l.force[2]],
+            flap_residual: 0.0,
+        }
+    }
+}
