@@ -3,6 +3,7 @@
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
 use crate::model::Aircraft;
+use crate::flow::rotor_flow::{FlowSettings, RotorFlow};
 use crate::model::rotor::RotorCondition;
 use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
@@ -17,7 +18,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 /// Aerodynamics backend of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Fidelity {
     /// Blade element theory with momentum inflow (fast).
     Bet,
@@ -26,13 +28,14 @@ pub enum Fidelity {
 }
 
 impl Fidelity {
-    /// Only the BET backend exists in this build; asking for the flow solver is an input error, not a silent
-    /// fallback.
+    /// A flight with the flow solver is not coupled yet in this build (the `rotor` command has it); asking for
+    /// one is an input error, not a silent fallback.
     pub fn require_available(self) -> Result<()> {
         match self {
             Fidelity::Bet => Ok(()),
             Fidelity::Cfd => Err(Error::input(
-                "--fidelity cfd: the flow solver is not available in this build yet; use --fidelity bet",
+                "--fidelity cfd: flights coupled to the flow solver are not in this build yet (`rotor \
+                 --fidelity cfd` is); use --fidelity bet",
             )),
         }
     }
@@ -473,7 +476,6 @@ pub struct RotorQuery {
 }
 
 pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value> {
-    fidelity.require_available()?;
     let checks = [
         ("--rpm", q.rpm, 1.0, 2000.0),
         ("--collective", q.collective_deg, -20.0, 30.0),
@@ -494,7 +496,28 @@ pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value>
         velocity: [q.airspeed_mps, 0.0],
         height: q.height_m,
     };
-    let (l, _) = ac.rotor.steady(&cond);
+    let (bet, induced) = ac.rotor.steady(&cond);
+    let (l, flow) = match fidelity {
+        Fidelity::Bet => (bet, Value::Null),
+        Fidelity::Cfd => {
+            let settings = FlowSettings::default();
+            let mut case = RotorFlow::new(&ac.rotor, &ac.air, &cond, &settings).map_err(Error::input)?;
+            let crossing = case.crossing_time(induced);
+            let (settle, average) = (1.3 * crossing, 0.7 * crossing);
+            let loads = case
+                .averaged(cond.omega, cond.collective, settle, average)
+                .map_err(Error::run)?;
+            let g = case.flow.grid;
+            let flow = json!({
+                "cells": g.n,
+                "cell_size_m": g.h,
+                "settle_time_s": settle,
+                "averaged_over_s": average,
+                "turbulence": format!("Smagorinsky LES, C_s = {}", settings.smagorinsky),
+            });
+            (loads, flow)
+        }
+    };
     Ok(json!({
         "thrust_n": l.thrust,
         "h_force_n": l.h_force,
@@ -505,6 +528,8 @@ pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value>
         "flap_b1_deg": l.flap_b1.to_degrees(),
         "disc_area_m2": ac.rotor.disc_area(),
         "air_density_kgm3": ac.air.density,
+        "fidelity": fidelity,
+        "flow": flow,
     }))
 }
 

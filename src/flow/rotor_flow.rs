@@ -1,5 +1,5 @@
 //! A rotor in a box of air that travels with its hub: the relative wind enters ahead and leaves behind, the sides
-//! slip, the top is open, and the ground, when it is inside the box, is a no-slip wall moving back at the ground
+//! and the top are open, and the ground, when it is inside the box, is a no-slip wall moving back at the ground
 //! speed. The rotor is a zone of virtual blades on the shaft plane, tilted back by the shaft angle.
 
 use super::blades::{Blades, ZoneLoads};
@@ -10,6 +10,9 @@ use super::solver::Flow;
 use crate::model::atmosphere::Air;
 use crate::model::rotor::{BetRotor, RotorCondition, RotorLoads};
 use serde::Deserialize;
+
+/// Hub speeds below this are hover [m/s].
+const CALM: f64 = 0.5;
 
 /// The grid of the flow solver, in rotor radii, and its run settings (preset `[flow]`, all optional).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -117,9 +120,16 @@ impl<'a> RotorFlow<'a> {
         } else {
             Boundary::Outflow
         };
+        // Below a walking pace the wind is no wind: the front is open like the sides and the top, so that a
+        // hovering rotor draws its air from all round and its wake leaves along the ground.
+        let front = if vx > CALM {
+            Boundary::Inflow(wind)
+        } else {
+            Boundary::Outflow
+        };
         let boundaries = Boundaries([
-            [Boundary::Outflow, Boundary::Inflow(wind)],
-            [Boundary::Slip, Boundary::Slip],
+            [Boundary::Outflow, front],
+            [Boundary::Outflow, Boundary::Outflow],
             [bottom, top],
         ]);
         let mut flow = Flow::new(grid, boundaries, air.viscosity / air.density)?;
