@@ -2,13 +2,15 @@
 
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
-use crate::model::Aircraft;
+use crate::flow::fields::{Plane, speed_on};
 use crate::flow::rotor_flow::{FlowSettings, RotorFlow};
+use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
 use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
 use crate::study::optimize::{Axis, Optimization};
 use crate::study::{self, Evaluation, Study, trim};
+use crate::viz::colormap::{FieldScale, field_png};
 use crate::viz::recorder::{Recorder, Target};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Map, Value, json};
@@ -475,7 +477,17 @@ pub struct RotorQuery {
     pub height_m: f64,
 }
 
-pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value> {
+pub fn rotor(
+    preset: &Path,
+    q: &RotorQuery,
+    fidelity: Fidelity,
+    fields: Option<&Path>,
+) -> Result<Value> {
+    if fields.is_some() && fidelity != Fidelity::Cfd {
+        return Err(Error::input(
+            "--fields needs --fidelity cfd: the BET model has no flow field",
+        ));
+    }
     let checks = [
         ("--rpm", q.rpm, 1.0, 2000.0),
         ("--collective", q.collective_deg, -20.0, 30.0),
@@ -501,14 +513,19 @@ pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value>
         Fidelity::Bet => (bet, Value::Null),
         Fidelity::Cfd => {
             let settings = FlowSettings::default();
-            let mut case = RotorFlow::new(&ac.rotor, &ac.air, &cond, &settings).map_err(Error::input)?;
+            let mut case =
+                RotorFlow::new(&ac.rotor, &ac.air, &cond, &settings).map_err(Error::input)?;
             let crossing = case.crossing_time(induced);
             let (settle, average) = (1.3 * crossing, 0.7 * crossing);
             let loads = case
                 .averaged(cond.omega, cond.collective, settle, average)
                 .map_err(Error::run)?;
+            let speed_scale = fields
+                .map(|dir| write_flow_fields(dir, &case.flow))
+                .transpose()?;
             let g = case.flow.grid;
             let flow = json!({
+                "picture_speed_range_mps": speed_scale.map(|top| [0.0, top]),
                 "cells": g.n,
                 "cell_size_m": g.h,
                 "settle_time_s": settle,
@@ -531,6 +548,34 @@ pub fn rotor(preset: &Path, q: &RotorQuery, fidelity: Fidelity) -> Result<Value>
         "fidelity": fidelity,
         "flow": flow,
     }))
+}
+
+/// flow.vti and the speed on the two planes through the hub, in `dir`, both pictures on one colour scale from 0
+/// to the highest speed rounded up to 5 m/s; returns that top.
+fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
+    prepare_dir(dir)?;
+    output::write_vti(flow, &dir.join("flow.vti"))?;
+    let planes = [
+        ("speed_symmetry_plane.png", speed_on(flow, Plane::Symmetry)),
+        (
+            "speed_horizontal_plane.png",
+            speed_on(flow, Plane::Horizontal),
+        ),
+    ];
+    let fastest = planes
+        .iter()
+        .flat_map(|(_, (_, _, v))| v.iter())
+        .fold(0.0f64, |m, &v| m.max(v));
+    let top = (fastest / 5.0).ceil().max(1.0) * 5.0;
+    let scale = FieldScale {
+        name: "speed",
+        unit: "m/s",
+        range: (0.0, top),
+    };
+    for (name, (w, h, values)) in &planes {
+        write_atomic(&dir.join(name), &field_png(*w, *h, values, &scale, 8))?;
+    }
+    Ok(top)
 }
 
 /// `trim`: steady level autorotation over a speed range; writes trim.csv.

@@ -106,6 +106,10 @@ enum Command {
         height: f64,
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
+        /// With --fidelity cfd: write the flow into DIR (flow.vti for ParaView; the speed on the symmetry and
+        /// the horizontal plane through the hub as PNG).
+        #[arg(long, value_name = "DIR")]
+        fields: Option<PathBuf>,
     },
 }
 
@@ -219,6 +223,7 @@ fn run(cli: Cli) -> Result<()> {
             airspeed,
             height,
             fidelity,
+            fields,
         } => {
             let q = RotorQuery {
                 rpm,
@@ -227,7 +232,7 @@ fn run(cli: Cli) -> Result<()> {
                 airspeed_mps: airspeed,
                 height_m: height,
             };
-            let v = headless::rotor(&preset, &q, fidelity)?;
+            let v = headless::rotor(&preset, &q, fidelity, fields.as_deref())?;
             println!(
                 "{}",
                 serde_json::to_string_pretty(&v).expect("JSON values serialize")

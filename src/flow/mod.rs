@@ -4,6 +4,7 @@
 pub mod blades;
 pub mod boundary;
 pub mod disc;
+pub mod fields;
 pub mod grid;
 pub mod pressure;
 pub mod rotor_flow;

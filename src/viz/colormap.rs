@@ -104,3 +104,26 @@ mod tests {
         assert!(bar[..4] != bar[28..32], "the bar runs through the colours");
     }
 }
+
+/// A PNG of a `width` × `height` field (rows from the top), each value a `zoom` × `zoom` block of its colour.
+pub fn field_png(
+    width: usize,
+    height: usize,
+    values: &[f64],
+    scale: &FieldScale,
+    zoom: usize,
+) -> Vec<u8> {
+    use image::ImageEncoder;
+    let (w, h) = (width * zoom, height * zoom);
+    let mut rgb = Vec::with_capacity(3 * w * h);
+    for y in 0..h {
+        for x in 0..w {
+            rgb.extend(scale.color(values[(y / zoom) * width + x / zoom]));
+        }
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w as u32, h as u32, image::ExtendedColorType::Rgb8)
+        .expect("encoding a PNG in memory cannot fail");
+    png
+}

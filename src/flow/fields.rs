@@ -1,0 +1,49 @@
+//! Planes out of the flow: the speed on the symmetry plane and on the horizontal plane through the hub (the
+//! paper's velocity-magnitude figures).
+
+use super::solver::Flow;
+
+/// A plane through the hub (the grid's origin is placed so that the hub is at x = y = z = 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// y = 0: the vertical plane along the flight direction.
+    Symmetry,
+    /// z = 0: the horizontal plane through the hub.
+    Horizontal,
+}
+
+/// The speed |u| on `plane` [m/s], as rows from the top (largest z, or largest y) down, x increasing to the
+/// right; returns (width, height, values). Where the plane falls between two layers of cells, their speeds are
+/// averaged.
+pub fn speed_on(flow: &Flow, plane: Plane) -> (usize, usize, Vec<f64>) {
+    let g = &flow.grid;
+    let (normal, across) = match plane {
+        Plane::Symmetry => (1, 2),
+        Plane::Horizontal => (2, 1),
+    };
+    // Coordinate 0 in cells from the grid's low face: on a face, the two cells either side; else its cell.
+    let s = -g.origin[normal] / g.h;
+    let n = g.n[normal];
+    let (below, above) = if (s - s.round()).abs() < 1e-9 {
+        let m = s.round() as usize;
+        (m.clamp(1, n), (m + 1).clamp(1, n))
+    } else {
+        let m = (s.floor() as usize + 1).clamp(1, n);
+        (m, m)
+    };
+    let (width, height) = (g.n[0], g.n[across]);
+    let mut values = Vec::with_capacity(width * height);
+    for row in (1..=height).rev() {
+        for i in 1..=width {
+            let speed = |layer: usize| {
+                let mut ijk = [i, 0, 0];
+                ijk[normal] = layer;
+                ijk[across] = row;
+                let v = flow.centre_velocity(ijk[0], ijk[1], ijk[2]);
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+            };
+            values.push(0.5 * (speed(below) + speed(above)));
+        }
+    }
+    (width, height, values)
+}
