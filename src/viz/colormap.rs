@@ -83,28 +83,6 @@ impl DiscRaster {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn colours_run_from_dark_purple_to_yellow_and_clamp() {
-        let s = FieldScale {
-            name: "test",
-            unit: "-",
-            range: (0.0, 10.0),
-        };
-        assert_eq!(s.color(0.0), [68, 1, 84]);
-        assert_eq!(s.color(10.0), [253, 231, 37]);
-        assert_eq!(s.color(-5.0), s.color(0.0));
-        assert_eq!(s.color(50.0), s.color(10.0));
-        assert_eq!(s.color(5.0), [33, 144, 141]);
-        let bar = s.colorbar(8, 2);
-        assert_eq!(bar.len(), 8 * 2 * 4);
-        assert!(bar[..4] != bar[28..32], "the bar runs through the colours");
-    }
-}
-
 /// A PNG of a `width` × `height` field (rows from the top), each value a `zoom` × `zoom` block of its colour.
 pub fn field_png(
     width: usize,
@@ -126,4 +104,26 @@ pub fn field_png(
         .write_image(&rgb, w as u32, h as u32, image::ExtendedColorType::Rgb8)
         .expect("encoding a PNG in memory cannot fail");
     png
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_run_from_dark_purple_to_yellow_and_clamp() {
+        let s = FieldScale {
+            name: "test",
+            unit: "-",
+            range: (0.0, 10.0),
+        };
+        assert_eq!(s.color(0.0), [68, 1, 84]);
+        assert_eq!(s.color(10.0), [253, 231, 37]);
+        assert_eq!(s.color(-5.0), s.color(0.0));
+        assert_eq!(s.color(50.0), s.color(10.0));
+        assert_eq!(s.color(5.0), [33, 144, 141]);
+        let bar = s.colorbar(8, 2);
+        assert_eq!(bar.len(), 8 * 2 * 4);
+        assert!(bar[..4] != bar[28..32], "the bar runs through the colours");
+    }
 }
