@@ -4,6 +4,22 @@
 use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
 use std::f64::consts::PI;
 
+/// Writes a comparison as `$GYROLAB_VALIDATION_OUT/NAME.csv` when that variable names a folder (for
+/// `scripts/plot_flow_validation.py`); otherwise does nothing.
+fn record(name: &str, header: &str, rows: impl IntoIterator<Item = String>) {
+    let Some(dir) = std::env::var_os("GYROLAB_VALIDATION_OUT") else {
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut text = format!("{header}\n");
+    for row in rows {
+        text.push_str(&row);
+        text.push('\n');
+    }
+    std::fs::write(dir.join(format!("{name}.csv")), text).unwrap();
+}
+
 /// A 2-D problem: one cell across z, periodic in z.
 fn plane(n: usize, length: f64) -> Grid {
     let h = length / n as f64;
@@ -25,9 +41,17 @@ fn taylor_green_vortex_decays_at_the_exact_rate() {
     let e0 = flow.kinetic_energy();
     let dt = 0.5 * flow.stable_step(0.5);
     let end = 2.0;
+    let mut history = vec![format!("0,1,1")];
     while flow.time < end - 1e-12 {
         flow.step(dt.min(end - flow.time)).unwrap();
+        let t = flow.time;
+        history.push(format!(
+            "{t},{},{}",
+            flow.kinetic_energy() / e0,
+            (-4.0 * nu * t).exp()
+        ));
     }
+    record("taylor_green", "t,energy_ratio,exact", history);
     let rate = -(flow.kinetic_energy() / e0).ln() / flow.time;
     let exact = 4.0 * nu;
     eprintln!(
@@ -59,7 +83,8 @@ const GHIA_RE1000: [f64; 8] = [
     -0.18109, -0.38289, -0.27805, -0.10648, -0.06080, 0.18719, 0.33304, 0.65928,
 ];
 
-/// The unit cavity, its lid at y = 1 moving at 1 m/s, run until steady; returns u on x = 0.5 at Ghia's points.
+/// The unit cavity, its lid at y = 1 moving at 1 m/s, run until steady; returns u on x = 0.5 at Ghia's points
+/// (and records the whole centreline).
 fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
     assert!(n.is_multiple_of(2), "the centreline is a face line");
     let grid = plane(n, 1.0);
@@ -98,6 +123,11 @@ fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
     }
     heights.push(1.0);
     values.push(1.0);
+    record(
+        &format!("cavity_re{reynolds}_centreline"),
+        "y,u",
+        heights.iter().zip(&values).map(|(y, u)| format!("{y},{u}")),
+    );
     GHIA_Y
         .iter()
         .map(|&y| {
@@ -109,6 +139,15 @@ fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
 }
 
 fn compare(name: &str, got: &[f64], reference: &[f64]) -> f64 {
+    record(
+        &format!("cavity_{}_ghia", name.replace(' ', "").to_lowercase()),
+        "y,u,ghia",
+        GHIA_Y
+            .iter()
+            .zip(got)
+            .zip(reference)
+            .map(|((y, g), r)| format!("{y},{g},{r}")),
+    );
     let mut worst = 0.0f64;
     for ((y, g), r) in GHIA_Y.iter().zip(got).zip(reference) {
         eprintln!(
@@ -136,7 +175,7 @@ fn lid_driven_cavity_at_re_1000_matches_ghia() {
     assert!(worst < 0.02, "largest difference from Ghia: {worst}");
 }
 
-/// A hovering actuator disc of radius 1 m carrying a uniform loading, in a box open at the top and the bottom:
+/// A hovering actuator disc of radius 1 m carrying a uniform loading, in a box open on every side:
 /// momentum theory gives the induced velocity at the disc v = √(T / 2ρA), twice that far downstream, and a
 /// wake contracted to R/√2.
 #[test]
@@ -151,7 +190,7 @@ fn hovering_actuator_disc_follows_momentum_theory() {
         origin: [-2.5, -2.5, -5.5],
     };
     let open = Boundary::Outflow;
-    let boundaries = Boundaries([[Boundary::Slip; 2], [Boundary::Slip; 2], [open, open]]);
+    let boundaries = Boundaries([[open; 2], [open; 2], [open; 2]]);
     let mut flow = Flow::new(grid, boundaries, 0.01).unwrap();
     let disc = Disc {
         hub: [0.0; 3],
@@ -169,6 +208,9 @@ fn hovering_actuator_disc_follows_momentum_theory() {
         .map(|c| [0.0, 0.0, -thrust * c.area / area])
         .collect();
     let (mut sum_disc, mut samples) = (0.0, 0);
+    // The axial velocity on the axis, averaged over the same time (the axis is the face line between the
+    // middle cells: average the four around it).
+    let mut axis = vec![0.0; grid.n[2]];
     let end = 24.0;
     while flow.time < end {
         flow.clear_force();
@@ -185,20 +227,52 @@ fn hovering_actuator_disc_follows_momentum_theory() {
                 / area;
             sum_disc += through;
             samples += 1;
+            let (i, j) = (grid.n[0] / 2, grid.n[1] / 2);
+            for (k, w) in axis.iter_mut().enumerate() {
+                let centre = |a, b| flow.centre_velocity(a, b, k + 1)[2];
+                *w -= 0.25
+                    * (centre(i, j) + centre(i + 1, j) + centre(i, j + 1) + centre(i + 1, j + 1));
+            }
         }
     }
     let v_disc = sum_disc / samples as f64;
+    let profile: Vec<(f64, f64)> = axis
+        .iter()
+        .enumerate()
+        .map(|(k, w)| (grid.centre(1, 1, k + 1)[2], w / samples as f64))
+        .collect();
+    record(
+        "actuator_disc_axis",
+        "z_over_r,w_over_vh",
+        profile
+            .iter()
+            .map(|(z, w)| format!("{},{}", z / radius, w / v_h)),
+    );
+    // Far downstream (two radii below the disc) momentum theory's slipstream is at 2 v_h.
+    let far = profile
+        .iter()
+        .find(|(z, _)| *z <= -2.0 * radius)
+        .map(|p| p.1)
+        .unwrap();
+    eprintln!(
+        "actuator disc: {far:.3} m/s on the axis two radii below, momentum theory {:.3}",
+        2.0 * v_h
+    );
+    assert!((far / (2.0 * v_h) - 1.0).abs() < 0.1, "{far}");
     eprintln!(
         "actuator disc: induced velocity {v_disc:.3} m/s against momentum theory {v_h:.3} ({:+.1} %)",
         100.0 * (v_disc / v_h - 1.0)
     );
-    assert!((v_disc / v_h - 1.0).abs() < 0.1, "{v_disc}");
+    // The momentum is spread over two cells across the disc and the flow is viscous (Re 100 on the diameter):
+    // within 5 %.
+    assert!((v_disc / v_h - 1.0).abs() < 0.05, "{v_disc}");
 }
 
 /// The G600 rotor as virtual blades in the flow (default grid: 6 cells per radius) and the BET model at the same
 /// condition: the same section tables and flap balance, but the flow solver's own induced velocity instead of
 /// uniform momentum inflow.
 fn virtual_blades_and_bet(
+    name: &str,
     rpm: f64,
     collective_deg: f64,
     shaft_deg: f64,
@@ -230,6 +304,31 @@ fn virtual_blades_and_bet(
             0.7 * crossing,
         )
         .unwrap();
+    record(
+        name,
+        "quantity,virtual_blades,bet",
+        [
+            ("thrust_n", cfd.thrust, bet.thrust),
+            ("h_force_n", cfd.h_force, bet.h_force),
+            ("torque_nm", cfd.torque, bet.torque),
+            (
+                "induced_velocity_mps",
+                cfd.induced_velocity,
+                bet.induced_velocity,
+            ),
+            (
+                "flap_a1_deg",
+                cfd.flap_a1.to_degrees(),
+                bet.flap_a1.to_degrees(),
+            ),
+            (
+                "flap_b1_deg",
+                cfd.flap_b1.to_degrees(),
+                bet.flap_b1.to_degrees(),
+            ),
+        ]
+        .map(|(q, a, b)| format!("{q},{a},{b}")),
+    );
     let pct = |a: f64, b: f64| 100.0 * (a / b - 1.0);
     eprintln!(
         "virtual blades at {rpm} rpm, θ {collective_deg}°, shaft {shaft_deg}°, {airspeed} m/s: thrust {:.0} N \
@@ -255,7 +354,7 @@ fn virtual_blades_and_bet(
 
 #[test]
 fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
-    let (cfd, bet) = virtual_blades_and_bet(400.0, 4.0, 0.0, 0.0);
+    let (cfd, bet) = virtual_blades_and_bet("vbm_hover", 400.0, 4.0, 0.0, 0.0);
     // The flow's induced velocity is not uniform (it is highest near the tip): a few per cent either way.
     assert!((cfd.thrust / bet.thrust - 1.0).abs() < 0.06);
     assert!((cfd.torque / bet.torque - 1.0).abs() < 0.06);
@@ -267,7 +366,7 @@ fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
 
 #[test]
 fn virtual_blades_in_forward_flight_agree_with_the_bet() {
-    let (cfd, bet) = virtual_blades_and_bet(350.0, 2.0, 8.0, 25.0);
+    let (cfd, bet) = virtual_blades_and_bet("vbm_forward_flight", 350.0, 2.0, 8.0, 25.0);
     assert!((cfd.thrust / bet.thrust - 1.0).abs() < 0.1);
     assert!((cfd.flap_a1 - bet.flap_a1).abs() < 1f64.to_radians());
     // The flow's induced velocity is lower than Glauert's uniform value and highest at the back of the disc
@@ -311,9 +410,11 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
     let crossing = case.crossing_time(1.0);
     let mut omega = start.omega;
     let (mut sum, mut induced, mut span) = (0.0, 0.0, 0.0);
+    let mut history = Vec::new();
     while case.flow.time < 8.0 * crossing {
         let (loads, dt) = case.step(omega, start.collective).unwrap();
         omega += dt * loads.torque / inertia;
+        history.push(format!("{},{}", case.flow.time, omega * 30.0 / PI));
         if case.flow.time > 6.0 * crossing {
             sum += omega * dt;
             induced += loads.induced_velocity * dt;
@@ -321,6 +422,12 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
         }
     }
     let (cfd_rpm, induced) = (sum / span * 30.0 / PI, induced / span);
+    record("vbm_autorotation", "t_s,rotor_rpm", history);
+    record(
+        "vbm_autorotation_bet",
+        "bet_rpm,virtual_blades_rpm",
+        [format!("{bet_rpm},{cfd_rpm}")],
+    );
     eprintln!(
         "autorotation at 25 m/s, shaft 8°, θ 2°: virtual blades {cfd_rpm:.0} rpm, {induced:.2} m/s induced; \
          BET {bet_rpm:.0} rpm, {bet_induced:.2} m/s ({:+.1} %)",
