@@ -30,14 +30,14 @@ pub enum Fidelity {
 }
 
 impl Fidelity {
-    /// A flight with the flow solver is not coupled yet in this build (the `rotor` command has it); asking for
-    /// one is an input error, not a silent fallback.
-    pub fn require_available(self) -> Result<()> {
+    /// Optimizing with the flow solver is not in this build yet (`simulate` and `rotor` have it); asking for it
+    /// is an input error, not a silent fallback.
+    pub fn require_bet_to_optimize(self) -> Result<()> {
         match self {
             Fidelity::Bet => Ok(()),
             Fidelity::Cfd => Err(Error::input(
-                "--fidelity cfd: flights coupled to the flow solver are not in this build yet (`rotor \
-                 --fidelity cfd` is); use --fidelity bet",
+                "optimize --fidelity cfd is not in this build yet (`simulate` and `rotor` take --fidelity cfd); \
+                 use --fidelity bet",
             )),
         }
     }
@@ -230,16 +230,23 @@ pub fn simulate(
     fidelity: Fidelity,
     record: Option<&Target>,
 ) -> Result<Evaluation> {
-    fidelity.require_available()?;
     let study = load_study(preset, overrides)?;
     prepare_dir(out)?;
     let mut recording = Recording::open(record, &study, &warn)?;
-    let run = study.fly(
-        "simulation",
-        &study.parameter_values(),
-        &mut Recording::sink(&mut recording),
-        &AtomicBool::new(false),
-    );
+    let (params, go) = (study.parameter_values(), AtomicBool::new(false));
+    let run = {
+        let mut sink = Recording::sink(&mut recording);
+        match fidelity {
+            Fidelity::Bet => study.fly("simulation", &params, &mut sink, &go),
+            Fidelity::Cfd => study.fly_in_flow(
+                "simulation",
+                &params,
+                &mut sink,
+                &go,
+                &FlowSettings::default(),
+            ),
+        }
+    };
     let eval = Recording::close(recording, run, &warn)?;
     write_simulation(out, &study, &eval, fidelity)?;
     Ok(eval)
@@ -362,7 +369,7 @@ pub fn optimize(
     fidelity: Fidelity,
     record: Option<&Target>,
 ) -> Result<Optimization> {
-    fidelity.require_available()?;
+    fidelity.require_bet_to_optimize()?;
     let study = load_study(preset, overrides)?;
     study.check_start()?;
     prepare_dir(out)?;

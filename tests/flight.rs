@@ -97,6 +97,7 @@ fn energy_is_conserved_with_aerodynamics_off() {
         scenario: &run,
         procedure: &procedure,
         stop: None,
+        flow: None,
     };
     let ac = &s.aircraft;
     let energy = |y: &[f64; 6]| {
@@ -148,6 +149,7 @@ fn rotor_spin_down_matches_the_energy_balance() {
         scenario: &run,
         procedure: &procedure,
         stop: None,
+        flow: None,
     };
     let t = sim.run().expect("runs");
     let inertia = s.aircraft.rotor.spec.inertia_kgm2;

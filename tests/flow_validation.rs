@@ -437,3 +437,56 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
     // spread over the disc, which the flow resolves and uniform momentum inflow does not: within 10 %.
     assert!((cfd_rpm / bet_rpm - 1.0).abs() < 0.1);
 }
+
+/// The two takeoffs flown coupled to the flow (default grid), against the same flights with the BET model's
+/// momentum inflow. The flow's induced velocity is its own (lower near the ground than Cheeseman-Bennett's
+/// correction gives, and spread unevenly over the disc), so the flights differ; the bounds catch a coupling
+/// that goes wrong, not the model difference, which the note reports.
+#[test]
+fn both_takeoffs_fly_coupled_to_the_flow() {
+    use gyrolab::flow::rotor_flow::FlowSettings;
+    use gyrolab::study::Study;
+    use std::sync::atomic::AtomicBool;
+    for preset in ["presets/classic.toml", "presets/jump.toml"] {
+        let study = Study::load(std::path::Path::new(preset)).unwrap();
+        let params = study.parameter_values();
+        let go = AtomicBool::new(false);
+        let bet = study
+            .fly("bet", &params, &mut |_: &gyrolab::events::RunEvent| {}, &go)
+            .unwrap();
+        let cfd = study
+            .fly_in_flow(
+                "cfd",
+                &params,
+                &mut |_: &gyrolab::events::RunEvent| {},
+                &go,
+                &FlowSettings::default(),
+            )
+            .unwrap();
+        let (tb, tc) = (&bet.trajectory, &cfd.trajectory);
+        let (lb, lc) = (tb.liftoff.unwrap(), tc.liftoff.unwrap());
+        eprintln!(
+            "{preset} coupled: H(X) {:.2} m (BET {:.2}), liftoff {:.2} s at {:.1} m (BET {:.2} s at {:.1} m), \
+             rotor {:.0}-{:.0} rpm (BET {:.0}-{:.0})",
+            cfd.objective_m,
+            bet.objective_m,
+            lc.t,
+            lc.x,
+            lb.t,
+            lb.x,
+            tc.min_rotor_rpm(),
+            tc.max_rotor_rpm(),
+            tb.min_rotor_rpm(),
+            tb.max_rotor_rpm()
+        );
+        assert!(tc.target.is_some(), "the coupled flight reaches the target");
+        assert!(
+            (lc.t - lb.t).abs() < 0.1 * lb.t.max(1.0),
+            "liftoff {} against {}",
+            lc.t,
+            lb.t
+        );
+        assert!((cfd.objective_m - bet.objective_m).abs() < 2.0);
+        assert!((tc.max_rotor_rpm() / tb.max_rotor_rpm() - 1.0).abs() < 0.05);
+    }
+}

@@ -23,6 +23,8 @@ pub struct Blades<'a> {
     /// The flap: for a teetering rotor, the disc's forward direction (in its plane, grid axes), from which the
     /// azimuth ψ is counted (ψ = 0 downwind); `None` for rigid blades (a propeller).
     pub teetering_forward: Option<[f64; 3]>,
+    /// The hub's velocity relative to the grid [m/s]: the blades meet the air's velocity less this.
+    pub hub_velocity: [f64; 3],
 }
 
 /// The loads of a blade zone on the rotor.
@@ -63,6 +65,21 @@ impl Zone {
         flap: [f64; 2],
         forces: &mut [[f64; 3]],
     ) -> ZoneLoads {
+        let flap = self.flap_balance(flow, blades, flap);
+        let forward = blades.teetering_forward.unwrap_or([0.0; 3]);
+        self.pass(flow, blades, flap, forward, Some(forces)).loads
+    }
+
+    /// The loads on the rotor alone, as `blade_forces` computes them.
+    pub fn blade_loads(&self, flow: &Flow, blades: &Blades, flap: [f64; 2]) -> ZoneLoads {
+        let flap = self.flap_balance(flow, blades, flap);
+        let forward = blades.teetering_forward.unwrap_or([0.0; 3]);
+        self.pass(flow, blades, flap, forward, None).loads
+    }
+
+    /// The flap harmonics that cancel the first harmonic of the flap moment, by Newton from `flap` (zero for
+    /// rigid blades).
+    fn flap_balance(&self, flow: &Flow, blades: &Blades, flap: [f64; 2]) -> [f64; 2] {
         let mut flap = flap;
         if let Some(forward) = blades.teetering_forward {
             for _ in 0..FLAP_ITERATIONS {
@@ -79,8 +96,7 @@ impl Zone {
         } else {
             flap = [0.0; 2];
         }
-        let forward = blades.teetering_forward.unwrap_or([0.0; 3]);
-        self.pass(flow, blades, flap, forward, Some(forces)).loads
+        flap
     }
 
     fn pass(
@@ -97,7 +113,8 @@ impl Zone {
         let omega = blades.omega;
         let mut p = Pass::default();
         let mut area = 0.0;
-        for (m, (cell, v)) in self.cells.iter().zip(self.velocities(flow)).enumerate() {
+        for (m, (cell, air)) in self.cells.iter().zip(self.velocities(flow)).enumerate() {
+            let v = [0, 1, 2].map(|c| air[c] - blades.hub_velocity[c]);
             let r = cell.radius;
             let (c_psi, s_psi) = (dot(cell.radial, aft), dot(cell.radial, advancing));
             let beta = -a1 * c_psi - b1 * s_psi;

@@ -3,6 +3,7 @@
 
 pub mod blades;
 pub mod boundary;
+pub mod coupled;
 pub mod disc;
 pub mod fields;
 pub mod grid;

@@ -30,6 +30,10 @@ pub struct FlowSettings {
     pub smagorinsky: f64,
     /// Courant number of the time step.
     pub courant: f64,
+    /// For a flight: how far the hub may climb in the box [m], and how long the flow runs with the aircraft at
+    /// rest before the start (the pre-rotated rotor's wake) [s].
+    pub climb_m: f64,
+    pub spin_up_s: f64,
 }
 
 impl Default for FlowSettings {
@@ -43,6 +47,8 @@ impl Default for FlowSettings {
             below_radii: 5.5,
             smagorinsky: 0.17,
             courant: 0.8,
+            climb_m: 25.0,
+            spin_up_s: 3.0,
         }
     }
 }
@@ -176,6 +182,7 @@ impl<'a> RotorFlow<'a> {
             omega,
             lifting_radius: spec.tip_loss_factor * spec.radius_m,
             teetering_forward: Some(self.forward),
+            hub_velocity: [0.0; 3],
         };
         let loads = self
             .zone

@@ -8,9 +8,11 @@
 
 use crate::control::Procedure;
 use crate::error::{Error, Result};
+use crate::flow::coupled::CoupledFlow;
 use crate::model::Aircraft;
 use crate::model::propeller::PropellerLoads;
 use crate::model::rotor::{RotorCondition, RotorLoads};
+use std::cell::RefCell;
 use std::f64::consts::PI;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -129,21 +131,23 @@ impl Trajectory {
 }
 
 /// Integrates one aircraft flying one procedure.
-pub struct Simulator<'a> {
+pub struct Simulator<'a, 'f> {
     pub aircraft: &'a Aircraft,
     pub scenario: &'a Scenario,
     pub procedure: &'a Procedure,
     /// When set, the flight ends with an error at the next step (a superseded preview, a stopped run).
     pub stop: Option<&'a AtomicBool>,
+    /// The flow the rotor flies in, for the high-fidelity aerodynamics (the BET model's momentum inflow if none).
+    pub flow: Option<&'a RefCell<CoupledFlow<'f>>>,
 }
 
-impl Simulator<'_> {
+impl Simulator<'_, '_> {
     pub fn initial_state(&self) -> State {
         let omega = self.scenario.initial_rotor_rpm * PI / 30.0;
         // Resting on the gear: the static compression carries the weight.
         let z0 = -self.aircraft.weight() / self.aircraft.gear.stiffness_n_per_m;
         let mut state = [0.0, z0, 0.0, 0.0, omega, 0.0];
-        if self.scenario.aerodynamics {
+        if self.scenario.aerodynamics && self.flow.is_none() {
             // Start the inflow in equilibrium with the rotor's thrust, so no spurious transient.
             let controls = self.procedure.controls(0.0);
             let (_, v) = self
@@ -153,6 +157,11 @@ impl Simulator<'_> {
             state[5] = v;
         }
         state
+    }
+
+    /// The rotor's condition in state `s` at time `t`.
+    pub fn condition(&self, s: &State, t: f64) -> RotorCondition {
+        self.rotor_condition(s, &self.procedure.controls(t))
     }
 
     fn rotor_condition(&self, s: &State, c: &crate::control::Controls) -> RotorCondition {
@@ -172,10 +181,16 @@ impl Simulator<'_> {
         let controls = self.procedure.controls(t);
         let cond = self.rotor_condition(s, &controls);
         let (rotor, propeller, drag, inflow_rate) = if sc.aerodynamics {
-            let rotor = ac.rotor.loads(&cond, s[5]);
+            // In the flow, the induced velocity is the flow's own: the inflow state rests.
+            let (rotor, rate) = match self.flow {
+                Some(flow) => (flow.borrow().loads(&cond), 0.0),
+                None => {
+                    let rotor = ac.rotor.loads(&cond, s[5]);
+                    (rotor, ac.rotor.inflow_rate(&cond, s[5], &rotor))
+                }
+            };
             let propeller = ac.propeller.loads(controls.theta_p, s[2]);
             let drag = ac.airframe.drag(ac.air.density, [s[2], s[3]]);
-            let rate = ac.rotor.inflow_rate(&cond, s[5], &rotor);
             (rotor, propeller, drag, rate)
         } else {
             (
@@ -281,6 +296,13 @@ impl Simulator<'_> {
                 return Err(Error::run(format!(
                     "the rotor stopped at t = {t1:.2} s (below {ROTOR_STOPPED_RPM} rpm)"
                 )));
+            }
+            if let Some(flow) = self.flow {
+                let cond = self.rotor_condition(&y1, &self.procedure.controls(t1));
+                let acceleration = (y1[2] - y[2]) / dt;
+                flow.borrow_mut()
+                    .advance(t1, &cond, acceleration)
+                    .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
             }
             (f, sample) = self.derivative(t1, &y1);
             if liftoff.is_none() && y[1] < 0.0 && y1[1] >= 0.0 {

@@ -7,6 +7,8 @@ pub mod trim;
 use crate::control::{self, Limits, Procedure, Scenario, Schedule};
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
+use crate::flow::coupled::CoupledFlow;
+use crate::flow::rotor_flow::FlowSettings;
 use crate::model::Aircraft;
 use crate::model::airfoil::Airfoil;
 use crate::model::airframe::{AirframeSpec, GearSpec, PrerotatorSpec};
@@ -18,6 +20,7 @@ use crate::sim::{self, Simulator, Trajectory};
 use optimize::OptimizerFile;
 use preset::PresetText;
 use serde::Deserialize;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
@@ -331,7 +334,7 @@ impl Study {
 
     /// Simulates with other run settings (e.g. stopping at the target, for an optimizer).
     pub fn evaluate_with(&self, params: &[f64], run: &sim::Scenario) -> Result<Evaluation> {
-        self.evaluate_observed(params, run, None, |_| {})
+        self.evaluate_observed(params, run, None, None, |_| {})
     }
 
     /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes;
@@ -343,8 +346,53 @@ impl Study {
         sink: &mut dyn Sink,
         stop: &AtomicBool,
     ) -> Result<Evaluation> {
+        self.fly_observed(label, params, sink, stop, None)
+    }
+
+    /// As `fly`, with the rotor's loads from the flow solver: the aircraft flies in a box of air that travels
+    /// with it, spun up for `spin_up_s` with the aircraft at rest before the start.
+    pub fn fly_in_flow(
+        &self,
+        label: &str,
+        params: &[f64],
+        sink: &mut dyn Sink,
+        stop: &AtomicBool,
+        settings: &FlowSettings,
+    ) -> Result<Evaluation> {
+        let procedure = self.procedure(params);
+        let at_rest = Simulator {
+            aircraft: &self.aircraft,
+            scenario: &self.sim,
+            procedure: &procedure,
+            stop: None,
+            flow: None,
+        };
+        let start = at_rest.initial_state();
+        let hub = self.aircraft.rotor.spec.hub_height_m + start[1].max(0.0);
+        let mut flow = CoupledFlow::new(
+            &self.aircraft.rotor,
+            &self.aircraft.air,
+            hub,
+            settings.climb_m,
+            settings,
+        )
+        .map_err(Error::input)?;
+        flow.spin_up(settings.spin_up_s, &at_rest.condition(&start, 0.0))
+            .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
+        let flow = RefCell::new(flow);
+        self.fly_observed(label, params, sink, stop, Some(&flow))
+    }
+
+    fn fly_observed(
+        &self,
+        label: &str,
+        params: &[f64],
+        sink: &mut dyn Sink,
+        stop: &AtomicBool,
+        flow: Option<&RefCell<CoupledFlow>>,
+    ) -> Result<Evaluation> {
         sink.event(&RunEvent::FlightStarted { label });
-        let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), |sample| {
+        let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), flow, |sample| {
             sink.event(&RunEvent::Sample { label, sample })
         })?;
         sink.event(&RunEvent::FlightFinished {
@@ -359,6 +407,7 @@ impl Study {
         params: &[f64],
         run: &sim::Scenario,
         stop: Option<&AtomicBool>,
+        flow: Option<&RefCell<CoupledFlow>>,
         observe: impl FnMut(&sim::Sample),
     ) -> Result<Evaluation> {
         let procedure = self.procedure(params);
@@ -367,6 +416,7 @@ impl Study {
             scenario: run,
             procedure: &procedure,
             stop,
+            flow,
         };
         let trajectory = simulator.run_from(simulator.initial_state(), observe)?;
         let objective_m = trajectory

@@ -1,0 +1,194 @@
+//! The flow coupled to a flight: a box of air that travels along the runway with the aircraft, its floor the
+//! ground (a no-slip wall moving back at the ground speed) and the rotor's virtual blades rising through it as
+//! the aircraft climbs (the paper's dynamic mesh, turned around: the ground stays the floor and the disc moves).
+//! The flight integrator asks for the rotor's loads at its own stage states on the flow as it is; after each of
+//! its steps the flow is advanced to the new time under the blades' forces, with the frame's acceleration as a
+//! uniform body force.
+
+use super::blades::{Blades, ZoneLoads};
+use super::boundary::{Boundaries, Boundary};
+use super::disc::{Disc, Zone, cross, dot};
+use super::grid::Grid;
+use super::rotor_flow::FlowSettings;
+use super::solver::Flow;
+use crate::model::rotor::{BetRotor, RotorCondition, RotorLoads};
+use std::cell::Cell;
+
+/// The flow around a flying aircraft's rotor.
+pub struct CoupledFlow<'a> {
+    pub flow: Flow,
+    rotor: &'a BetRotor,
+    density: f64,
+    /// Height of the hub above the wheels' contact point [m].
+    hub_height: f64,
+    zone: Zone,
+    /// The hub height the zone was built for [m].
+    zone_height: f64,
+    /// Velocity of the box along the runway [m/s].
+    frame_speed: f64,
+    courant: f64,
+    forces: Vec<[f64; 3]>,
+    /// The flap harmonics of the last load evaluation, where the next one starts.
+    flap: Cell<[f64; 2]>,
+}
+
+impl<'a> CoupledFlow<'a> {
+    /// The box for a rotor starting at rest with its hub `height` above the ground, tall enough for the hub to
+    /// climb `climb` metres.
+    pub fn new(
+        rotor: &'a BetRotor,
+        air: &crate::model::atmosphere::Air,
+        height: f64,
+        climb: f64,
+        settings: &FlowSettings,
+    ) -> Result<CoupledFlow<'a>, String> {
+        let radius = rotor.spec.radius_m;
+        let h = radius / settings.cells_per_radius.max(2) as f64;
+        let cells = |m: f64| (m / h).round().max(2.0) as usize;
+        let behind = cells(settings.behind_radii * radius);
+        let side = cells(settings.side_radii * radius);
+        let grid = Grid {
+            n: [
+                behind + cells(settings.ahead_radii * radius),
+                2 * side,
+                cells(height + climb + settings.above_radii * radius),
+            ],
+            h,
+            origin: [-(behind as f64) * h, -(side as f64) * h, 0.0],
+        };
+        let still = Boundary::Wall([0.0; 3]);
+        let boundaries = Boundaries([
+            [Boundary::Outflow, Boundary::Outflow],
+            [Boundary::Outflow, Boundary::Outflow],
+            [still, Boundary::Outflow],
+        ]);
+        let mut flow = Flow::new(grid, boundaries, air.viscosity / air.density)?;
+        flow.smagorinsky = Some(settings.smagorinsky);
+        let zone = Self::zone(&grid, rotor, height, 0.0)?;
+        Ok(CoupledFlow {
+            forces: vec![[0.0; 3]; zone.cells.len()],
+            flow,
+            rotor,
+            density: air.density,
+            hub_height: rotor.spec.hub_height_m,
+            zone,
+            zone_height: height,
+            frame_speed: 0.0,
+            courant: settings.courant,
+            flap: Cell::new([0.0; 2]),
+        })
+    }
+
+    fn zone(grid: &Grid, rotor: &BetRotor, height: f64, shaft_tilt: f64) -> Result<Zone, String> {
+        let (s, c) = shaft_tilt.sin_cos();
+        Zone::new(
+            grid,
+            Disc {
+                hub: [0.0, 0.0, height],
+                axis: [-s, 0.0, c],
+                radius: rotor.spec.radius_m,
+                root: rotor.spec.root_cutout_m,
+                thickness: 2.0 * grid.h,
+            },
+        )
+    }
+
+    /// The blades at `condition` (its velocity over the ground, its rotor speed and collective), the disc where
+    /// the last advance put it.
+    fn blades(&self, condition: &RotorCondition) -> Blades<'a> {
+        let spec = &self.rotor.spec;
+        let (s, c) = condition.shaft_tilt.sin_cos();
+        Blades {
+            section: self.rotor.section(),
+            count: spec.blades,
+            collective: condition.collective,
+            omega: condition.omega,
+            lifting_radius: spec.tip_loss_factor * spec.radius_m,
+            teetering_forward: Some([c, 0.0, s]),
+            hub_velocity: [
+                condition.velocity[0] - self.frame_speed,
+                0.0,
+                condition.velocity[1],
+            ],
+        }
+    }
+
+    /// Runs the flow for `seconds` before the flight's start with the aircraft held at `condition` (at rest),
+    /// so that the flight starts in the rotor's developed flow rather than in still air.
+    pub fn spin_up(&mut self, seconds: f64, condition: &RotorCondition) -> Result<(), String> {
+        self.flow.time = -seconds;
+        self.advance(0.0, condition, 0.0)
+    }
+
+    /// The rotor's loads at `condition` on the flow as it is (the flight integrator's stages).
+    pub fn loads(&self, condition: &RotorCondition) -> RotorLoads {
+        let blades = self.blades(condition);
+        let l = self.zone.blade_loads(&self.flow, &blades, self.flap.get());
+        self.flap.set(l.flap);
+        self.rotor_loads(&l, &blades)
+    }
+
+    /// Advances the flow to time `t` with the aircraft at `condition` and accelerating along the runway at
+    /// `acceleration` [m/s²]: the disc moves to the hub's height and tilt, the box to the aircraft's speed.
+    pub fn advance(
+        &mut self,
+        t: f64,
+        condition: &RotorCondition,
+        acceleration: f64,
+    ) -> Result<(), String> {
+        let height = condition.height;
+        if height + self.rotor.spec.radius_m > self.flow.grid.extent()[2] {
+            return Err(format!(
+                "the rotor climbed out of the flow's box (hub {height:.1} m above the ground)"
+            ));
+        }
+        let grid = self.flow.grid;
+        self.zone = Self::zone(&grid, self.rotor, height, condition.shaft_tilt)?;
+        self.zone_height = height;
+        self.forces.resize(self.zone.cells.len(), [0.0; 3]);
+        self.frame_speed = condition.velocity[0];
+        let wind = [-self.frame_speed, 0.0, 0.0];
+        self.flow.boundaries.0[0][1] = if self.frame_speed > 0.5 {
+            Boundary::Inflow(wind)
+        } else {
+            Boundary::Outflow
+        };
+        self.flow.boundaries.0[2][0] = Boundary::Wall(wind);
+        let blades = self.blades(condition);
+        let loads = self
+            .zone
+            .blade_forces(&self.flow, &blades, self.flap.get(), &mut self.forces);
+        self.flap.set(loads.flap);
+        while self.flow.time < t - 1e-9 {
+            self.flow.clear_force();
+            // The box accelerates with the aircraft: in its frame the air feels -a.
+            self.flow.force[0].data.fill(-acceleration);
+            self.zone.apply(&mut self.flow, self.density, &self.forces);
+            let dt = self.flow.stable_step(self.courant).min(t - self.flow.time);
+            self.flow.step(dt)?;
+        }
+        Ok(())
+    }
+
+    /// The hub height the disc is at [m], and that of the wheels above the ground for it.
+    pub fn hub_height(&self) -> (f64, f64) {
+        (self.zone_height, self.zone_height - self.hub_height)
+    }
+
+    fn rotor_loads(&self, l: &ZoneLoads, blades: &Blades) -> RotorLoads {
+        let n = self.zone.disc.axis;
+        let forward = blades.teetering_forward.unwrap_or([1.0, 0.0, 0.0]);
+        let free_inflow = dot(blades.hub_velocity, n) + dot([self.frame_speed, 0.0, 0.0], n);
+        RotorLoads {
+            thrust: l.thrust,
+            h_force: -dot(l.force, forward),
+            side_force: dot(l.force, cross(n, forward)),
+            torque: l.torque,
+            flap_a1: l.flap[0],
+            flap_b1: l.flap[1],
+            induced_velocity: l.inflow - free_inflow,
+            force: [l.force[0], l.force[2]],
+            flap_residual: 0.0,
+        }
+    }
+}
