@@ -20,16 +20,35 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 /// Aerodynamics backend of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Fidelity {
     /// Blade element theory with momentum inflow (fast).
+    #[default]
     Bet,
     /// Unsteady flow solver with a Virtual Blade Model.
     Cfd,
 }
 
 impl Fidelity {
+    /// How the window names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fidelity::Bet => "BET",
+            Fidelity::Cfd => "CFD",
+        }
+    }
+
     /// Optimizing with the flow solver is not in this build yet (`simulate` and `rotor` have it); asking for it
     /// is an input error, not a silent fallback.
     pub fn require_bet_to_optimize(self) -> Result<()> {

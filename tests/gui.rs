@@ -82,7 +82,7 @@ fn picking_a_scenario_and_simulating_shows_the_flight() {
     let study = Study::load(&presets().join("jump.toml")).unwrap();
     let expected = study.evaluate(&study.parameter_values()).unwrap();
     assert_eq!(evaluation.objective_m, expected.objective_m);
-    let heading = format!("Simulation: H(100 m) = {:.3} m", expected.objective_m);
+    let heading = format!("Simulation (BET): H(100 m) = {:.3} m", expected.objective_m);
     h.get_by_label(&heading);
 }
 
@@ -337,4 +337,25 @@ fn a_typed_value_past_a_limit_is_shown_broken_and_ctrl_s_saves_it() {
         vec![4.0, 24.0, 3.0]
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
+    let mut h = workbench();
+    h.get_by_label("CFD").click();
+    h.run_ok();
+    h.get_by_label("Simulate").click();
+    // The window keeps drawing while the coupled flight runs, and shows how far it has got.
+    wait_for(&mut h, "the coupled flight to get going", |w| {
+        w.job.as_ref().is_some_and(|j| j.progress.distance_m > 10.0)
+    });
+    wait_for(&mut h, "the coupled flight", |w| !w.is_running());
+    let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
+        panic!("no result: {:?}", h.state().error);
+    };
+    let heading = format!("Simulation (CFD): H(200 m) = {:.3} m", evaluation.objective_m);
+    h.get_by_label(&heading);
+    h.get_by_label("Compare").click();
+    h.run_ok();
+    assert!(h.query_all_by_label("simulation 1 (CFD)").count() >= 1);
 }

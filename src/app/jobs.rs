@@ -2,7 +2,8 @@
 //! window reads each frame, so the window never waits for the physics; Stop raises the optimizer's cancel flag.
 
 use crate::events::RunEvent;
-use crate::headless::Recording;
+use crate::flow::rotor_flow::FlowSettings;
+use crate::headless::{Fidelity, Recording};
 use crate::optim::{Event, IterationRecord};
 use crate::study::optimize::Optimization;
 use crate::study::{Evaluation, Study};
@@ -47,6 +48,7 @@ pub struct Progress {
 pub struct Job {
     pub kind: Kind,
     pub study: Arc<Study>,
+    pub fidelity: Fidelity,
     pub progress: Progress,
     pub notices: Vec<String>,
     started: Instant,
@@ -59,6 +61,7 @@ impl Job {
     pub fn start(
         kind: Kind,
         study: Arc<Study>,
+        fidelity: Fidelity,
         record: Option<Target>,
         ctx: &egui::Context,
     ) -> Job {
@@ -72,13 +75,21 @@ impl Job {
                     let _ = tx.send(u);
                     ctx.request_repaint();
                 };
-                let done = run(kind, &run_study, record.as_ref(), &run_cancel, &send);
+                let done = run(
+                    kind,
+                    &run_study,
+                    fidelity,
+                    record.as_ref(),
+                    &run_cancel,
+                    &send,
+                );
                 send(Update::Done(done.map_err(|e| e.to_string())));
             })
             .expect("the run thread starts");
         Job {
             kind,
             study,
+            fidelity,
             progress: Progress::default(),
             notices: Vec::new(),
             started: Instant::now(),
@@ -139,10 +150,14 @@ impl Job {
 fn run(
     kind: Kind,
     study: &Study,
+    fidelity: Fidelity,
     record: Option<&Target>,
     cancel: &AtomicBool,
     send: &dyn Fn(Update),
 ) -> crate::Result<Finished> {
+    if kind == Kind::Optimize {
+        fidelity.require_bet_to_optimize()?;
+    }
     let warn = |m: String| send(Update::Notice(m));
     let mut recording = Recording::open(record, study, &warn)?;
     let result = {
@@ -157,9 +172,20 @@ fn run(
             tee(e);
         };
         match kind {
-            Kind::Simulate => study
-                .fly("simulation", &study.parameter_values(), &mut sink, cancel)
-                .map(Finished::Simulation),
+            Kind::Simulate => {
+                let params = study.parameter_values();
+                match fidelity {
+                    Fidelity::Bet => study.fly("simulation", &params, &mut sink, cancel),
+                    Fidelity::Cfd => study.fly_in_flow(
+                        "simulation",
+                        &params,
+                        &mut sink,
+                        cancel,
+                        &FlowSettings::default(),
+                    ),
+                }
+                .map(Finished::Simulation)
+            }
             Kind::Optimize => study
                 .check_start()
                 .and_then(|()| study.optimize(&mut sink, cancel))

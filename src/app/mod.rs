@@ -10,6 +10,7 @@ pub mod preview;
 pub mod results;
 
 use crate::error::Error;
+use crate::headless::Fidelity;
 use crate::viz::recorder::Target;
 use document::Document;
 use editor::Editor;
@@ -51,6 +52,8 @@ pub struct Memory {
     pub recent: Vec<PathBuf>,
     pub tab: Tab,
     pub rerun: Rerun,
+    /// The aerodynamics of Simulate.
+    pub fidelity: Fidelity,
 }
 
 const RECENT: usize = 8;
@@ -210,7 +213,13 @@ impl Workbench {
             Kind::Simulate => "simulating…".into(),
             Kind::Optimize => "optimizing…".into(),
         };
-        self.job = Some(Job::start(kind, Arc::new(doc.study()), record, ctx));
+        self.job = Some(Job::start(
+            kind,
+            Arc::new(doc.study()),
+            self.memory.fidelity,
+            record,
+            ctx,
+        ));
     }
 
     pub fn stop(&mut self) {
@@ -292,7 +301,7 @@ impl Workbench {
         match result {
             Ok(Finished::Simulation(e)) => {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
-                self.results.add_simulation(job.study, e);
+                self.results.add_simulation(job.study, e, job.fidelity);
                 self.memory.tab = Tab::Results;
             }
             Ok(Finished::Optimization(o)) => {
@@ -589,10 +598,12 @@ impl Workbench {
             );
             ui.horizontal(|ui| {
                 ui.label("Fidelity:");
-                ui.selectable_label(true, "BET")
-                    .on_hover_text("blade element theory with momentum inflow");
-                ui.add_enabled(false, egui::Button::new("CFD"))
-                    .on_disabled_hover_text("the flow solver is not in this build yet");
+                ui.selectable_value(&mut self.memory.fidelity, Fidelity::Bet, "BET")
+                    .on_hover_text("blade element theory with momentum inflow (milliseconds a flight)");
+                ui.selectable_value(&mut self.memory.fidelity, Fidelity::Cfd, "CFD").on_hover_text(
+                    "the flow solver with virtual blades, coupled step by step (about 20 s a flight; \
+                     Simulate only, Optimize uses BET)",
+                );
             });
             ui.collapsing("Optimizer", |ui| {
                 optimizer_fields(ui, &mut doc.draft.optimizer)

@@ -29,6 +29,7 @@ pub enum Latest {
     Simulation {
         study: Arc<Study>,
         evaluation: Evaluation,
+        fidelity: Fidelity,
     },
     Optimization {
         study: Arc<Study>,
@@ -46,13 +47,22 @@ pub struct Results {
 }
 
 impl Results {
-    pub fn add_simulation(&mut self, study: Arc<Study>, evaluation: Evaluation) {
+    pub fn add_simulation(
+        &mut self,
+        study: Arc<Study>,
+        evaluation: Evaluation,
+        fidelity: Fidelity,
+    ) {
         self.runs += 1;
-        let name = format!("simulation {}", self.runs);
+        let name = format!("simulation {} ({})", self.runs, fidelity.name());
         self.keep(name, &study, evaluation.clone());
         let last = self.flights.len() - 1;
         self.compare = (last.saturating_sub(1), last);
-        self.latest = Some(Latest::Simulation { study, evaluation });
+        self.latest = Some(Latest::Simulation {
+            study,
+            evaluation,
+            fidelity,
+        });
     }
 
     pub fn add_optimization(&mut self, study: Arc<Study>, optimization: Box<Optimization>) {
@@ -107,9 +117,11 @@ impl Results {
         prepare_dir(dir)?;
         match &self.latest {
             None => Err(crate::Error::input("there is no result to export yet")),
-            Some(Latest::Simulation { study, evaluation }) => {
-                headless::write_simulation(dir, study, evaluation, Fidelity::Bet)
-            }
+            Some(Latest::Simulation {
+                study,
+                evaluation,
+                fidelity,
+            }) => headless::write_simulation(dir, study, evaluation, *fidelity),
             Some(Latest::Optimization {
                 study,
                 optimization,
@@ -128,7 +140,9 @@ impl Results {
             return;
         };
         let (study, flights, history): (&Study, Vec<Series>, &[IterationRecord]) = match latest {
-            Latest::Simulation { study, evaluation } => (
+            Latest::Simulation {
+                study, evaluation, ..
+            } => (
                 study,
                 vec![Series {
                     name: "simulation",
@@ -254,10 +268,16 @@ impl Results {
 
 fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
     match latest {
-        Latest::Simulation { study, evaluation } => {
+        Latest::Simulation {
+            study,
+            evaluation,
+            fidelity,
+        } => {
             ui.heading(format!(
-                "Simulation: H({:.0} m) = {:.3} m",
-                study.sim.target_distance_m, evaluation.objective_m
+                "Simulation ({}): H({:.0} m) = {:.3} m",
+                fidelity.name(),
+                study.sim.target_distance_m,
+                evaluation.objective_m
             ));
         }
         Latest::Optimization {
@@ -357,7 +377,9 @@ fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
 
 fn table(ui: &mut egui::Ui, latest: &Latest) {
     match latest {
-        Latest::Simulation { study, evaluation } => {
+        Latest::Simulation {
+            study, evaluation, ..
+        } => {
             egui::Grid::new("simulation table")
                 .striped(true)
                 .show(ui, |ui| {
