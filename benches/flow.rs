@@ -1,6 +1,7 @@
 //! The flow solver's speed: one time step (three Runge–Kutta stages, each with its pressure solve) on a box with
 //! the boundaries of a takeoff (inflow, outflow, a moving ground, slip sides and top) and the Smagorinsky model,
 //! reported as cell updates per second (cells / time per step). Target: at least 5 million per second on 2 cores.
+//! And the coupled classic takeoff at the default grid.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
@@ -38,5 +39,32 @@ fn step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, step);
+/// The coupled classic takeoff at the default grid (flown to the target and 6 s beyond, about 19 s of flight).
+/// Target: under two minutes.
+fn coupled_takeoff(c: &mut Criterion) {
+    let study = gyrolab::study::Study::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("presets/classic.toml"),
+    )
+    .unwrap();
+    let params = study.parameter_values();
+    let go = std::sync::atomic::AtomicBool::new(false);
+    let mut group = c.benchmark_group("coupled flight");
+    group.sample_size(10);
+    group.bench_function("classic takeoff, default grid", |b| {
+        b.iter(|| {
+            study
+                .fly_in_flow(
+                    "cfd",
+                    &params,
+                    &mut |_: &gyrolab::events::RunEvent| {},
+                    &go,
+                    &gyrolab::flow::rotor_flow::FlowSettings::default(),
+                )
+                .unwrap()
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, step, coupled_takeoff);
 criterion_main!(benches);

@@ -317,14 +317,15 @@ fn unwritable_output_folder_is_bad_input() {
 }
 
 #[test]
-fn cfd_fidelity_is_refused_not_faked() {
+fn optimizing_with_the_flow_solver_is_refused_not_faked() {
     let dir = scratch("cfd");
-    let o = simulate(
+    let o = optimize(
         Path::new("presets/classic.toml"),
         &dir.join("out"),
         &["--fidelity", "cfd"],
+        "2",
     );
-    assert_bad_input(&o, &["cfd"]);
+    assert_bad_input(&o, &["optimize --fidelity cfd"]);
 }
 
 #[test]

@@ -166,7 +166,7 @@ fn lid_driven_cavity_at_re_100_matches_ghia() {
     assert!(worst < 0.01, "largest difference from Ghia: {worst}");
 }
 
-/// A longer run (about a minute): `cargo test --release --test flow_validation -- --ignored`.
+/// A longer run (about five minutes on 2 cores): `cargo test --release --test flow_validation -- --ignored`.
 #[test]
 #[ignore]
 fn lid_driven_cavity_at_re_1000_matches_ghia() {

@@ -353,7 +353,10 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
         panic!("no result: {:?}", h.state().error);
     };
-    let heading = format!("Simulation (CFD): H(200 m) = {:.3} m", evaluation.objective_m);
+    let heading = format!(
+        "Simulation (CFD): H(200 m) = {:.3} m",
+        evaluation.objective_m
+    );
     h.get_by_label(&heading);
     h.get_by_label("Compare").click();
     h.run_ok();
