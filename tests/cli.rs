@@ -514,49 +514,8 @@ fn without_a_display_the_window_says_so_and_runs_the_study_headless() {
 #[test]
 fn rotor_with_the_flow_solver_carries_the_bet_thrust_and_writes_its_fields() {
     let dir = scratch("rotor-cfd");
-    let args = |fidelity: &str| {
-        let mut a = vec![
-            "--headless",
-            "rotor",
-            "presets/classic.toml",
-            "--rpm",
-            "400",
-            "--collective",
-            "4",
-            "--shaft",
-            "0",
-            "--airspeed",
-            "0",
-            "--height",
-            "1000",
-            "--fidelity",
-            fidelity,
-        ];
-        if fidelity == "cfd" {
-            a.extend(["--fields", dir.to_str().unwrap()]);
-        }
-        a.into_iter().map(String::from).collect::<Vec<_>>()
-    };
-    let run = |fidelity: &str| {
-        let a = args(fidelity);
-        let o = gyrolab(&a.iter().map(String::as_str).collect::<Vec<_>>());
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
-    };
-    let (bet, cfd) = (run("bet"), run("cfd"));
-    assert_eq!(cfd["fidelity"], "cfd");
-    let ratio = cfd["thrust_n"].as_f64().unwrap() / bet["thrust_n"].as_f64().unwrap();
-    assert!((ratio - 1.0).abs() < 0.06, "thrust ratio {ratio}");
-    let vti = std::fs::read_to_string(dir.join("flow.vti")).unwrap();
-    assert!(
-        vti.contains("<ImageData WholeExtent=\"0 48 0 30 0 48\""),
-        "{}",
-        &vti[..300]
-    );
-    for png in ["speed_symmetry_plane.png", "speed_horizontal_plane.png"] {
-        assert!(std::fs::metadata(dir.join(png)).unwrap().len() > 100);
-    }
-    let bet_fields = gyrolab(&[
+    let fields = dir.to_str().unwrap();
+    let hover = [
         "--headless",
         "rotor",
         "presets/classic.toml",
@@ -570,9 +529,26 @@ fn rotor_with_the_flow_solver_carries_the_bet_thrust_and_writes_its_fields() {
         "0",
         "--height",
         "1000",
-        "--fields",
-        "x",
-    ]);
-    assert_bad_input(&bet_fields, &["--fields", "cfd"]);
+    ];
+    let run = |extra: &[&str]| gyrolab(&[&hover[..], extra].concat());
+    let json = |o: Output| {
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    let bet = json(run(&[]));
+    let cfd = json(run(&["--fidelity", "cfd", "--fields", fields]));
+    assert_eq!(cfd["fidelity"], "cfd");
+    let ratio = cfd["thrust_n"].as_f64().unwrap() / bet["thrust_n"].as_f64().unwrap();
+    assert!((ratio - 1.0).abs() < 0.06, "thrust ratio {ratio}");
+    let vti = std::fs::read_to_string(dir.join("flow.vti")).unwrap();
+    assert!(
+        vti.contains("<ImageData WholeExtent=\"0 48 0 30 0 48\""),
+        "{}",
+        &vti[..300]
+    );
+    for png in ["speed_symmetry_plane.png", "speed_horizontal_plane.png"] {
+        assert!(std::fs::metadata(dir.join(png)).unwrap().len() > 100);
+    }
+    assert_bad_input(&run(&["--fields", fields]), &["--fields", "cfd"]);
     std::fs::remove_dir_all(dir).unwrap();
 }

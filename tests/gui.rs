@@ -5,6 +5,7 @@
 use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
+use gyrolab::app::document::Document;
 use gyrolab::app::results::Latest;
 use gyrolab::app::{Memory, Rerun, Tab, Workbench};
 use gyrolab::control::Curve;
@@ -361,4 +362,67 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     h.get_by_label("Compare").click();
     h.run_ok();
     assert!(h.query_all_by_label("simulation 1 (CFD)").count() >= 1);
+}
+
+// The document behind the editor: undo, and saving into the preset's own text.
+
+#[test]
+fn undo_and_redo_step_through_edits() {
+    let dir = scratch("undo");
+    let mut doc = Document::open(&copy_of_classic(&dir)).unwrap();
+    let start = doc.draft.clone();
+    doc.draft.params[0] = 6.0;
+    doc.checkpoint();
+    doc.draft.params[1] = 12.0;
+    assert!(doc.can_undo() && !doc.can_redo());
+    doc.undo();
+    assert_eq!(doc.draft.params[0], 6.0);
+    assert_eq!(doc.draft.params[1], start.params[1]);
+    doc.undo();
+    assert_eq!(doc.draft, start);
+    doc.redo();
+    doc.redo();
+    assert_eq!(doc.draft.params[1], 12.0);
+    assert!(!doc.can_redo());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn saving_keeps_comments_and_reloads_the_draft() {
+    let dir = scratch("save");
+    let path = copy_of_classic(&dir);
+    let mut doc = Document::open(&path).unwrap();
+    doc.draft.params = vec![5.5, 18.0, 4.25];
+    doc.draft.target_distance_m = 180.0;
+    doc.draft.optimizer.max_iterations = 7;
+    doc.save_as(&path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("# Classic takeoff"), "comments survive");
+    let again = Study::load(&path).unwrap();
+    assert_eq!(again.parameter_values(), vec![5.5, 18.0, 4.25]);
+    assert_eq!(again.sim.target_distance_m, 180.0);
+    assert_eq!(again.optimizer.max_iterations, 7);
+    assert!(!doc.is_modified());
+
+    // A copy in another folder still finds its aircraft.
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    doc.save_as(&elsewhere.join("copy.toml")).unwrap();
+    assert!(Study::load(&elsewhere.join("copy.toml")).is_ok());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_draft_the_loader_refuses_leaves_the_file_alone() {
+    let dir = scratch("refuse");
+    let path = copy_of_classic(&dir);
+    let before = std::fs::read_to_string(&path).unwrap();
+    let mut doc = Document::open(&path).unwrap();
+    doc.draft.params[0] = 100.0; // outside D1's box
+    let err = doc.save_as(&path).unwrap_err().to_string();
+    assert!(err.contains("parameters.D1.start"), "{err}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+    let leftovers = std::fs::read_dir(path.parent().unwrap()).unwrap().count();
+    assert_eq!(leftovers, 2, "only classic.toml and aircraft/ remain");
+    std::fs::remove_dir_all(dir).unwrap();
 }

@@ -381,24 +381,15 @@ impl Workbench {
         let ctx = ui.ctx().clone();
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if ui.button("Open preset…  Ctrl+O").clicked() {
+                let (has_doc, has_results) = (self.doc.is_some(), self.results.latest.is_some());
+                if menu_item(ui, true, "Open preset…  Ctrl+O") {
                     self.pick(Dialog::Open, &ctx);
-                    ui.close();
                 }
-                let has_doc = self.doc.is_some();
-                if ui
-                    .add_enabled(has_doc, egui::Button::new("Save  Ctrl+S"))
-                    .clicked()
-                {
+                if menu_item(ui, has_doc, "Save  Ctrl+S") {
                     self.save();
-                    ui.close();
                 }
-                if ui
-                    .add_enabled(has_doc, egui::Button::new("Save as…"))
-                    .clicked()
-                {
+                if menu_item(ui, has_doc, "Save as…") {
                     self.pick(Dialog::SaveAs, &ctx);
-                    ui.close();
                 }
                 ui.menu_button("Recent", |ui| {
                     if let Some(path) = self.recent_list(ui) {
@@ -407,16 +398,11 @@ impl Workbench {
                     }
                 });
                 ui.separator();
-                let has_results = self.results.latest.is_some();
-                if ui
-                    .add_enabled(has_results, egui::Button::new("Export results…"))
-                    .clicked()
-                {
+                if menu_item(ui, has_results, "Export results…") {
                     self.pick(Dialog::Export, &ctx);
-                    ui.close();
                 }
                 ui.separator();
-                if ui.button("Quit  Ctrl+Q").clicked() {
+                if menu_item(ui, true, "Quit  Ctrl+Q") {
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
             });
@@ -425,19 +411,11 @@ impl Workbench {
                     .doc
                     .as_ref()
                     .map_or((false, false), |d| (d.can_undo(), d.can_redo()));
-                if ui
-                    .add_enabled(undo, egui::Button::new("Undo  Ctrl+Z"))
-                    .clicked()
-                {
+                if menu_item(ui, undo, "Undo  Ctrl+Z") {
                     self.undo();
-                    ui.close();
                 }
-                if ui
-                    .add_enabled(redo, egui::Button::new("Redo  Ctrl+Shift+Z"))
-                    .clicked()
-                {
+                if menu_item(ui, redo, "Redo  Ctrl+Shift+Z") {
                     self.redo();
-                    ui.close();
                 }
             });
             ui.menu_button("View", |ui| {
@@ -766,6 +744,15 @@ impl Workbench {
             ctx.request_repaint();
         });
     }
+}
+
+/// A menu entry: whether it was clicked (the menu then closes).
+fn menu_item(ui: &mut egui::Ui, enabled: bool, label: &str) -> bool {
+    let clicked = ui.add_enabled(enabled, egui::Button::new(label)).clicked();
+    if clicked {
+        ui.close();
+    }
+    clicked
 }
 
 #[derive(Clone, Copy)]
