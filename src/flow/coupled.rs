@@ -19,11 +19,7 @@ pub struct CoupledFlow<'a> {
     pub flow: Flow,
     rotor: &'a BetRotor,
     density: f64,
-    /// Height of the hub above the wheels' contact point [m].
-    hub_height: f64,
     zone: Zone,
-    /// The hub height the zone was built for [m].
-    zone_height: f64,
     /// Velocity of the box along the runway [m/s].
     frame_speed: f64,
     courant: f64,
@@ -70,9 +66,7 @@ impl<'a> CoupledFlow<'a> {
             flow,
             rotor,
             density: air.density,
-            hub_height: rotor.spec.hub_height_m,
             zone,
-            zone_height: height,
             frame_speed: 0.0,
             courant: settings.courant,
             flap: Cell::new([0.0; 2]),
@@ -144,7 +138,6 @@ impl<'a> CoupledFlow<'a> {
         }
         let grid = self.flow.grid;
         self.zone = Self::zone(&grid, self.rotor, height, condition.shaft_tilt)?;
-        self.zone_height = height;
         self.forces.resize(self.zone.cells.len(), [0.0; 3]);
         self.frame_speed = condition.velocity[0];
         let wind = [-self.frame_speed, 0.0, 0.0];
@@ -168,11 +161,6 @@ impl<'a> CoupledFlow<'a> {
             self.flow.step(dt)?;
         }
         Ok(())
-    }
-
-    /// The hub height the disc is at [m], and that of the wheels above the ground for it.
-    pub fn hub_height(&self) -> (f64, f64) {
-        (self.zone_height, self.zone_height - self.hub_height)
     }
 
     fn rotor_loads(&self, l: &ZoneLoads, blades: &Blades) -> RotorLoads {
