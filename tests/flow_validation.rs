@@ -490,3 +490,19 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
         assert!((tc.max_rotor_rpm() / tb.max_rotor_rpm() - 1.0).abs() < 0.05);
     }
 }
+
+/// A time step far past the stable one blows the flow up: the step says so, naming the time, instead of
+/// handing on values that are not numbers.
+#[test]
+fn a_diverging_flow_is_an_error_not_a_result() {
+    let grid = plane(32, 1.0);
+    let still = Boundary::Wall([0.0; 3]);
+    let lid = Boundary::Wall([1.0, 0.0, 0.0]);
+    let boundaries = Boundaries([[still, still], [still, lid], [Boundary::Periodic; 2]]);
+    let mut flow = Flow::new(grid, boundaries, 1e-4).unwrap();
+    flow.set_velocity(0, |x| (20.0 * x[1]).sin());
+    let dt = 50.0 * flow.stable_step(0.8);
+    let failed = (0..200).find_map(|_| flow.step(dt).err());
+    let message = failed.expect("the flow blows up");
+    assert!(message.contains("diverged at t ="), "{message}");
+}
