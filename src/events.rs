@@ -1,6 +1,7 @@
 //! What a run tells its front ends as it happens: data flows one way, from the physics through these events to
 //! the sinks (the terminal's progress bar, the Rerun recorder, the GUI), none of which reaches back.
 
+use crate::flow::fields::PlaneField;
 use crate::optim;
 use crate::sim::Sample;
 use crate::study::Evaluation;
@@ -15,6 +16,12 @@ pub enum RunEvent<'a> {
     FlightFinished {
         label: &'a str,
         evaluation: &'a Evaluation,
+    },
+    /// The flow around a flight flown with the flow solver at time `t`: the speed on the planes through the hub.
+    FlowPlanes {
+        label: &'a str,
+        t: f64,
+        planes: &'a [PlaneField],
     },
     /// An optimizer evaluation or iteration (the flights it evaluates are not streamed: there are hundreds).
     Optimizer(optim::Event<'a>),

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
-use crate::flow::fields::{Plane, speed_on};
+use crate::flow::fields::{Plane, speed_planes};
 use crate::flow::rotor_flow::{FlowSettings, RotorFlow};
 use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
@@ -581,16 +581,10 @@ pub fn rotor(
 fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
     prepare_dir(dir)?;
     output::write_vti(flow, &dir.join("flow.vti"))?;
-    let planes = [
-        ("speed_symmetry_plane.png", speed_on(flow, Plane::Symmetry)),
-        (
-            "speed_horizontal_plane.png",
-            speed_on(flow, Plane::Horizontal),
-        ),
-    ];
+    let planes = speed_planes(flow);
     let fastest = planes
         .iter()
-        .flat_map(|(_, (_, _, v))| v.iter())
+        .flat_map(|p| p.speeds.iter())
         .fold(0.0f64, |m, &v| m.max(v));
     let top = (fastest / 5.0).ceil().max(1.0) * 5.0;
     let scale = FieldScale {
@@ -598,8 +592,15 @@ fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
         unit: "m/s",
         range: (0.0, top),
     };
-    for (name, (w, h, values)) in &planes {
-        write_atomic(&dir.join(name), &field_png(*w, *h, values, &scale, 8))?;
+    for p in &planes {
+        let name = match p.plane {
+            Plane::Symmetry => "speed_symmetry_plane.png",
+            Plane::Horizontal => "speed_horizontal_plane.png",
+        };
+        write_atomic(
+            &dir.join(name),
+            &field_png(p.width, p.height, &p.speeds, &scale, 8),
+        )?;
     }
     Ok(top)
 }

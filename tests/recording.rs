@@ -284,3 +284,39 @@ fn without_a_viewer_the_run_says_so_and_goes_on() {
     );
     assert!(dir.join("out/summary.json").exists());
 }
+
+#[test]
+fn a_flight_in_the_flow_records_its_speed_planes() {
+    let dir = scratch("cfd");
+    let rrd = dir.join("cfd.rrd");
+    let o = gyrolab(&[
+        "--headless",
+        "simulate",
+        "presets/classic.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--fidelity",
+        "cfd",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let c = decode(&rrd);
+    let duration = final_time(&dir.join("trajectory.csv"));
+    for plane in ["symmetry_plane", "horizontal_plane"] {
+        let entity = format!("fields/flow/{plane}/speed");
+        // One image every 0.5 s of flight, from t = 0.
+        assert_eq!(
+            c.rows.get(&entity),
+            Some(&decimated_rows(duration, 0.5)),
+            "{entity}"
+        );
+        assert_eq!(timelines(&c, &entity), vec!["sim_time".to_string()]);
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -12,10 +12,18 @@ pub enum Plane {
     Horizontal,
 }
 
-/// The speed |u| on `plane` [m/s], as rows from the top (largest z, or largest y) down, x increasing to the
-/// right; returns (width, height, values). Where the plane falls between two layers of cells, their speeds are
-/// averaged.
-pub fn speed_on(flow: &Flow, plane: Plane) -> (usize, usize, Vec<f64>) {
+/// The speed on a plane, one value per cell, as rows from the top (largest z, or largest y) down, x increasing
+/// to the right [m/s].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneField {
+    pub plane: Plane,
+    pub width: usize,
+    pub height: usize,
+    pub speeds: Vec<f64>,
+}
+
+/// The speed |u| on `plane`. Where the plane falls between two layers of cells, their speeds are averaged.
+pub fn speed_on(flow: &Flow, plane: Plane) -> PlaneField {
     let g = &flow.grid;
     let (normal, across) = match plane {
         Plane::Symmetry => (1, 2),
@@ -45,5 +53,18 @@ pub fn speed_on(flow: &Flow, plane: Plane) -> (usize, usize, Vec<f64>) {
             values.push(0.5 * (speed(below) + speed(above)));
         }
     }
-    (width, height, values)
+    PlaneField {
+        plane,
+        width,
+        height,
+        speeds: values,
+    }
+}
+
+/// The speed on both planes.
+pub fn speed_planes(flow: &Flow) -> [PlaneField; 2] {
+    [
+        speed_on(flow, Plane::Symmetry),
+        speed_on(flow, Plane::Horizontal),
+    ]
 }

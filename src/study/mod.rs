@@ -8,6 +8,7 @@ use crate::control::{self, Limits, Procedure, Scenario, Schedule};
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
 use crate::flow::coupled::CoupledFlow;
+use crate::flow::fields::speed_planes;
 use crate::flow::rotor_flow::FlowSettings;
 use crate::model::Aircraft;
 use crate::model::airfoil::Airfoil;
@@ -24,6 +25,9 @@ use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
+
+/// Flight time between the flow planes a coupled flight reports [s].
+const FLOW_PLANE_INTERVAL_S: f64 = 0.5;
 
 /// The aircraft preset file (`presets/aircraft/*.toml`).
 #[derive(Debug, Deserialize)]
@@ -392,8 +396,20 @@ impl Study {
         flow: Option<&RefCell<CoupledFlow>>,
     ) -> Result<Evaluation> {
         sink.event(&RunEvent::FlightStarted { label });
+        let mut next_planes = 0.0;
         let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), flow, |sample| {
-            sink.event(&RunEvent::Sample { label, sample })
+            sink.event(&RunEvent::Sample { label, sample });
+            if let Some(flow) = flow
+                && sample.t >= next_planes
+            {
+                let planes = speed_planes(&flow.borrow().flow);
+                sink.event(&RunEvent::FlowPlanes {
+                    label,
+                    t: sample.t,
+                    planes: &planes,
+                });
+                next_planes += FLOW_PLANE_INTERVAL_S;
+            }
         })?;
         sink.event(&RunEvent::FlightFinished {
             label,

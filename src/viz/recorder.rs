@@ -9,6 +9,7 @@
 
 use super::colormap::{DiscRaster, FieldScale};
 use crate::events::{RunEvent, Sink};
+use crate::flow::fields::{Plane, PlaneField};
 use crate::model::rotor::{BetRotor, RotorCondition};
 use crate::optim::{self, Event};
 use crate::sim::Sample;
@@ -60,9 +61,22 @@ const DISC_INFLOW: FieldScale = FieldScale {
     unit: "m/s down",
     range: (-15.0, 15.0),
 };
-/// Entity roots of the velocity-magnitude fields that the flow solver will fill (nothing is logged there by the
-/// BET model: it has no flow field).
+/// Entity root of the velocity-magnitude planes of a flight flown with the flow solver (nothing is logged there
+/// by the BET model: it has no flow field).
 const FLOW_FIELDS: &str = "fields/flow";
+/// The colour range of the flow's speed [m/s].
+const FLOW_SPEED: FieldScale = FieldScale {
+    name: "speed",
+    unit: "m/s",
+    range: (0.0, 40.0),
+};
+
+fn plane_name(plane: Plane) -> &'static str {
+    match plane {
+        Plane::Symmetry => "symmetry_plane",
+        Plane::Horizontal => "horizontal_plane",
+    }
+}
 
 /// The time series of a flight: entity (under its label), value of a sample.
 type Series = (&'static str, fn(&Sample) -> f64);
@@ -421,6 +435,38 @@ impl Log {
         self.raster = Some(raster);
     }
 
+    /// The speed on the planes through the hub, one image each, the horizontal plane below the symmetry plane.
+    fn flow_planes(&mut self, t: f64, planes: &[PlaneField]) {
+        self.rec.reset_time();
+        self.rec.set_duration_secs("sim_time", t);
+        let mut top = 0.0;
+        for p in planes {
+            let path = format!("{FLOW_FIELDS}/{}", plane_name(p.plane));
+            let rgba: Vec<u8> = p
+                .speeds
+                .iter()
+                .flat_map(|&v| {
+                    let [r, g, b] = FLOW_SPEED.color(v);
+                    [r, g, b, 255]
+                })
+                .collect();
+            let results = [
+                self.rec.log(
+                    path.clone(),
+                    &Transform3D::from_translation([0.0, top, 0.0]),
+                ),
+                self.rec.log(
+                    format!("{path}/speed"),
+                    &Image::from_rgba32(rgba, [p.width as u32, p.height as u32]),
+                ),
+            ];
+            for r in results {
+                self.check(r);
+            }
+            top += p.height as f32 + 2.0;
+        }
+    }
+
     /// Colour bars with their labelled ends, under each disc-field image (static).
     fn log_colorbars(&mut self) {
         let n = FIELD_PIXELS as f32;
@@ -556,6 +602,7 @@ impl Log {
             Message::Evaluation(r) => self.evaluation(&r),
             Message::Iteration(it) => self.iteration(&it),
             Message::OptimizationFinished(outcome) => self.optimization_finished(&outcome),
+            Message::FlowPlanes(t, planes) => self.flow_planes(t, &planes),
         }
     }
 }
@@ -568,6 +615,7 @@ enum Message {
     Evaluation(optim::EvaluationRecord),
     Iteration(optim::IterationRecord),
     OptimizationFinished(Box<optim::Outcome>),
+    FlowPlanes(f64, Vec<PlaneField>),
 }
 
 /// A target once checked.
@@ -655,6 +703,7 @@ impl Sink for Recorder {
             RunEvent::OptimizationFinished { optimization } => {
                 Message::OptimizationFinished(Box::new(optimization.outcome.clone()))
             }
+            RunEvent::FlowPlanes { t, planes, .. } => Message::FlowPlanes(*t, planes.to_vec()),
         };
         // The thread only stops when the recorder is closed; a disconnected queue means it panicked, which close
         // reports.
