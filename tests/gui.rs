@@ -348,12 +348,26 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     h.get_by_label("Simulate").click();
     // The window keeps drawing while the coupled flight runs, and shows how far it has got.
     wait_for(&mut h, "the coupled flight to get going", |w| {
-        w.job.as_ref().is_some_and(|j| j.progress.distance_m > 10.0)
+        w.job
+            .as_ref()
+            .is_some_and(|j| j.progress.distance_m > 10.0 && j.progress.flow.len() == 2)
     });
+    // The results view shows the flow as the flight goes.
+    h.get_by_label("Results").click();
+    h.run_ok();
+    h.get_by_label("symmetry plane (x right, z up)");
     wait_for(&mut h, "the coupled flight", |w| !w.is_running());
-    let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
+    let Some(Latest::Simulation {
+        evaluation, flow, ..
+    }) = &h.state().results.latest
+    else {
         panic!("no result: {:?}", h.state().error);
     };
+    assert_eq!(
+        flow.len(),
+        2,
+        "the flow's last planes are kept with the result"
+    );
     let heading = format!(
         "Simulation (CFD): H(200 m) = {:.3} m",
         evaluation.objective_m

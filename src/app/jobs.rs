@@ -2,6 +2,7 @@
 //! window reads each frame, so the window never waits for the physics; Stop raises the optimizer's cancel flag.
 
 use crate::events::RunEvent;
+use crate::flow::fields::PlaneField;
 use crate::flow::rotor_flow::FlowSettings;
 use crate::headless::{Fidelity, Recording};
 use crate::optim::{Event, IterationRecord};
@@ -27,6 +28,8 @@ pub enum Finished {
 }
 
 enum Update {
+    /// The speed on the planes through the hub (a flight in the flow).
+    FlowPlanes(Vec<PlaneField>),
     /// The position of the flight being flown [m].
     Distance(f64),
     Evaluated,
@@ -42,6 +45,8 @@ pub struct Progress {
     pub evaluations: usize,
     /// The optimizer's iterations so far (the start point is iteration 0).
     pub iterations: Vec<IterationRecord>,
+    /// The newest planes of the flow, for a flight flown in it.
+    pub flow: Vec<PlaneField>,
 }
 
 /// A run in progress.
@@ -116,6 +121,7 @@ impl Job {
         loop {
             match self.updates.try_recv() {
                 Ok(Update::Distance(x)) => self.progress.distance_m = x,
+                Ok(Update::FlowPlanes(planes)) => self.progress.flow = planes,
                 Ok(Update::Evaluated) => self.progress.evaluations += 1,
                 Ok(Update::Iteration(it)) => self.progress.iterations.push(it),
                 Ok(Update::Notice(n)) => self.notices.push(n),
@@ -165,6 +171,7 @@ fn run(
         let mut sink = |e: &RunEvent| {
             match e {
                 RunEvent::Sample { sample, .. } => send(Update::Distance(sample.distance())),
+                RunEvent::FlowPlanes { planes, .. } => send(Update::FlowPlanes(planes.to_vec())),
                 RunEvent::Optimizer(Event::Evaluation(_)) => send(Update::Evaluated),
                 RunEvent::Optimizer(Event::Iteration(it)) => send(Update::Iteration((*it).clone())),
                 _ => {}

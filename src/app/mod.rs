@@ -301,7 +301,8 @@ impl Workbench {
         match result {
             Ok(Finished::Simulation(e)) => {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
-                self.results.add_simulation(job.study, e, job.fidelity);
+                self.results
+                    .add_simulation(job.study, e, job.fidelity, job.progress.flow);
                 self.memory.tab = Tab::Results;
             }
             Ok(Finished::Optimization(o)) => {
@@ -655,6 +656,14 @@ impl Workbench {
                     doc.draft.params = o;
                     doc.checkpoint();
                     self.memory.tab = Tab::Editor;
+                }
+                // A flight in the flow shows the flow as it goes.
+                if let Some(job) = &self.job
+                    && !job.progress.flow.is_empty()
+                {
+                    let planes = job.progress.flow.clone();
+                    self.results.flow_ui(ui, &planes);
+                    ui.separator();
                 }
                 self.results.ui(ui, live);
                 if let Some(path) = self.png_to.take() {

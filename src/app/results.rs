@@ -5,11 +5,13 @@ use super::plots::{
     self, COLLECTIVE, HEIGHT, OPTIMIZED, PATH, ROTOR_SPEED, SHAFT_TILT, START, Series,
 };
 use crate::error::Result;
+use crate::flow::fields::{Plane, PlaneField};
 use crate::headless::{self, Fidelity};
 use crate::optim::IterationRecord;
 use crate::output::prepare_dir;
 use crate::study::optimize::Optimization;
 use crate::study::{Evaluation, Study};
+use crate::viz::colormap::FLOW_SPEED;
 use egui_plot::{Line, PlotPoints, Points};
 use std::path::Path;
 use std::sync::Arc;
@@ -30,6 +32,8 @@ pub enum Latest {
         study: Arc<Study>,
         evaluation: Evaluation,
         fidelity: Fidelity,
+        /// The flow's last planes, for a flight flown in it.
+        flow: Vec<PlaneField>,
     },
     Optimization {
         study: Arc<Study>,
@@ -44,6 +48,55 @@ pub struct Results {
     /// The two flights compared (indices into `flights`).
     pub compare: (usize, usize),
     runs: usize,
+    pictures: FlowPictures,
+}
+
+/// The flow's planes as textures, made again only when the planes change.
+#[derive(Default)]
+struct FlowPictures {
+    shown: Vec<PlaneField>,
+    textures: Vec<egui::TextureHandle>,
+}
+
+/// Screen points per cell of a flow picture.
+const PICTURE_ZOOM: f32 = 5.0;
+
+impl FlowPictures {
+    fn ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField]) {
+        if planes.is_empty() {
+            return;
+        }
+        if self.shown != planes {
+            self.textures = planes
+                .iter()
+                .map(|p| {
+                    let rgb: Vec<u8> = p.speeds.iter().flat_map(|&v| FLOW_SPEED.color(v)).collect();
+                    ui.ctx().load_texture(
+                        format!("flow {:?}", p.plane),
+                        egui::ColorImage::from_rgb([p.width, p.height], &rgb),
+                        egui::TextureOptions::NEAREST,
+                    )
+                })
+                .collect();
+            self.shown = planes.to_vec();
+        }
+        ui.strong("Speed in the flow (0 to 40 m/s, viridis)");
+        ui.horizontal(|ui| {
+            for (p, texture) in planes.iter().zip(&self.textures) {
+                ui.vertical(|ui| {
+                    ui.label(match p.plane {
+                        Plane::Symmetry => "symmetry plane (x right, z up)",
+                        Plane::Horizontal => "horizontal plane through the hub (x right, y up)",
+                    });
+                    let size = egui::vec2(p.width as f32, p.height as f32) * PICTURE_ZOOM;
+                    ui.add(egui::Image::from_texture(egui::load::SizedTexture::new(
+                        texture.id(),
+                        size,
+                    )));
+                });
+            }
+        });
+    }
 }
 
 impl Results {
@@ -52,6 +105,7 @@ impl Results {
         study: Arc<Study>,
         evaluation: Evaluation,
         fidelity: Fidelity,
+        flow: Vec<PlaneField>,
     ) {
         self.runs += 1;
         let name = format!("simulation {} ({})", self.runs, fidelity.name());
@@ -62,6 +116,7 @@ impl Results {
             study,
             evaluation,
             fidelity,
+            flow,
         });
     }
 
@@ -121,6 +176,7 @@ impl Results {
                 study,
                 evaluation,
                 fidelity,
+                ..
             }) => headless::write_simulation(dir, study, evaluation, *fidelity),
             Some(Latest::Optimization {
                 study,
@@ -130,7 +186,11 @@ impl Results {
     }
 
     /// The latest run's plots and table; `live` is the objective history of an optimization still running.
-    pub fn ui(&self, ui: &mut egui::Ui, live: Option<&[IterationRecord]>) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, live: Option<&[IterationRecord]>) {
+        let flow = match &self.latest {
+            Some(Latest::Simulation { flow, .. }) => flow.clone(),
+            _ => Vec::new(),
+        };
         let Some(latest) = &self.latest else {
             if let Some(history) = live {
                 objective_plot(ui, history, 300.0);
@@ -192,9 +252,18 @@ impl Results {
             controls_plot(&mut cols[0], &flights, h);
             objective_plot(&mut cols[1], history, h);
         });
+        let pictures = &mut self.pictures;
         egui::ScrollArea::vertical()
             .id_salt("results table")
-            .show(ui, |ui| table(ui, latest));
+            .show(ui, |ui| {
+                table(ui, latest);
+                pictures.ui(ui, &flow);
+            });
+    }
+
+    /// The speed on the planes through the hub (0 to 40 m/s, viridis), each cell a square.
+    pub fn flow_ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField]) {
+        self.pictures.ui(ui, planes);
     }
 
     /// Two flights side by side, as the paper's figures: the procedures, the paths, the heights, the rotor.
@@ -272,6 +341,7 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
             study,
             evaluation,
             fidelity,
+            ..
         } => {
             ui.heading(format!(
                 "Simulation ({}): H({:.0} m) = {:.3} m",

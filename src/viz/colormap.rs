@@ -16,6 +16,13 @@ const VIRIDIS: [[f64; 3]; 9] = [
     [253.0, 231.0, 37.0],
 ];
 
+/// The speed in the flow around the aircraft, on one scale for every frame and picture.
+pub const FLOW_SPEED: FieldScale = FieldScale {
+    name: "speed",
+    unit: "m/s",
+    range: (0.0, 40.0),
+};
+
 /// A field's name, unit and the fixed range its colours span (values outside take the end colours).
 #[derive(Debug, Clone, Copy)]
 pub struct FieldScale {

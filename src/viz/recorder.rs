@@ -7,7 +7,7 @@
 //! whether a flight takes 30 ms (BET) or minutes (flow solver); what is kept between sends is one flight's path,
 //! so memory stays bounded.
 
-use super::colormap::{DiscRaster, FieldScale};
+use super::colormap::{DiscRaster, FLOW_SPEED, FieldScale};
 use crate::events::{RunEvent, Sink};
 use crate::flow::fields::{Plane, PlaneField};
 use crate::model::rotor::{BetRotor, RotorCondition};
@@ -64,12 +64,6 @@ const DISC_INFLOW: FieldScale = FieldScale {
 /// Entity root of the velocity-magnitude planes of a flight flown with the flow solver (nothing is logged there
 /// by the BET model: it has no flow field).
 const FLOW_FIELDS: &str = "fields/flow";
-/// The colour range of the flow's speed [m/s].
-const FLOW_SPEED: FieldScale = FieldScale {
-    name: "speed",
-    unit: "m/s",
-    range: (0.0, 40.0),
-};
 
 fn plane_name(plane: Plane) -> &'static str {
     match plane {
