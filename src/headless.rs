@@ -576,12 +576,12 @@ pub fn rotor(
     }))
 }
 
-/// flow.vti and the speed on the two planes through the hub, in `dir`, both pictures on one colour scale from 0
+/// flow.vti and the speed on the two planes through the hub (at the origin of a rotor's box), in `dir`, both pictures on one colour scale from 0
 /// to the highest speed rounded up to 5 m/s; returns that top.
 fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
     prepare_dir(dir)?;
     output::write_vti(flow, &dir.join("flow.vti"))?;
-    let planes = speed_planes(flow);
+    let planes = speed_planes(flow, [0.0; 3]);
     let fastest = planes
         .iter()
         .flat_map(|p| p.speeds.iter())

@@ -58,11 +58,9 @@ struct FlowPictures {
     textures: Vec<egui::TextureHandle>,
 }
 
-/// Screen points per cell of a flow picture.
-const PICTURE_ZOOM: f32 = 5.0;
-
 impl FlowPictures {
-    fn ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField]) {
+    /// The pictures side by side, as large as fits the width and `height` [points].
+    fn ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField], height: f32) {
         if planes.is_empty() {
             return;
         }
@@ -81,6 +79,11 @@ impl FlowPictures {
             self.shown = planes.to_vec();
         }
         ui.strong("Speed in the flow (0 to 40 m/s, viridis)");
+        let cells_across: usize = planes.iter().map(|p| p.width).sum();
+        let cells_up = planes.iter().map(|p| p.height).max().unwrap_or(1);
+        let zoom = ((ui.available_width() - 12.0) / cells_across as f32)
+            .min((height - 20.0) / cells_up as f32)
+            .max(1.0);
         ui.horizontal(|ui| {
             for (p, texture) in planes.iter().zip(&self.textures) {
                 ui.vertical(|ui| {
@@ -88,7 +91,7 @@ impl FlowPictures {
                         Plane::Symmetry => "symmetry plane (x right, z up)",
                         Plane::Horizontal => "horizontal plane through the hub (x right, y up)",
                     });
-                    let size = egui::vec2(p.width as f32, p.height as f32) * PICTURE_ZOOM;
+                    let size = egui::vec2(p.width as f32, p.height as f32) * zoom;
                     ui.add(egui::Image::from_texture(egui::load::SizedTexture::new(
                         texture.id(),
                         size,
@@ -250,20 +253,21 @@ impl Results {
             );
             forces_plot(&mut cols[1], &flights, h);
             controls_plot(&mut cols[0], &flights, h);
-            objective_plot(&mut cols[1], history, h);
+            // A simulation has no objective history; one flown in the flow shows the flow there instead.
+            if flow.is_empty() {
+                objective_plot(&mut cols[1], history, h);
+            } else {
+                self.pictures.ui(&mut cols[1], &flow, h);
+            }
         });
-        let pictures = &mut self.pictures;
         egui::ScrollArea::vertical()
             .id_salt("results table")
-            .show(ui, |ui| {
-                table(ui, latest);
-                pictures.ui(ui, &flow);
-            });
+            .show(ui, |ui| table(ui, latest));
     }
 
     /// The speed on the planes through the hub (0 to 40 m/s, viridis), each cell a square.
     pub fn flow_ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField]) {
-        self.pictures.ui(ui, planes);
+        self.pictures.ui(ui, planes, 300.0);
     }
 
     /// Two flights side by side, as the paper's figures: the procedures, the paths, the heights, the rotor.

@@ -8,6 +8,7 @@
 use super::blades::{Blades, ZoneLoads};
 use super::boundary::{Boundaries, Boundary};
 use super::disc::{Disc, Zone, cross, dot};
+use super::fields::{PlaneField, speed_planes};
 use super::grid::Grid;
 use super::rotor_flow::FlowSettings;
 use super::solver::Flow;
@@ -112,6 +113,11 @@ impl<'a> CoupledFlow<'a> {
     pub fn spin_up(&mut self, seconds: f64, condition: &RotorCondition) -> Result<(), String> {
         self.flow.time = -seconds;
         self.advance(0.0, condition, 0.0)
+    }
+
+    /// The speed on the planes through the hub.
+    pub fn planes(&self) -> [PlaneField; 2] {
+        speed_planes(&self.flow, self.zone.disc.hub)
     }
 
     /// The rotor's loads at `condition` on the flow as it is (the flight integrator's stages).

@@ -3,7 +3,7 @@
 
 use super::solver::Flow;
 
-/// A plane through the hub (the grid's origin is placed so that the hub is at x = y = z = 0).
+/// A plane through the hub.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Plane {
     /// y = 0: the vertical plane along the flight direction.
@@ -22,15 +22,17 @@ pub struct PlaneField {
     pub speeds: Vec<f64>,
 }
 
-/// The speed |u| on `plane`. Where the plane falls between two layers of cells, their speeds are averaged.
-pub fn speed_on(flow: &Flow, plane: Plane) -> PlaneField {
+/// The speed |u| on `plane` through the point `hub` [m]. Where the plane falls between two layers of cells,
+/// their speeds are averaged.
+pub fn speed_on(flow: &Flow, plane: Plane, hub: [f64; 3]) -> PlaneField {
     let g = &flow.grid;
     let (normal, across) = match plane {
         Plane::Symmetry => (1, 2),
         Plane::Horizontal => (2, 1),
     };
-    // Coordinate 0 in cells from the grid's low face: on a face, the two cells either side; else its cell.
-    let s = -g.origin[normal] / g.h;
+    // The hub's coordinate in cells from the grid's low face: on a face, the two cells either side; else its
+    // cell.
+    let s = (hub[normal] - g.origin[normal]) / g.h;
     let n = g.n[normal];
     let (below, above) = if (s - s.round()).abs() < 1e-9 {
         let m = s.round() as usize;
@@ -61,10 +63,10 @@ pub fn speed_on(flow: &Flow, plane: Plane) -> PlaneField {
     }
 }
 
-/// The speed on both planes.
-pub fn speed_planes(flow: &Flow) -> [PlaneField; 2] {
+/// The speed on both planes through `hub`.
+pub fn speed_planes(flow: &Flow, hub: [f64; 3]) -> [PlaneField; 2] {
     [
-        speed_on(flow, Plane::Symmetry),
-        speed_on(flow, Plane::Horizontal),
+        speed_on(flow, Plane::Symmetry, hub),
+        speed_on(flow, Plane::Horizontal, hub),
     ]
 }

@@ -8,7 +8,6 @@ use crate::control::{self, Limits, Procedure, Scenario, Schedule};
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
 use crate::flow::coupled::CoupledFlow;
-use crate::flow::fields::speed_planes;
 use crate::flow::rotor_flow::FlowSettings;
 use crate::model::Aircraft;
 use crate::model::airfoil::Airfoil;
@@ -402,7 +401,7 @@ impl Study {
             if let Some(flow) = flow
                 && sample.t >= next_planes
             {
-                let planes = speed_planes(&flow.borrow().flow);
+                let planes = flow.borrow().planes();
                 sink.event(&RunEvent::FlowPlanes {
                     label,
                     t: sample.t,
