@@ -58,7 +58,7 @@ fn coupled_takeoff(c: &mut Criterion) {
                     &params,
                     &mut |_: &gyrolab::events::RunEvent| {},
                     &go,
-                    &gyrolab::flow::rotor_flow::FlowSettings::default(),
+                    &study.flow,
                 )
                 .unwrap()
         })

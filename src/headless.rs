@@ -257,13 +257,7 @@ pub fn simulate(
         let mut sink = Recording::sink(&mut recording);
         match fidelity {
             Fidelity::Bet => study.fly("simulation", &params, &mut sink, &go),
-            Fidelity::Cfd => study.fly_in_flow(
-                "simulation",
-                &params,
-                &mut sink,
-                &go,
-                &FlowSettings::default(),
-            ),
+            Fidelity::Cfd => study.fly_in_flow("simulation", &params, &mut sink, &go, &study.flow),
         }
     };
     let eval = Recording::close(recording, run, &warn)?;

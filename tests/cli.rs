@@ -248,6 +248,24 @@ fn unknown_key_is_rejected_with_its_line() {
 }
 
 #[test]
+fn a_flow_grid_too_coarse_is_bad_input_with_its_line() {
+    let dir = scratch("flow-grid");
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        format!("{s}\n[flow]\ncells_per_radius = 1\n")
+    });
+    let text = std::fs::read_to_string(&study).unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("cells_per_radius"))
+        .unwrap()
+        + 1;
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["study.toml", &format!(":{line}:"), "flow.cells_per_radius"],
+    );
+}
+
+#[test]
 fn negative_mass_and_nan_are_out_of_range() {
     let dir = scratch("range");
     let study = write_study(

@@ -444,7 +444,6 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
 /// that goes wrong, not the model difference, which the note reports.
 #[test]
 fn both_takeoffs_fly_coupled_to_the_flow() {
-    use gyrolab::flow::rotor_flow::FlowSettings;
     use gyrolab::study::Study;
     use std::sync::atomic::AtomicBool;
     for preset in ["presets/classic.toml", "presets/jump.toml"] {
@@ -460,7 +459,7 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
                 &params,
                 &mut |_: &gyrolab::events::RunEvent| {},
                 &go,
-                &FlowSettings::default(),
+                &study.flow,
             )
             .unwrap();
         let (tb, tc) = (&bet.trajectory, &cfd.trajectory);

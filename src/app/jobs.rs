@@ -3,7 +3,6 @@
 
 use crate::events::RunEvent;
 use crate::flow::fields::PlaneField;
-use crate::flow::rotor_flow::FlowSettings;
 use crate::headless::{Fidelity, Recording};
 use crate::optim::{Event, IterationRecord};
 use crate::study::optimize::Optimization;
@@ -183,13 +182,9 @@ fn run(
                 let params = study.parameter_values();
                 match fidelity {
                     Fidelity::Bet => study.fly("simulation", &params, &mut sink, cancel),
-                    Fidelity::Cfd => study.fly_in_flow(
-                        "simulation",
-                        &params,
-                        &mut sink,
-                        cancel,
-                        &FlowSettings::default(),
-                    ),
+                    Fidelity::Cfd => {
+                        study.fly_in_flow("simulation", &params, &mut sink, cancel, &study.flow)
+                    }
                 }
                 .map(Finished::Simulation)
             }

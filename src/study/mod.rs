@@ -92,6 +92,8 @@ struct StudyFile {
     simulation: SimulationFile,
     #[serde(default)]
     optimizer: OptimizerFile,
+    #[serde(default)]
+    flow: FlowSettings,
 }
 
 /// A design parameter: name, value and box.
@@ -116,6 +118,8 @@ pub struct Study {
     pub prop_pitch: Schedule,
     pub sim: sim::Scenario,
     pub optimizer: Settings,
+    /// The flow solver's grid and settings (preset `[flow]`), for flights with the CFD fidelity.
+    pub flow: FlowSettings,
 }
 
 /// The result of one simulated procedure.
@@ -276,6 +280,27 @@ impl Study {
             aerodynamics: true,
         };
         let optimizer = file.optimizer.settings(&text)?;
+        let f = &file.flow;
+        text.check_range(
+            "flow.cells_per_radius",
+            f.cells_per_radius as f64,
+            2.0,
+            32.0,
+            "cells",
+        )?;
+        for (key, v) in [
+            ("flow.ahead_radii", f.ahead_radii),
+            ("flow.behind_radii", f.behind_radii),
+            ("flow.side_radii", f.side_radii),
+            ("flow.above_radii", f.above_radii),
+            ("flow.below_radii", f.below_radii),
+        ] {
+            text.check_range(key, v, 1.0, 50.0, "rotor radii")?;
+        }
+        text.check_range("flow.smagorinsky", f.smagorinsky, 0.0, 0.5, "")?;
+        text.check_range("flow.courant", f.courant, 0.05, 1.5, "")?;
+        text.check_range("flow.climb_m", f.climb_m, 0.0, 500.0, "m")?;
+        text.check_range("flow.spin_up_s", f.spin_up_s, 0.0, 60.0, "s")?;
         Ok(Study {
             name: file.name,
             path: path.to_path_buf(),
@@ -286,6 +311,7 @@ impl Study {
             prop_pitch,
             sim,
             optimizer,
+            flow: file.flow,
         })
     }
 
