@@ -107,26 +107,18 @@ pub fn write_vti(flow: &Flow, path: &Path) -> Result<()> {
             h = g.h
         ),
     );
-    for k in 1..=nz {
-        for j in 1..=ny {
-            for i in 1..=nx {
-                let v = flow.centre_velocity(i, j, k);
-                w(
-                    &mut text,
-                    format_args!("{} {} {}\n", v[0] as f32, v[1] as f32, v[2] as f32),
-                );
-            }
-        }
+    for (i, j, k) in g.interior() {
+        let v = flow.centre_velocity(i, j, k);
+        w(
+            &mut text,
+            format_args!("{} {} {}\n", v[0] as f32, v[1] as f32, v[2] as f32),
+        );
     }
     text.push_str(
         "</DataArray>\n<DataArray type=\"Float32\" Name=\"pressure\" format=\"ascii\">\n",
     );
-    for k in 1..=nz {
-        for j in 1..=ny {
-            for i in 1..=nx {
-                w(&mut text, format_args!("{}\n", flow.p.at(i, j, k) as f32));
-            }
-        }
+    for (i, j, k) in g.interior() {
+        w(&mut text, format_args!("{}\n", flow.p.at(i, j, k) as f32));
     }
     text.push_str("</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
     write_atomic(path, text.as_bytes())

@@ -53,37 +53,33 @@ impl Zone {
         let n = normalize(disc.axis);
         let mut cells = Vec::new();
         let padded = grid.padded();
-        for k in 1..=grid.n[2] {
-            for j in 1..=grid.n[1] {
-                for i in 1..=grid.n[0] {
-                    let x = grid.centre(i, j, k);
-                    let rel = sub(x, disc.hub);
-                    let a = dot(rel, n);
-                    if a.abs() >= 0.5 * disc.thickness {
-                        continue;
-                    }
-                    let in_plane = sub(rel, scale(n, a));
-                    let r = dot(in_plane, in_plane).sqrt();
-                    // The share of the cell's radial extent inside [root, radius].
-                    let coverage = ((disc.radius - (r - 0.5 * h)).min(h)
-                        - (disc.root - (r - 0.5 * h)).max(0.0))
-                    .clamp(0.0, h)
-                        / h;
-                    if coverage <= 0.0 || r < 1e-9 {
-                        continue;
-                    }
-                    // A Hann kernel across the disc, integrating to one.
-                    let kernel = (1.0 + (2.0 * PI * a / disc.thickness).cos()) / disc.thickness;
-                    let radial = scale(in_plane, 1.0 / r);
-                    cells.push(ZoneCell {
-                        index: i + padded[0] * (j + padded[1] * k),
-                        radius: r,
-                        radial,
-                        tangential: cross(n, radial),
-                        area: kernel * h.powi(3) * coverage,
-                    });
-                }
+        for (i, j, k) in grid.interior() {
+            let x = grid.centre(i, j, k);
+            let rel = sub(x, disc.hub);
+            let a = dot(rel, n);
+            if a.abs() >= 0.5 * disc.thickness {
+                continue;
             }
+            let in_plane = sub(rel, scale(n, a));
+            let r = dot(in_plane, in_plane).sqrt();
+            // The share of the cell's radial extent inside [root, radius].
+            let coverage = ((disc.radius - (r - 0.5 * h)).min(h)
+                - (disc.root - (r - 0.5 * h)).max(0.0))
+            .clamp(0.0, h)
+                / h;
+            if coverage <= 0.0 || r < 1e-9 {
+                continue;
+            }
+            // A Hann kernel across the disc, integrating to one.
+            let kernel = (1.0 + (2.0 * PI * a / disc.thickness).cos()) / disc.thickness;
+            let radial = scale(in_plane, 1.0 / r);
+            cells.push(ZoneCell {
+                index: i + padded[0] * (j + padded[1] * k),
+                radius: r,
+                radial,
+                tangential: cross(n, radial),
+                area: kernel * h.powi(3) * coverage,
+            });
         }
         let total: f64 = cells.iter().map(|c| c.area).sum();
         if cells.is_empty() || total <= 0.0 {

@@ -33,6 +33,12 @@ impl Grid {
         p
     }
 
+    /// The interior cells (i, j, k), indices from 1, x fastest.
+    pub fn interior(&self) -> impl Iterator<Item = (usize, usize, usize)> + use<> {
+        let [nx, ny, nz] = self.n;
+        (1..=nz).flat_map(move |k| (1..=ny).flat_map(move |j| (1..=nx).map(move |i| (i, j, k))))
+    }
+
     pub fn extent(&self) -> [f64; 3] {
         [0, 1, 2].map(|d| self.n[d] as f64 * self.h)
     }

@@ -140,35 +140,26 @@ impl Flow {
 
     /// The largest |∇·u| over the cells [1/s].
     pub fn max_divergence(&self) -> f64 {
-        let g = &self.grid;
-        let mut worst = 0.0f64;
-        for k in 1..=g.n[2] {
-            for j in 1..=g.n[1] {
-                for i in 1..=g.n[0] {
-                    worst = worst.max(self.divergence(i, j, k).abs());
-                }
-            }
-        }
-        worst
+        self.grid
+            .interior()
+            .map(|(i, j, k)| self.divergence(i, j, k).abs())
+            .fold(0.0, f64::max)
     }
 
     /// Kinetic energy per unit mass summed over the cells, ½ Σ |u|² h³ (face values averaged to the centres)
     /// [m⁵/s²].
     pub fn kinetic_energy(&self) -> f64 {
-        let g = &self.grid;
-        let mut e = 0.0;
-        for k in 1..=g.n[2] {
-            for j in 1..=g.n[1] {
-                for i in 1..=g.n[0] {
-                    e += self
-                        .centre_velocity(i, j, k)
-                        .iter()
-                        .map(|v| v * v)
-                        .sum::<f64>();
-                }
-            }
-        }
-        0.5 * e * g.h.powi(3)
+        let e: f64 = self
+            .grid
+            .interior()
+            .map(|(i, j, k)| {
+                self.centre_velocity(i, j, k)
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+            })
+            .sum();
+        0.5 * e * self.grid.h.powi(3)
     }
 
     /// The velocity at the centre of cell (i, j, k), averaged from its faces [m/s].
