@@ -3,23 +3,20 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gyrolab::model::rotor::RotorCondition;
-use gyrolab::study::Study;
+use gyrolab::study::{Fidelity, Study};
 use std::f64::consts::PI;
 use std::hint::black_box;
 use std::path::Path;
 
 fn classic_takeoff(c: &mut Criterion) {
     let study = Study::load(Path::new("presets/classic.toml")).expect("preset loads");
-    let mut run = study.sim.clone();
-    run.after_target_s = None;
     let params = study.parameter_values();
     c.bench_function("classic takeoff to 200 m (BET)", |b| {
         b.iter(|| {
             black_box(
                 study
-                    .evaluate_with(black_box(&params), &run)
-                    .expect("flies")
-                    .objective_m,
+                    .objective(black_box(&params), Fidelity::Bet, None)
+                    .expect("flies"),
             )
         })
     });

@@ -53,12 +53,12 @@ fn coupled_takeoff(c: &mut Criterion) {
     group.bench_function("classic takeoff, default grid", |b| {
         b.iter(|| {
             study
-                .fly_in_flow(
+                .fly(
                     "cfd",
                     &params,
+                    gyrolab::study::Fidelity::Cfd,
                     &mut |_: &gyrolab::events::RunEvent| {},
                     &go,
-                    &study.flow,
                 )
                 .unwrap()
         })

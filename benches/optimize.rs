@@ -4,6 +4,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use gyrolab::events::RunEvent;
 use gyrolab::study::Study;
+use gyrolab::study::optimize::FidelityPlan;
 use std::hint::black_box;
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -18,7 +19,11 @@ fn optimizations(c: &mut Criterion) {
         let preset = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("presets/{name}.toml"));
         let study = Study::load(&preset).expect("preset loads");
         let r = study
-            .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
+            .optimize(
+                FidelityPlan::Bet,
+                &mut |_: &RunEvent| {},
+                &AtomicBool::new(false),
+            )
             .expect("optimizes");
         eprintln!(
             "{name}: {} iterations, {} simulations, H {:.3} -> {:.3} m on {} threads",
@@ -32,7 +37,11 @@ fn optimizations(c: &mut Criterion) {
             b.iter(|| {
                 black_box(
                     study
-                        .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
+                        .optimize(
+                            FidelityPlan::Bet,
+                            &mut |_: &RunEvent| {},
+                            &AtomicBool::new(false),
+                        )
                         .unwrap(),
                 )
             })

@@ -4,7 +4,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gyrolab::events::RunEvent;
-use gyrolab::study::Study;
+use gyrolab::study::optimize::FidelityPlan;
+use gyrolab::study::{Fidelity, Study};
 use gyrolab::viz::recorder::{Recorder, Target};
 use std::hint::black_box;
 use std::path::Path;
@@ -24,7 +25,13 @@ fn recording(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 study
-                    .fly("simulation", &params, &mut |_: &RunEvent| {}, &go)
+                    .fly(
+                        "simulation",
+                        &params,
+                        Fidelity::Bet,
+                        &mut |_: &RunEvent| {},
+                        &go,
+                    )
                     .unwrap(),
             )
         })
@@ -33,7 +40,7 @@ fn recording(c: &mut Criterion) {
         b.iter(|| {
             let mut recorder = Recorder::open(&target, &study).unwrap();
             let e = study
-                .fly("simulation", &params, &mut recorder, &go)
+                .fly("simulation", &params, Fidelity::Bet, &mut recorder, &go)
                 .unwrap();
             recorder.close().unwrap();
             black_box(e)
@@ -46,7 +53,11 @@ fn recording(c: &mut Criterion) {
         b.iter(|| {
             black_box(
                 study
-                    .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
+                    .optimize(
+                        FidelityPlan::Bet,
+                        &mut |_: &RunEvent| {},
+                        &AtomicBool::new(false),
+                    )
                     .unwrap(),
             )
         })
@@ -55,7 +66,7 @@ fn recording(c: &mut Criterion) {
         b.iter(|| {
             let mut recorder = Recorder::open(&target, &study).unwrap();
             let r = study
-                .optimize(&mut recorder, &AtomicBool::new(false))
+                .optimize(FidelityPlan::Bet, &mut recorder, &AtomicBool::new(false))
                 .unwrap();
             recorder.close().unwrap();
             black_box(r)

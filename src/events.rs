@@ -1,11 +1,12 @@
 //! What a run tells its front ends as it happens: data flows one way, from the physics through these events to
 //! the sinks (the terminal's progress bar, the Rerun recorder, the GUI), none of which reaches back.
 
+use crate::flow::Flow;
 use crate::flow::fields::PlaneField;
 use crate::optim;
 use crate::sim::Sample;
-use crate::study::Evaluation;
 use crate::study::optimize::Optimization;
+use crate::study::{Evaluation, Fidelity};
 
 #[derive(Debug, Clone, Copy)]
 pub enum RunEvent<'a> {
@@ -23,9 +24,24 @@ pub enum RunEvent<'a> {
         t: f64,
         planes: &'a [PlaneField],
     },
+    /// A stage of an optimization begins: stage `index` of `count`, its flights at `fidelity` (a multi-fidelity
+    /// study has two; the optimizer's iterations and evaluations count again from 0 in each).
+    StageStarted {
+        fidelity: Fidelity,
+        index: usize,
+        count: usize,
+    },
+    /// The whole flow around a flight in the flow solver at one of the study's field times: at the first step
+    /// at or after it, `t`, the rotor's hub at `hub` in the box.
+    FlowSnapshot {
+        label: &'a str,
+        t: f64,
+        flow: &'a Flow,
+        hub: [f64; 3],
+    },
     /// An optimizer evaluation or iteration (the flights it evaluates are not streamed: there are hundreds).
     Optimizer(optim::Event<'a>),
-    /// The optimization and its two flights are done.
+    /// A stage of the optimization and its two flights are done.
     OptimizationFinished { optimization: &'a Optimization },
 }
 

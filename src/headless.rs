@@ -8,9 +8,9 @@ use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
 use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
-use crate::study::optimize::{Axis, Optimization};
-use crate::study::{self, Evaluation, Study, trim};
-use crate::viz::colormap::{FieldScale, field_png};
+use crate::study::optimize::{Axis, FidelityPlan, Optimization};
+use crate::study::{self, Evaluation, Fidelity, Study, trim};
+use crate::viz::colormap::{FLOW_SPEED, FieldScale, field_png};
 use crate::viz::recorder::{Recorder, Target};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Map, Value, json};
@@ -18,49 +18,6 @@ use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
-
-/// Aerodynamics backend of a run.
-#[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    clap::ValueEnum,
-    serde::Serialize,
-    serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
-pub enum Fidelity {
-    /// Blade element theory with momentum inflow (fast).
-    #[default]
-    Bet,
-    /// Unsteady flow solver with a Virtual Blade Model.
-    Cfd,
-}
-
-impl Fidelity {
-    /// How the window names it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Fidelity::Bet => "BET",
-            Fidelity::Cfd => "CFD",
-        }
-    }
-
-    /// Optimizing with the flow solver is not in this build yet (`simulate` and `rotor` have it); asking for it
-    /// is an input error, not a silent fallback.
-    pub fn require_bet_to_optimize(self) -> Result<()> {
-        match self {
-            Fidelity::Bet => Ok(()),
-            Fidelity::Cfd => Err(Error::input(
-                "optimize --fidelity cfd is not in this build yet (`simulate` and `rotor` take --fidelity cfd); \
-                 use --fidelity bet",
-            )),
-        }
-    }
-}
 
 /// Parses `NAME=VALUE` (the `--set` option).
 pub fn parse_assignment(s: &str) -> std::result::Result<(String, f64), String> {
@@ -144,7 +101,7 @@ pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Val
         "min_rotor_rpm": traj.min_rotor_rpm(),
         "touchdown_time_s": traj.touchdown_time(),
         "final_time_s": traj.final_time(),
-        "fidelity": match fidelity { Fidelity::Bet => "bet", Fidelity::Cfd => "cfd" },
+        "fidelity": fidelity.key(),
         "params": params_json(study, &eval.params),
         "feasible": eval.feasible,
         "constraints": constraints,
@@ -241,28 +198,110 @@ fn load_study(preset: &Path, overrides: &[(String, f64)]) -> Result<Study> {
     Ok(study)
 }
 
-/// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv (and the recording).
+/// `simulate`: one flight of the preset's procedure; writes summary.json and trajectory.csv (and the recording,
+/// and with `fields` the flow at the field times).
 pub fn simulate(
     preset: &Path,
     out: &Path,
     overrides: &[(String, f64)],
     fidelity: Fidelity,
     record: Option<&Target>,
+    fields: Option<&FieldsOut>,
 ) -> Result<Evaluation> {
-    let study = load_study(preset, overrides)?;
+    let mut study = load_study(preset, overrides)?;
+    let mut writer = FieldWriter::prepare(fields, &mut study, fidelity)?;
     prepare_dir(out)?;
     let mut recording = Recording::open(record, &study, &warn)?;
     let (params, go) = (study.parameter_values(), AtomicBool::new(false));
     let run = {
-        let mut sink = Recording::sink(&mut recording);
-        match fidelity {
-            Fidelity::Bet => study.fly("simulation", &params, &mut sink, &go),
-            Fidelity::Cfd => study.fly_in_flow("simulation", &params, &mut sink, &go, &study.flow),
-        }
+        let mut record_event = Recording::sink(&mut recording);
+        let mut sink = |e: &RunEvent| {
+            writer.event(e);
+            record_event(e);
+        };
+        study.fly("simulation", &params, fidelity, &mut sink, &go)
     };
     let eval = Recording::close(recording, run, &warn)?;
+    writer.finish()?;
     write_simulation(out, &study, &eval, fidelity)?;
     Ok(eval)
+}
+
+/// Where and when `--fields` writes the flow around the flights: `dir`, at `times_s` (else the preset's
+/// `[fields]` times).
+#[derive(Debug, Clone)]
+pub struct FieldsOut {
+    pub dir: PathBuf,
+    pub times_s: Option<Vec<f64>>,
+}
+
+/// Writes each flow snapshot of a run into DIR/FLIGHT: flow_tT.vti and the speed on the two planes through the
+/// hub (on the fixed 0-40 m/s scale, so that flights and times compare). The first failure is kept and the
+/// later snapshots skipped.
+struct FieldWriter {
+    dir: Option<PathBuf>,
+    failed: Option<Error>,
+}
+
+impl FieldWriter {
+    /// Sets the study's field times from `fields`; asking for fields of flights without a flow, or at no
+    /// times, is an input error.
+    fn prepare(
+        fields: Option<&FieldsOut>,
+        study: &mut Study,
+        last: Fidelity,
+    ) -> Result<FieldWriter> {
+        let Some(fields) = fields else {
+            return Ok(FieldWriter {
+                dir: None,
+                failed: None,
+            });
+        };
+        if last != Fidelity::Cfd {
+            return Err(Error::input(
+                "--fields needs --fidelity cfd (or multi): the BET model has no flow field",
+            ));
+        }
+        if let Some(times) = &fields.times_s {
+            study.field_times_s = study::check_times(times, study.sim.max_time_s)
+                .map_err(|e| Error::input(format!("--field-times: {e}")))?;
+        }
+        if study.field_times_s.is_empty() {
+            return Err(Error::in_file(
+                &study.path,
+                None,
+                "--fields needs flight times: --field-times, or times_s in the preset's [fields] table",
+            ));
+        }
+        prepare_dir(&fields.dir)?;
+        Ok(FieldWriter {
+            dir: Some(fields.dir.clone()),
+            failed: None,
+        })
+    }
+
+    fn event(&mut self, e: &RunEvent) {
+        if let (
+            Some(dir),
+            None,
+            RunEvent::FlowSnapshot {
+                label,
+                t,
+                flow,
+                hub,
+            },
+        ) = (&self.dir, &self.failed, e)
+        {
+            let stem = format!("_t{t:06.2}");
+            if let Err(e) = write_flow_files(&dir.join(label), &stem, flow, *hub, &FLOW_SPEED) {
+                self.failed = Some(e);
+            }
+        }
+    }
+
+    fn finish(self) -> Result<()> {
+        self.failed.map_or(Ok(()), Err)
+    }
 }
 
 /// A warning on the terminal.
@@ -287,16 +326,21 @@ pub fn write_simulation(
     )
 }
 
-/// The files of an optimization: the two trajectories, then result.json.
+/// The files of an optimization: the two trajectories of its result, those of the stages before it (a
+/// multi-fidelity study's BET stage: `trajectory_initial_bet.csv`, ...), then result.json.
 pub fn write_optimization(out: &Path, study: &Study, result: &Optimization) -> Result<()> {
-    for (name, eval) in [
-        ("trajectory_initial.csv", &result.initial),
-        ("trajectory_optimized.csv", &result.optimized),
-    ] {
-        write_atomic(
-            &out.join(name),
-            output::trajectory_csv(&eval.trajectory).as_bytes(),
-        )?;
+    for stage in result.stages() {
+        let suffix = if std::ptr::eq(stage, result) {
+            String::new()
+        } else {
+            format!("_{}", stage.fidelity.key())
+        };
+        for (name, eval) in [("initial", &stage.initial), ("optimized", &stage.optimized)] {
+            write_atomic(
+                &out.join(format!("trajectory_{name}{suffix}.csv")),
+                output::trajectory_csv(&eval.trajectory).as_bytes(),
+            )?;
+        }
     }
     write_json(&out.join("result.json"), &result_json(study, result))
 }
@@ -313,8 +357,34 @@ fn params_json(study: &Study, values: &[f64]) -> Value {
 }
 
 /// The result.json object of an optimization (DESIGN.md contract, plus the gradient, the active constraints and
-/// the finite-difference settings that a user needs to judge the optimum).
+/// the finite-difference settings that a user needs to judge the optimum): its last stage's result, with every
+/// stage's in `stages` and the totals over them.
 pub fn result_json(study: &Study, r: &Optimization) -> Value {
+    let stages: Vec<&Optimization> = r.stages();
+    let mut json = stage_json(study, r);
+    let fields = json.as_object_mut().expect("stage_json is an object");
+    let plan = if stages.len() > 1 {
+        FidelityPlan::Multi.key()
+    } else {
+        r.fidelity.key()
+    };
+    fields.insert("plan".into(), json!(plan));
+    fields.insert("evaluations_total".into(), json!(r.evaluations_total()));
+    fields.insert(
+        "wall_time_s".into(),
+        json!(stages.iter().map(|s| s.wall_time_s).sum::<f64>()),
+    );
+    fields.insert("threads".into(), json!(rayon::current_num_threads()));
+    fields.insert(
+        "stages".into(),
+        stages.iter().map(|s| stage_json(study, s)).collect(),
+    );
+    json
+}
+
+/// One stage of an optimization: its fidelity, the study's start and its optimum flown at that fidelity, and
+/// its iterations from the point it started at.
+fn stage_json(study: &Study, r: &Optimization) -> Value {
     let o = &r.outcome;
     let end = |e: &Evaluation| {
         json!({
@@ -345,7 +415,7 @@ pub fn result_json(study: &Study, r: &Optimization) -> Value {
         "study": study.name,
         "scenario": study.scenario,
         "target_distance_m": study.sim.target_distance_m,
-        "fidelity": "bet",
+        "fidelity": r.fidelity.key(),
         "initial": end(&r.initial),
         "optimized": end(&r.optimized),
         "improvement_m": r.optimized.objective_m - r.initial.objective_m,
@@ -354,7 +424,6 @@ pub fn result_json(study: &Study, r: &Optimization) -> Value {
         "stop_reason": o.stop,
         "stop_description": o.stop.describe(),
         "wall_time_s": r.wall_time_s,
-        "threads": rayon::current_num_threads(),
         "gradient_m_per_unit": o.gradient.as_ref().map(|g| params_json(study, g)),
         "active_constraints": o.active,
         "noise_m": o.noise,
@@ -379,23 +448,39 @@ pub fn optimize(
     preset: &Path,
     out: &Path,
     overrides: &[(String, f64)],
-    fidelity: Fidelity,
+    plan: FidelityPlan,
     record: Option<&Target>,
+    fields: Option<&FieldsOut>,
 ) -> Result<Optimization> {
-    fidelity.require_bet_to_optimize()?;
-    let study = load_study(preset, overrides)?;
+    let mut study = load_study(preset, overrides)?;
+    let mut writer = FieldWriter::prepare(fields, &mut study, plan.last())?;
     study.check_start()?;
     prepare_dir(out)?;
     let mut recording = Recording::open(record, &study, &warn)?;
     let bar = progress_bar(
-        study.optimizer.max_iterations as u64,
-        "{spinner} iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
+        0,
+        "{spinner} {prefix}iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
     );
     let run = {
         let (mut best, mut evaluations) = (f64::NAN, 0);
         let mut record_event = Recording::sink(&mut recording);
         let mut sink = |e: &RunEvent| {
             match e {
+                RunEvent::StageStarted {
+                    fidelity,
+                    index,
+                    count,
+                } => {
+                    bar.set_length(study.optimizer_settings(*fidelity).max_iterations as u64);
+                    bar.set_position(0);
+                    if *count > 1 {
+                        bar.set_prefix(format!(
+                            "{} stage {}/{count}: ",
+                            fidelity.name(),
+                            index + 1
+                        ));
+                    }
+                }
                 RunEvent::Optimizer(Event::Evaluation(_)) => evaluations += 1,
                 RunEvent::Optimizer(Event::Iteration(it)) => {
                     best = it.value;
@@ -404,12 +489,14 @@ pub fn optimize(
                 _ => {}
             }
             bar.set_message(format!("H(X) {best:.3} m, {evaluations} simulations"));
+            writer.event(e);
             record_event(e);
         };
-        study.optimize(&mut sink, &AtomicBool::new(false))
+        study.optimize(plan, &mut sink, &AtomicBool::new(false))
     };
     bar.finish_and_clear();
     let result = Recording::close(recording, run, &warn)?;
+    writer.finish()?;
     write_optimization(out, &study, &result)?;
     Ok(result)
 }
@@ -541,7 +628,7 @@ pub fn rotor(
                 .averaged(cond.omega, cond.collective, settle, average)
                 .map_err(Error::run)?;
             let speed_scale = fields
-                .map(|dir| write_flow_fields(dir, &case.flow))
+                .map(|dir| write_rotor_fields(dir, &case.flow))
                 .transpose()?;
             let g = case.flow.grid;
             let flow = json!({
@@ -570,13 +657,34 @@ pub fn rotor(
     }))
 }
 
-/// flow.vti and the speed on the two planes through the hub (at the origin of a rotor's box), in `dir`, both pictures on one colour scale from 0
-/// to the highest speed rounded up to 5 m/s; returns that top.
-fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
+/// flow{stem}.vti and the speed on the two planes through `hub` as speed_symmetry_plane{stem}.png and
+/// speed_horizontal_plane{stem}.png, in `dir`, on `scale`.
+fn write_flow_files(
+    dir: &Path,
+    stem: &str,
+    flow: &crate::flow::Flow,
+    hub: [f64; 3],
+    scale: &FieldScale,
+) -> Result<()> {
     prepare_dir(dir)?;
-    output::write_vti(flow, &dir.join("flow.vti"))?;
-    let planes = speed_planes(flow, [0.0; 3]);
-    let fastest = planes
+    output::write_vti(flow, &dir.join(format!("flow{stem}.vti")))?;
+    for p in &speed_planes(flow, hub) {
+        let name = match p.plane {
+            Plane::Symmetry => "symmetry",
+            Plane::Horizontal => "horizontal",
+        };
+        write_atomic(
+            &dir.join(format!("speed_{name}_plane{stem}.png")),
+            &field_png(p.width, p.height, &p.speeds, scale, 8),
+        )?;
+    }
+    Ok(())
+}
+
+/// The flow of a rotor's box (hub at the origin) in `dir`, both pictures on one colour scale from 0 to the
+/// highest speed rounded up to 5 m/s; returns that top.
+fn write_rotor_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
+    let fastest = speed_planes(flow, [0.0; 3])
         .iter()
         .flat_map(|p| p.speeds.iter())
         .fold(0.0f64, |m, &v| m.max(v));
@@ -586,16 +694,7 @@ fn write_flow_fields(dir: &Path, flow: &crate::flow::Flow) -> Result<f64> {
         unit: "m/s",
         range: (0.0, top),
     };
-    for p in &planes {
-        let name = match p.plane {
-            Plane::Symmetry => "speed_symmetry_plane.png",
-            Plane::Horizontal => "speed_horizontal_plane.png",
-        };
-        write_atomic(
-            &dir.join(name),
-            &field_png(p.width, p.height, &p.speeds, &scale, 8),
-        )?;
-    }
+    write_flow_files(dir, "", flow, [0.0; 3], &scale)?;
     Ok(top)
 }
 

@@ -1,7 +1,9 @@
 //! gyrolab command line: the GUI by default, `--headless` subcommands for scripts and CI.
 
 use clap::{Args, Parser, Subcommand};
-use gyrolab::headless::{self, Fidelity, RotorQuery};
+use gyrolab::headless::{self, FieldsOut, RotorQuery};
+use gyrolab::study::Fidelity;
+use gyrolab::study::optimize::FidelityPlan;
 use gyrolab::viz::recorder::Target;
 use gyrolab::{Error, Result};
 use std::path::PathBuf;
@@ -53,19 +55,45 @@ struct Run {
     /// Override a design parameter's start value, e.g. --set D1=3.5.
     #[arg(long = "set", value_parser = headless::parse_assignment)]
     set: Vec<(String, f64)>,
-    #[arg(long, value_enum, default_value = "bet")]
-    fidelity: Fidelity,
     #[command(flatten)]
     record: Record,
+    /// With the flow solver: write the flow of each flight into DIR/FLIGHT at the flight times of the preset's
+    /// [fields] table or --field-times (flow_tT.vti for ParaView; the speed on the symmetry and the horizontal
+    /// plane through the hub as PNG, 0-40 m/s).
+    #[arg(long, value_name = "DIR")]
+    fields: Option<PathBuf>,
+    /// The flight times of --fields [s], e.g. --field-times 0,10,17.5.
+    #[arg(long, value_name = "T,...", value_delimiter = ',', requires = "fields")]
+    field_times: Option<Vec<f64>>,
+}
+
+impl Run {
+    fn fields(&self) -> Option<FieldsOut> {
+        self.fields.as_ref().map(|dir| FieldsOut {
+            dir: dir.clone(),
+            times_s: self.field_times.clone(),
+        })
+    }
 }
 
 #[derive(Subcommand)]
 enum Command {
     /// Fly the preset's procedure once: DIR/summary.json, DIR/trajectory.csv.
-    Simulate(Run),
+    Simulate {
+        #[command(flatten)]
+        run: Run,
+        #[arg(long, value_enum, default_value = "bet")]
+        fidelity: Fidelity,
+    },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.
-    Optimize(Run),
+    Optimize {
+        #[command(flatten)]
+        run: Run,
+        /// multi: optimize with the BET model, then go on from its optimum with the flow solver.
+        #[arg(long, value_enum, default_value = "bet")]
+        fidelity: FidelityPlan,
+    },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     Sweep {
         preset: PathBuf,
@@ -144,35 +172,50 @@ fn run(cli: Cli) -> Result<()> {
         ));
     }
     match command {
-        Command::Simulate(a) => {
+        Command::Simulate { run: a, fidelity } => {
             let eval = headless::simulate(
                 &a.preset,
                 &a.out,
                 &a.set,
-                a.fidelity,
+                fidelity,
                 a.record.target().as_ref(),
+                a.fields().as_ref(),
             )?;
             print_simulation(&eval);
             warn_about_flight(&eval.trajectory);
         }
-        Command::Optimize(a) => {
+        Command::Optimize { run: a, fidelity } => {
             let r = headless::optimize(
                 &a.preset,
                 &a.out,
                 &a.set,
-                a.fidelity,
+                fidelity,
                 a.record.target().as_ref(),
+                a.fields().as_ref(),
             )?;
+            for stage in r.stages() {
+                let o = &stage.outcome;
+                eprintln!(
+                    "{}: H at target {:.3} m (start) -> {:.3} m in {} iterations, {} simulations, {:.2} s; \
+                     stopped: {}",
+                    stage.fidelity.name(),
+                    o.iterations[0].value,
+                    o.value,
+                    o.iterations.len() - 1,
+                    o.evaluations,
+                    stage.wall_time_s,
+                    o.stop.describe()
+                );
+            }
             let o = &r.outcome;
-            eprintln!(
-                "H at target {:.3} m -> {:.3} m in {} iterations, {} simulations, {:.2} s; stopped: {}",
-                r.initial.objective_m,
-                r.optimized.objective_m,
-                o.iterations.len() - 1,
-                o.evaluations,
-                r.wall_time_s,
-                o.stop.describe()
-            );
+            if r.previous.is_some() {
+                eprintln!(
+                    "the start procedure flown with {}: H at target {:.3} m; the optimum {:.3} m",
+                    r.fidelity.name(),
+                    r.initial.objective_m,
+                    r.optimized.objective_m
+                );
+            }
             for a in &o.active {
                 eprintln!("  active: {} (multiplier {:.4})", a.name, a.multiplier);
             }
@@ -281,7 +324,7 @@ fn run_default_study(preset: Option<PathBuf>) -> Result<()> {
         preset.display(),
         out.display()
     );
-    let eval = headless::simulate(&preset, &out, &[], Fidelity::Bet, None)?;
+    let eval = headless::simulate(&preset, &out, &[], Fidelity::Bet, None, None)?;
     print_simulation(&eval);
     warn_about_flight(&eval.trajectory);
     Ok(())

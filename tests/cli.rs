@@ -334,16 +334,187 @@ fn unwritable_output_folder_is_bad_input() {
     assert_bad_input(&o, &["output folder cannot be written"]);
 }
 
+/// The classic study on a coarse flow grid (3 cells per radius: about 1.5 s a flight), so that tests can fly
+/// and optimize in the flow solver, without the preset's [fields] table, with `extra` tables.
+fn coarse_flow_study(dir: &Path, extra: &str) -> PathBuf {
+    write_study(dir, &aircraft_text(), |s| {
+        let without_fields = s.split("\n[fields]").next().unwrap().to_string();
+        format!("{without_fields}\n[flow]\ncells_per_radius = 3\n{extra}")
+    })
+}
+
 #[test]
-fn optimizing_with_the_flow_solver_is_refused_not_faked() {
-    let dir = scratch("cfd");
-    let o = optimize(
-        Path::new("presets/classic.toml"),
-        &dir.join("out"),
-        &["--fidelity", "cfd"],
-        "2",
+fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_when_asked() {
+    let dir = scratch("cfd-fields");
+    let study = coarse_flow_study(&dir, "");
+    let fly = |out: &str, threads: &str, extra: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["--headless", "simulate", study.to_str().unwrap(), "--out"])
+            .arg(dir.join(out))
+            .args(["--fidelity", "cfd"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    };
+    let fields = dir.join("fields");
+    let f = fields.to_str().unwrap();
+    fly("one", "1", &["--fields", f, "--field-times", "0,2.5"]);
+    fly("two", "2", &[]);
+    for name in ["trajectory.csv", "summary.json"] {
+        assert_eq!(
+            std::fs::read(dir.join("one").join(name)).unwrap(),
+            std::fs::read(dir.join("two").join(name)).unwrap(),
+            "{name} on one thread and on two"
+        );
+    }
+    let summary = read_json(&dir.join("one/summary.json"));
+    assert_eq!(summary["fidelity"], "cfd");
+    // Snapshots at the first steps at or after 0 and 2.5 s (the preset's steps are 0.05 s).
+    let flight = fields.join("simulation");
+    for t in ["000.00", "002.50"] {
+        let vti = std::fs::read_to_string(flight.join(format!("flow_t{t}.vti"))).unwrap();
+        let extent = vti
+            .lines()
+            .find(|l| l.starts_with("<ImageData"))
+            .expect("an ImageData element");
+        let n: Vec<usize> = extent
+            .split('"')
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let cells = n[1] * n[3] * n[5];
+        let velocities = vti
+            .lines()
+            .filter(|l| l.split(' ').count() == 3 && l.split(' ').all(|v| v.parse::<f32>().is_ok()))
+            .count();
+        assert_eq!(velocities, cells, "one velocity per cell at t = {t}");
+        for plane in ["symmetry", "horizontal"] {
+            let png = flight.join(format!("speed_{plane}_plane_t{t}.png"));
+            assert!(
+                std::fs::metadata(&png).unwrap().len() > 100,
+                "{}",
+                png.display()
+            );
+        }
+    }
+    assert_eq!(
+        std::fs::read_dir(&flight).unwrap().count(),
+        6,
+        "two times, three files each"
     );
-    assert_bad_input(&o, &["optimize --fidelity cfd"]);
+    // Fields of a model without a flow, at no times or at times outside the flight are bad input.
+    let bad = |extra: &[&str]| {
+        simulate(
+            &study,
+            &dir.join("bad"),
+            &[&["--fields", f][..], extra].concat(),
+        )
+    };
+    assert_bad_input(&bad(&[]), &["--fields", "--fidelity cfd"]);
+    let cfd = ["--fidelity", "cfd"];
+    assert_bad_input(&bad(&cfd), &["study.toml", "--field-times", "[fields]"]);
+    assert_bad_input(
+        &bad(&[&cfd[..], &["--field-times", "3,1"]].concat()),
+        &["--field-times", "increase"],
+    );
+    let late = coarse_flow_study(&dir, "[fields]\ntimes_s = [1.0, 90.0]\n");
+    let line = std::fs::read_to_string(&late)
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("times_s"))
+        .unwrap()
+        + 1;
+    assert_bad_input(
+        &simulate(&late, &dir.join("bad"), &cfd),
+        &[
+            "study.toml",
+            &format!(":{line}:"),
+            "fields.times_s",
+            "90 s is outside",
+        ],
+    );
+    assert!(
+        !dir.join("bad").exists(),
+        "nothing is written for bad input"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn a_multi_fidelity_optimization_goes_on_in_the_flow_solver_from_the_bet_optimum() {
+    let dir = scratch("multi");
+    // One iteration in the flow solver, with a fixed difference step: some 15 flights.
+    let study = coarse_flow_study(
+        &dir,
+        "[optimizer]\ncfd_max_iterations = 1\nfd_step = 0.01\n",
+    );
+    let out = dir.join("out");
+    let o = optimize(&study, &out, &["--fidelity", "multi"], "2");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = read_json(&out.join("result.json"));
+    assert_eq!(
+        (&r["plan"], &r["fidelity"]),
+        (&"multi".into(), &"cfd".into())
+    );
+    let stages = r["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), 2);
+    let (bet, cfd) = (&stages[0], &stages[1]);
+    assert_eq!(
+        (&bet["fidelity"], &cfd["fidelity"]),
+        (&"bet".into(), &"cfd".into())
+    );
+    // The flow solver's stage starts at the BET optimum, flies at most its one iteration, and ends no lower.
+    let cfd_iterations = cfd["iterations"].as_array().unwrap();
+    assert_eq!(cfd_iterations[0]["params"], bet["optimized"]["params"]);
+    assert!(cfd_iterations.len() <= 2);
+    let start = cfd_iterations[0]["objective_m"].as_f64().unwrap();
+    let best = r["optimized"]["objective_m"].as_f64().unwrap();
+    assert!(
+        best >= start,
+        "the optimum {best} m is below the stage's start {start} m"
+    );
+    assert_eq!(r["iterations"], cfd["iterations"]);
+    let total =
+        bet["evaluations_total"].as_u64().unwrap() + cfd["evaluations_total"].as_u64().unwrap();
+    assert_eq!(r["evaluations_total"].as_u64().unwrap(), total);
+    // The stage's start value and the initial and optimized values are those of flights in the flow solver,
+    // flown again here one by one.
+    let fly = |name: &str, params: &serde_json::Value| {
+        let sets: Vec<String> = ["D1", "F1", "F2"]
+            .iter()
+            .map(|p| format!("{p}={}", params[p].as_f64().unwrap()))
+            .collect();
+        let mut args = vec!["--fidelity", "cfd"];
+        for s in &sets {
+            args.extend(["--set", s.as_str()]);
+        }
+        let o = simulate(&study, &dir.join(name), &args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        read_json(&dir.join(name).join("summary.json"))["objective_m"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(fly("at-bet-optimum", &bet["optimized"]["params"]), start);
+    assert_eq!(
+        fly("initial", &r["initial"]["params"]),
+        r["initial"]["objective_m"].as_f64().unwrap()
+    );
+    assert_eq!(fly("optimized", &r["optimized"]["params"]), best);
+    assert_eq!(r["initial"]["params"], bet["initial"]["params"]);
+    for name in [
+        "trajectory_initial.csv",
+        "trajectory_optimized.csv",
+        "trajectory_initial_bet.csv",
+        "trajectory_optimized_bet.csv",
+    ] {
+        let csv = std::fs::read_to_string(out.join(name)).unwrap();
+        assert!(csv.starts_with("t_s,x_m,z_m,"), "{name}");
+    }
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
@@ -422,6 +593,7 @@ fn optimize_writes_the_contract_files_and_ignores_the_thread_count() {
     for v in [&mut a, &mut b] {
         v["wall_time_s"] = serde_json::Value::Null;
         v["threads"] = serde_json::Value::Null;
+        v["stages"][0]["wall_time_s"] = serde_json::Value::Null;
     }
     assert_eq!(a, b);
     assert_eq!(

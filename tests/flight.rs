@@ -2,7 +2,7 @@
 
 use gyrolab::control::{Procedure, Scenario as Takeoff, Schedule};
 use gyrolab::sim::{Scenario, Simulator};
-use gyrolab::study::Study;
+use gyrolab::study::{Fidelity, Study};
 use std::path::Path;
 
 fn study(name: &str) -> Study {
@@ -182,8 +182,6 @@ fn rotor_spin_down_matches_the_energy_balance() {
 fn objective_is_smooth_in_every_parameter() {
     for name in ["classic", "jump"] {
         let s = study(name);
-        let mut run = s.sim.clone();
-        run.after_target_s = None;
         let x0 = s.parameter_values();
         for (i, p) in s.parameters.iter().enumerate() {
             let h = 1e-3 * (p.max - p.min);
@@ -191,7 +189,7 @@ fn objective_is_smooth_in_every_parameter() {
                 .map(|k| {
                     let mut x = x0.clone();
                     x[i] = (x0[i] + (k as f64 - 10.0) * h).clamp(p.min, p.max);
-                    s.evaluate_with(&x, &run).expect("flies").objective_m
+                    s.objective(&x, Fidelity::Bet, None).expect("flies")
                 })
                 .collect();
             let third: Vec<f64> = values

@@ -451,15 +451,21 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
         let params = study.parameter_values();
         let go = AtomicBool::new(false);
         let bet = study
-            .fly("bet", &params, &mut |_: &gyrolab::events::RunEvent| {}, &go)
-            .unwrap();
-        let cfd = study
-            .fly_in_flow(
-                "cfd",
+            .fly(
+                "bet",
                 &params,
+                gyrolab::study::Fidelity::Bet,
                 &mut |_: &gyrolab::events::RunEvent| {},
                 &go,
-                &study.flow,
+            )
+            .unwrap();
+        let cfd = study
+            .fly(
+                "cfd",
+                &params,
+                gyrolab::study::Fidelity::Cfd,
+                &mut |_: &gyrolab::events::RunEvent| {},
+                &go,
             )
             .unwrap();
         let (tb, tc) = (&bet.trajectory, &cfd.trajectory);

@@ -10,7 +10,7 @@ use gyrolab::app::results::Latest;
 use gyrolab::app::{Memory, Rerun, Tab, Workbench};
 use gyrolab::control::Curve;
 use gyrolab::optim::StopReason;
-use gyrolab::study::Study;
+use gyrolab::study::{Fidelity, Study};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -36,7 +36,7 @@ fn workbench() -> Harness<'static, Workbench> {
     h
 }
 
-/// Steps frames until `done` holds (the runs are on other threads); two minutes at most.
+/// Steps frames until `done` holds (the runs are on other threads); five minutes at most.
 fn wait_for(h: &mut Harness<Workbench>, what: &str, done: impl Fn(&Workbench) -> bool) {
     let start = Instant::now();
     loop {
@@ -45,7 +45,7 @@ fn wait_for(h: &mut Harness<Workbench>, what: &str, done: impl Fn(&Workbench) ->
             break;
         }
         assert!(
-            start.elapsed() < Duration::from_secs(120),
+            start.elapsed() < Duration::from_secs(300),
             "timed out waiting for {what}"
         );
         std::thread::sleep(Duration::from_millis(5));
@@ -376,6 +376,77 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     h.get_by_label("Compare").click();
     h.run_ok();
     assert!(h.query_all_by_label("simulation 1 (CFD)").count() >= 1);
+}
+
+#[test]
+fn a_multi_fidelity_optimization_goes_on_with_cfd_and_shows_both_stages() {
+    let dir = scratch("multi");
+    let path = copy_of_classic(&dir);
+    // A coarse flow grid and one iteration in it, with a fixed difference step: some 15 flights of 1.5 s.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let without_fields = text.split("\n[fields]").next().unwrap();
+    let coarse =
+        "[flow]\ncells_per_radius = 3\n\n[optimizer]\ncfd_max_iterations = 1\nfd_step = 0.01\n";
+    std::fs::write(&path, format!("{without_fields}\n{coarse}")).unwrap();
+    let mut h = workbench();
+    h.state_mut().open(&path);
+    h.run_ok();
+    h.get_by_label("BET then CFD").click();
+    h.run_ok();
+    h.get_by_label("Optimize").click();
+    wait_for(&mut h, "the CFD stage", |w| {
+        w.job
+            .as_ref()
+            .is_some_and(|j| j.progress.stage.as_ref().is_some_and(|s| s.index == 1))
+    });
+    h.run_ok();
+    assert!(
+        h.query_by_label_contains("CFD stage 2/2").is_some(),
+        "the progress bar names the stage"
+    );
+    wait_for(&mut h, "the optimization", |w| !w.is_running());
+    let Some(Latest::Optimization {
+        optimization: o,
+        history,
+        ..
+    }) = &h.state().results.latest
+    else {
+        panic!("no result: {:?}", h.state().error);
+    };
+    let stages = o.stages();
+    assert_eq!(stages.len(), 2);
+    assert_eq!(stages[0].fidelity, Fidelity::Bet);
+    assert_eq!(o.fidelity, Fidelity::Cfd);
+    assert_eq!(o.outcome.iterations[0].x, stages[0].optimized.params);
+    // The history runs on through both stages.
+    let counts: usize = stages.iter().map(|s| s.outcome.iterations.len()).sum();
+    assert_eq!(history.len(), counts);
+    assert!(
+        history
+            .windows(2)
+            .all(|w| w[1].iteration == w[0].iteration + 1)
+    );
+    let heading = format!(
+        "Optimization (CFD): H(200 m) {:.3} m to {:.3} m ({:+.3} m)",
+        o.initial.objective_m,
+        o.optimized.objective_m,
+        o.optimized.objective_m - o.initial.objective_m
+    );
+    h.get_by_label(&heading);
+    h.get_by_label("Compare").click();
+    h.run_ok();
+    for flight in ["start 1 (CFD)", "optimized 1 (CFD)"] {
+        assert!(h.query_all_by_label(flight).count() >= 1, "{flight}");
+    }
+    let names: Vec<&str> = h
+        .state()
+        .results
+        .flights
+        .iter()
+        .map(|f| f.name.as_str())
+        .collect();
+    assert!(names.contains(&"optimized 1, BET stage"), "{names:?}");
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 // The document behind the editor: undo, and saving into the preset's own text.

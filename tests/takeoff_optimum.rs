@@ -2,15 +2,19 @@
 //! stationary where no constraint holds them, and not beaten by a sweep around the optimum.
 
 use gyrolab::events::RunEvent;
-use gyrolab::study::Study;
-use gyrolab::study::optimize::{Axis, Optimization};
+use gyrolab::study::optimize::{Axis, FidelityPlan, Optimization};
+use gyrolab::study::{Fidelity, Study};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 fn optimized(preset: &str) -> (Study, Optimization) {
     let study = Study::load(Path::new(env!("CARGO_MANIFEST_DIR")).join(preset).as_path()).unwrap();
     let r = study
-        .optimize(&mut |_: &RunEvent| {}, &AtomicBool::new(false))
+        .optimize(
+            FidelityPlan::Bet,
+            &mut |_: &RunEvent| {},
+            &AtomicBool::new(false),
+        )
         .unwrap();
     let o = &r.outcome;
     eprintln!(
@@ -36,7 +40,9 @@ fn influence(study: &Study, x: &[f64], i: usize) -> f64 {
     } else {
         x[i] - step
     };
-    (study.objective(&y).unwrap() - study.objective(x).unwrap()).abs()
+    (study.objective(&y, Fidelity::Bet, None).unwrap()
+        - study.objective(x, Fidelity::Bet, None).unwrap())
+    .abs()
 }
 
 /// Sweeps the two most influential parameters over ±10 % of their boxes around the optimum (9 × 9 points, the
@@ -88,7 +94,7 @@ fn assert_stationary_where_free(study: &Study, r: &Optimization) {
         .gradient
         .as_ref()
         .expect("measured at the optimum");
-    let f0 = study.objective(x).unwrap();
+    let f0 = study.objective(x, Fidelity::Bet, None).unwrap();
     for (i, p) in study.parameters.iter().enumerate() {
         if r.outcome.active.iter().any(|a| a.name.contains(&p.name)) {
             continue;
@@ -97,7 +103,7 @@ fn assert_stationary_where_free(study: &Study, r: &Optimization) {
         let at = |v: f64| {
             let mut y = x.clone();
             y[i] = v;
-            study.objective(&y).unwrap()
+            study.objective(&y, Fidelity::Bet, None).unwrap()
         };
         let mu = (at(x[i] + h) - 2.0 * f0 + at(x[i] - h)) / (h * h);
         let across_box = gradient[i].abs() * (p.max - p.min);

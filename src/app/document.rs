@@ -15,6 +15,7 @@ pub struct Draft {
     pub params: Vec<f64>,
     pub target_distance_m: f64,
     pub optimizer: Settings,
+    pub cfd_max_iterations: usize,
 }
 
 /// Most undo steps kept.
@@ -41,6 +42,7 @@ impl Document {
             params: loaded.parameter_values(),
             target_distance_m: loaded.sim.target_distance_m,
             optimizer: loaded.optimizer,
+            cfd_max_iterations: loaded.cfd_max_iterations,
         };
         Ok(Document {
             path: path.to_path_buf(),
@@ -61,6 +63,7 @@ impl Document {
         }
         study.sim.target_distance_m = self.draft.target_distance_m;
         study.optimizer = self.draft.optimizer;
+        study.cfd_max_iterations = self.draft.cfd_max_iterations;
         study
     }
 
@@ -79,6 +82,7 @@ impl Document {
         self.draft.params != self.loaded.parameter_values()
             || self.draft.target_distance_m != self.loaded.sim.target_distance_m
             || self.draft.optimizer != self.loaded.optimizer
+            || self.draft.cfd_max_iterations != self.loaded.cfd_max_iterations
     }
 
     /// Ends an edit: a draft changed since the last undo point becomes one step of the history. The window
@@ -155,6 +159,9 @@ impl Document {
         };
         if now.max_iterations != was.max_iterations {
             set("max_iterations", value(now.max_iterations as i64));
+        }
+        if d.cfd_max_iterations != self.loaded.cfd_max_iterations {
+            set("cfd_max_iterations", value(d.cfd_max_iterations as i64));
         }
         if now.max_evaluations != was.max_evaluations {
             set("max_evaluations", value(now.max_evaluations as i64));

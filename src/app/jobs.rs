@@ -3,10 +3,10 @@
 
 use crate::events::RunEvent;
 use crate::flow::fields::PlaneField;
-use crate::headless::{Fidelity, Recording};
+use crate::headless::Recording;
 use crate::optim::{Event, IterationRecord};
-use crate::study::optimize::Optimization;
-use crate::study::{Evaluation, Study};
+use crate::study::optimize::{FidelityPlan, Optimization};
+use crate::study::{Evaluation, Fidelity, Study};
 use crate::viz::recorder::Target;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -31,6 +31,11 @@ enum Update {
     FlowPlanes(Vec<PlaneField>),
     /// The position of the flight being flown [m].
     Distance(f64),
+    Stage {
+        fidelity: Fidelity,
+        index: usize,
+        count: usize,
+    },
     Evaluated,
     Iteration(IterationRecord),
     Notice(String),
@@ -42,17 +47,32 @@ enum Update {
 pub struct Progress {
     pub distance_m: f64,
     pub evaluations: usize,
-    /// The optimizer's iterations so far (the start point is iteration 0).
+    /// The optimizer's iterations so far (the start point is iteration 0), numbered on through the stages of a
+    /// multi-fidelity study.
     pub iterations: Vec<IterationRecord>,
+    /// The optimization's stage under way.
+    pub stage: Option<Stage>,
     /// The newest planes of the flow, for a flight flown in it.
     pub flow: Vec<PlaneField>,
+}
+
+/// A stage of an optimization under way.
+#[derive(Debug, Clone)]
+pub struct Stage {
+    pub fidelity: Fidelity,
+    pub index: usize,
+    pub count: usize,
+    started: Instant,
+    /// The run's iterations and evaluations before this stage.
+    iterations_before: usize,
+    evaluations_before: usize,
 }
 
 /// A run in progress.
 pub struct Job {
     pub kind: Kind,
     pub study: Arc<Study>,
-    pub fidelity: Fidelity,
+    pub plan: FidelityPlan,
     pub progress: Progress,
     pub notices: Vec<String>,
     started: Instant,
@@ -65,7 +85,7 @@ impl Job {
     pub fn start(
         kind: Kind,
         study: Arc<Study>,
-        fidelity: Fidelity,
+        plan: FidelityPlan,
         record: Option<Target>,
         ctx: &egui::Context,
     ) -> Job {
@@ -79,21 +99,14 @@ impl Job {
                     let _ = tx.send(u);
                     ctx.request_repaint();
                 };
-                let done = run(
-                    kind,
-                    &run_study,
-                    fidelity,
-                    record.as_ref(),
-                    &run_cancel,
-                    &send,
-                );
+                let done = run(kind, &run_study, plan, record.as_ref(), &run_cancel, &send);
                 send(Update::Done(done.map_err(|e| e.to_string())));
             })
             .expect("the run thread starts");
         Job {
             kind,
             study,
-            fidelity,
+            plan,
             progress: Progress::default(),
             notices: Vec::new(),
             started: Instant::now(),
@@ -121,8 +134,29 @@ impl Job {
             match self.updates.try_recv() {
                 Ok(Update::Distance(x)) => self.progress.distance_m = x,
                 Ok(Update::FlowPlanes(planes)) => self.progress.flow = planes,
+                Ok(Update::Stage {
+                    fidelity,
+                    index,
+                    count,
+                }) => {
+                    self.progress.stage = Some(Stage {
+                        fidelity,
+                        index,
+                        count,
+                        started: Instant::now(),
+                        iterations_before: self.progress.iterations.len(),
+                        evaluations_before: self.progress.evaluations,
+                    })
+                }
                 Ok(Update::Evaluated) => self.progress.evaluations += 1,
-                Ok(Update::Iteration(it)) => self.progress.iterations.push(it),
+                Ok(Update::Iteration(mut it)) => {
+                    it.iteration += self
+                        .progress
+                        .stage
+                        .as_ref()
+                        .map_or(0, |s| s.iterations_before);
+                    self.progress.iterations.push(it)
+                }
                 Ok(Update::Notice(n)) => self.notices.push(n),
                 Ok(Update::Done(result)) => return Some(result),
                 Err(mpsc::TryRecvError::Empty) => return None,
@@ -134,20 +168,26 @@ impl Job {
     }
 
     /// The fraction done and the time left, estimated from the rate so far. A flight's progress is its distance
-    /// to the target; an optimization's is the larger share of its iteration and simulation budgets, so its
-    /// estimate is an upper bound (it usually converges well before).
+    /// to the target; an optimization's is the larger share of its iteration and simulation budgets in the
+    /// stage under way (whose flights cost what the next ones will), so its estimate is an upper bound for that
+    /// stage (it usually converges well before).
     pub fn estimate(&self) -> (f32, Option<Duration>) {
-        let fraction = match self.kind {
-            Kind::Simulate => self.progress.distance_m / self.study.sim.target_distance_m,
-            Kind::Optimize => {
-                let s = &self.study.optimizer;
-                let iterations = self.progress.iterations.len().saturating_sub(1);
-                (iterations as f64 / s.max_iterations as f64)
-                    .max(self.progress.evaluations as f64 / s.max_evaluations as f64)
+        let (fraction, elapsed) = match (self.kind, &self.progress.stage) {
+            (Kind::Simulate, _) | (Kind::Optimize, None) => (
+                self.progress.distance_m / self.study.sim.target_distance_m,
+                self.elapsed(),
+            ),
+            (Kind::Optimize, Some(stage)) => {
+                let s = self.study.optimizer_settings(stage.fidelity);
+                let iterations = self.progress.iterations.len() - stage.iterations_before;
+                let evaluations = self.progress.evaluations - stage.evaluations_before;
+                let done = (iterations.saturating_sub(1) as f64 / s.max_iterations as f64)
+                    .max(evaluations as f64 / s.max_evaluations as f64);
+                (done, stage.started.elapsed())
             }
-        }
-        .clamp(0.0, 1.0);
-        let left = (fraction > 0.0).then(|| self.elapsed().mul_f64((1.0 - fraction) / fraction));
+        };
+        let fraction = fraction.clamp(0.0, 1.0);
+        let left = (fraction > 0.0).then(|| elapsed.mul_f64((1.0 - fraction) / fraction));
         (fraction as f32, left)
     }
 }
@@ -155,14 +195,11 @@ impl Job {
 fn run(
     kind: Kind,
     study: &Study,
-    fidelity: Fidelity,
+    plan: FidelityPlan,
     record: Option<&Target>,
     cancel: &AtomicBool,
     send: &dyn Fn(Update),
 ) -> crate::Result<Finished> {
-    if kind == Kind::Optimize {
-        fidelity.require_bet_to_optimize()?;
-    }
     let warn = |m: String| send(Update::Notice(m));
     let mut recording = Recording::open(record, study, &warn)?;
     let result = {
@@ -171,6 +208,15 @@ fn run(
             match e {
                 RunEvent::Sample { sample, .. } => send(Update::Distance(sample.distance())),
                 RunEvent::FlowPlanes { planes, .. } => send(Update::FlowPlanes(planes.to_vec())),
+                &RunEvent::StageStarted {
+                    fidelity,
+                    index,
+                    count,
+                } => send(Update::Stage {
+                    fidelity,
+                    index,
+                    count,
+                }),
                 RunEvent::Optimizer(Event::Evaluation(_)) => send(Update::Evaluated),
                 RunEvent::Optimizer(Event::Iteration(it)) => send(Update::Iteration((*it).clone())),
                 _ => {}
@@ -180,17 +226,13 @@ fn run(
         match kind {
             Kind::Simulate => {
                 let params = study.parameter_values();
-                match fidelity {
-                    Fidelity::Bet => study.fly("simulation", &params, &mut sink, cancel),
-                    Fidelity::Cfd => {
-                        study.fly_in_flow("simulation", &params, &mut sink, cancel, &study.flow)
-                    }
-                }
-                .map(Finished::Simulation)
+                study
+                    .fly("simulation", &params, plan.last(), &mut sink, cancel)
+                    .map(Finished::Simulation)
             }
             Kind::Optimize => study
                 .check_start()
-                .and_then(|()| study.optimize(&mut sink, cancel))
+                .and_then(|()| study.optimize(plan, &mut sink, cancel))
                 .map(|o| Finished::Optimization(Box::new(o))),
         }
     };

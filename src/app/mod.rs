@@ -10,9 +10,9 @@ pub mod preview;
 pub mod results;
 
 use crate::error::Error;
-use crate::headless::Fidelity;
+use crate::study::optimize::FidelityPlan;
 use crate::viz::recorder::Target;
-use document::Document;
+use document::{Document, Draft};
 use editor::Editor;
 use egui::{Key, KeyboardShortcut, Modifiers};
 use jobs::{Finished, Job, Kind};
@@ -52,8 +52,8 @@ pub struct Memory {
     pub recent: Vec<PathBuf>,
     pub tab: Tab,
     pub rerun: Rerun,
-    /// The aerodynamics of Simulate.
-    pub fidelity: Fidelity,
+    /// The aerodynamics of Simulate (the last of the plan's) and Optimize.
+    pub fidelity: FidelityPlan,
 }
 
 const RECENT: usize = 8;
@@ -302,13 +302,14 @@ impl Workbench {
             Ok(Finished::Simulation(e)) => {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
                 self.results
-                    .add_simulation(job.study, e, job.fidelity, job.progress.flow);
+                    .add_simulation(job.study, e, job.plan.last(), job.progress.flow);
                 self.memory.tab = Tab::Results;
             }
             Ok(Finished::Optimization(o)) => {
                 self.status = format!(
-                    "optimized in {:.2} s: {}",
-                    o.wall_time_s,
+                    "optimized ({}) in {:.2} s: {}",
+                    job.plan.name(),
+                    job.elapsed().as_secs_f64(),
                     o.outcome.stop.describe()
                 );
                 self.results.add_optimization(job.study, o);
@@ -489,8 +490,20 @@ impl Workbench {
                             .iterations
                             .last()
                             .map_or("–".into(), |it| format!("{:.3} m", it.value));
+                        let stage =
+                            p.stage
+                                .as_ref()
+                                .filter(|s| s.count > 1)
+                                .map_or(String::new(), |s| {
+                                    format!(
+                                        "{} stage {}/{} · ",
+                                        s.fidelity.name(),
+                                        s.index + 1,
+                                        s.count
+                                    )
+                                });
                         format!(
-                            "iteration {} · best H(X) {best} · {} simulations",
+                            "{stage}iteration {} · best H(X) {best} · {} simulations",
                             p.iterations.len().saturating_sub(1),
                             p.evaluations
                         )
@@ -577,16 +590,20 @@ impl Workbench {
             );
             ui.horizontal(|ui| {
                 ui.label("Fidelity:");
-                ui.selectable_value(&mut self.memory.fidelity, Fidelity::Bet, "BET")
+                let fidelity = &mut self.memory.fidelity;
+                ui.selectable_value(fidelity, FidelityPlan::Bet, FidelityPlan::Bet.name())
                     .on_hover_text("blade element theory with momentum inflow (milliseconds a flight)");
-                ui.selectable_value(&mut self.memory.fidelity, Fidelity::Cfd, "CFD").on_hover_text(
-                    "the flow solver with virtual blades, coupled step by step (about 20 s a flight; \
-                     Simulate only, Optimize uses BET)",
-                );
+                ui.selectable_value(fidelity, FidelityPlan::Cfd, FidelityPlan::Cfd.name())
+                    .on_hover_text(
+                        "the flow solver with virtual blades, coupled step by step (about 20 s a flight)",
+                    );
+                ui.selectable_value(fidelity, FidelityPlan::Multi, FidelityPlan::Multi.name())
+                    .on_hover_text(
+                        "Optimize with BET to its optimum, then go on from there with CFD \
+                         (Simulate flies CFD)",
+                    );
             });
-            ui.collapsing("Optimizer", |ui| {
-                optimizer_fields(ui, &mut doc.draft.optimizer)
-            });
+            ui.collapsing("Optimizer", |ui| optimizer_fields(ui, &mut doc.draft));
         }
         ui.separator();
         ui.strong("Rerun viewer");
@@ -772,13 +789,20 @@ enum Dialog {
     RecordTo,
 }
 
-fn optimizer_fields(ui: &mut egui::Ui, s: &mut crate::optim::Settings) {
+fn optimizer_fields(ui: &mut egui::Ui, draft: &mut Draft) {
     use crate::optim::FdStep;
+    let s = &mut draft.optimizer;
     ui.add(
         egui::DragValue::new(&mut s.max_iterations)
             .range(1..=10_000)
             .prefix("max iterations "),
     );
+    ui.add(
+        egui::DragValue::new(&mut draft.cfd_max_iterations)
+            .range(1..=10_000)
+            .prefix("max iterations with CFD "),
+    )
+    .on_hover_text("a flight in the flow solver takes seconds, not milliseconds");
     ui.add(
         egui::DragValue::new(&mut s.max_evaluations)
             .range(1..=1_000_000)

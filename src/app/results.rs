@@ -6,9 +6,10 @@ use super::plots::{
 };
 use crate::error::Result;
 use crate::flow::fields::{Plane, PlaneField};
-use crate::headless::{self, Fidelity};
+use crate::headless;
 use crate::optim::IterationRecord;
 use crate::output::prepare_dir;
+use crate::study::Fidelity;
 use crate::study::optimize::Optimization;
 use crate::study::{Evaluation, Study};
 use crate::viz::colormap::FLOW_SPEED;
@@ -38,6 +39,8 @@ pub enum Latest {
     Optimization {
         study: Arc<Study>,
         optimization: Box<Optimization>,
+        /// The iterations of all its stages, numbered on from one stage to the next.
+        history: Vec<IterationRecord>,
     },
 }
 
@@ -126,17 +129,30 @@ impl Results {
     pub fn add_optimization(&mut self, study: Arc<Study>, optimization: Box<Optimization>) {
         self.runs += 1;
         let n = self.runs;
-        self.keep(format!("start {n}"), &study, optimization.initial.clone());
-        self.keep(
-            format!("optimized {n}"),
-            &study,
-            optimization.optimized.clone(),
-        );
+        let mut history = Vec::new();
+        for stage in optimization.stages() {
+            let fidelity = stage.fidelity.name();
+            if !std::ptr::eq(stage, optimization.as_ref()) {
+                let name = format!("optimized {n}, {fidelity} stage");
+                self.keep(name, &study, stage.optimized.clone());
+            }
+            let before = history.len();
+            history.extend(stage.outcome.iterations.iter().map(|it| IterationRecord {
+                iteration: it.iteration + before,
+                ..it.clone()
+            }));
+        }
+        let fidelity = optimization.fidelity.name();
+        let start = format!("start {n} ({fidelity})");
+        self.keep(start, &study, optimization.initial.clone());
+        let optimized = format!("optimized {n} ({fidelity})");
+        self.keep(optimized, &study, optimization.optimized.clone());
         let last = self.flights.len() - 1;
         self.compare = (last - 1, last);
         self.latest = Some(Latest::Optimization {
             study,
             optimization,
+            history,
         });
     }
 
@@ -146,6 +162,7 @@ impl Results {
             Some(Latest::Optimization {
                 study: optimized,
                 optimization,
+                ..
             }) if optimized
                 .parameters
                 .iter()
@@ -184,6 +201,7 @@ impl Results {
             Some(Latest::Optimization {
                 study,
                 optimization,
+                ..
             }) => headless::write_optimization(dir, study, optimization),
         }
     }
@@ -217,6 +235,7 @@ impl Results {
             Latest::Optimization {
                 study,
                 optimization,
+                history,
             } => (
                 study,
                 vec![
@@ -231,7 +250,7 @@ impl Results {
                         color: OPTIMIZED,
                     },
                 ],
-                &optimization.outcome.iterations,
+                history,
             ),
         };
         let history = live.unwrap_or(history);
@@ -357,21 +376,27 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
         Latest::Optimization {
             study,
             optimization: o,
+            ..
         } => {
             ui.heading(format!(
-                "Optimization: H({:.0} m) {:.3} m to {:.3} m ({:+.3} m)",
+                "Optimization ({}): H({:.0} m) {:.3} m to {:.3} m ({:+.3} m)",
+                o.fidelity.name(),
                 study.sim.target_distance_m,
                 o.initial.objective_m,
                 o.optimized.objective_m,
                 o.optimized.objective_m - o.initial.objective_m
             ));
-            ui.label(format!(
-                "{} iterations, {} simulations, {:.2} s; stopped: {}",
-                o.outcome.iterations.len().saturating_sub(1),
-                o.outcome.evaluations,
-                o.wall_time_s,
-                o.outcome.stop.describe()
-            ));
+            for stage in o.stages() {
+                let start = stage.outcome.iterations[0].value;
+                ui.label(format!(
+                    "{}: from {start:.3} m, {} iterations, {} simulations, {:.2} s; stopped: {}",
+                    stage.fidelity.name(),
+                    stage.outcome.iterations.len().saturating_sub(1),
+                    stage.outcome.evaluations,
+                    stage.wall_time_s,
+                    stage.outcome.stop.describe()
+                ));
+            }
         }
     }
 }
@@ -471,6 +496,7 @@ fn table(ui: &mut egui::Ui, latest: &Latest) {
         Latest::Optimization {
             study,
             optimization: o,
+            ..
         } => {
             egui::Grid::new("optimization table")
                 .striped(true)

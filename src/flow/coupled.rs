@@ -115,6 +115,11 @@ impl<'a> CoupledFlow<'a> {
         self.advance(0.0, condition, 0.0)
     }
 
+    /// Where the hub is in the box [m].
+    pub fn hub(&self) -> [f64; 3] {
+        self.zone.disc.hub
+    }
+
     /// The speed on the planes through the hub.
     pub fn planes(&self) -> [PlaneField; 2] {
         speed_planes(&self.flow, self.zone.disc.hub)

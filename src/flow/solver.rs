@@ -34,6 +34,16 @@ pub struct Flow {
     poisson: Poisson,
 }
 
+/// The box and the time, not the millions of values.
+impl std::fmt::Debug for Flow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Flow")
+            .field("grid", &self.grid)
+            .field("time", &self.time)
+            .finish_non_exhaustive()
+    }
+}
+
 impl Flow {
     pub fn new(grid: Grid, boundaries: Boundaries, viscosity: f64) -> Result<Flow, String> {
         boundaries.check()?;

@@ -151,7 +151,8 @@ where
         out
     }
 
-    /// Like `evaluate_now`, after the cancellation and budget checks; a rejected point is `None`.
+    /// Like `evaluate_now`, between the cancellation checks and after the budget check; a rejected point is
+    /// `None`.
     fn evaluate(&mut self, points: &[Vec<f64>], purpose: Purpose) -> Phase<Vec<Option<f64>>> {
         if self.cancel.load(Ordering::Relaxed) {
             return Err(StopReason::Cancelled);
@@ -159,11 +160,12 @@ where
         if self.evaluations + points.len() > self.settings.max_evaluations {
             return Err(StopReason::MaxEvaluations);
         }
-        Ok(self
-            .evaluate_now(points, purpose)
-            .into_iter()
-            .map(Result::ok)
-            .collect())
+        let values = self.evaluate_now(points, purpose);
+        // A stop asked for during the batch may have cut its flights short: their values say nothing.
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(StopReason::Cancelled);
+        }
+        Ok(values.into_iter().map(Result::ok).collect())
     }
 
     /// The iteration proper; it only ever ends with a stop reason, `it` holding the best iterate.

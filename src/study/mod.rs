@@ -94,6 +94,17 @@ struct StudyFile {
     optimizer: OptimizerFile,
     #[serde(default)]
     flow: FlowSettings,
+    #[serde(default)]
+    fields: FieldsFile,
+}
+
+/// The preset's optional `[fields]` table.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FieldsFile {
+    /// Flight times at which a flight in the flow solver hands out its whole flow [s].
+    #[serde(default)]
+    times_s: Vec<f64>,
 }
 
 /// A design parameter: name, value and box.
@@ -118,8 +129,52 @@ pub struct Study {
     pub prop_pitch: Schedule,
     pub sim: sim::Scenario,
     pub optimizer: Settings,
+    /// The optimizer's iteration cap with flights in the flow solver.
+    pub cfd_max_iterations: usize,
     /// The flow solver's grid and settings (preset `[flow]`), for flights with the CFD fidelity.
     pub flow: FlowSettings,
+    /// Flight times at which a flight in the flow solver hands out its whole flow (`RunEvent::FlowSnapshot`),
+    /// increasing [s].
+    pub field_times_s: Vec<f64>,
+}
+
+/// The aerodynamics a flight is flown with.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Fidelity {
+    /// Blade element theory with momentum inflow (fast).
+    #[default]
+    Bet,
+    /// Unsteady flow solver with a Virtual Blade Model.
+    Cfd,
+}
+
+impl Fidelity {
+    /// How the window names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fidelity::Bet => "BET",
+            Fidelity::Cfd => "CFD",
+        }
+    }
+
+    /// How the command line and the files name it.
+    pub fn key(self) -> &'static str {
+        match self {
+            Fidelity::Bet => "bet",
+            Fidelity::Cfd => "cfd",
+        }
+    }
 }
 
 /// The result of one simulated procedure.
@@ -279,7 +334,7 @@ impl Study {
             after_target_s: Some(s.after_target_s),
             aerodynamics: true,
         };
-        let optimizer = file.optimizer.settings(&text)?;
+        let (optimizer, cfd_max_iterations) = file.optimizer.settings(&text)?;
         let f = &file.flow;
         text.check_range(
             "flow.cells_per_radius",
@@ -301,6 +356,8 @@ impl Study {
         text.check_range("flow.courant", f.courant, 0.05, 1.5, "")?;
         text.check_range("flow.climb_m", f.climb_m, 0.0, 500.0, "m")?;
         text.check_range("flow.spin_up_s", f.spin_up_s, 0.0, 60.0, "s")?;
+        let field_times_s = check_times(&file.fields.times_s, s.max_time_s)
+            .map_err(|e| text.error("fields.times_s", e))?;
         Ok(Study {
             name: file.name,
             path: path.to_path_buf(),
@@ -311,7 +368,9 @@ impl Study {
             prop_pitch,
             sim,
             optimizer,
+            cfd_max_iterations,
             flow: file.flow,
+            field_times_s,
         })
     }
 
@@ -356,38 +415,84 @@ impl Study {
         control::constraints(self.scenario, &self.limits)
     }
 
-    /// Simulates the procedure for `params` with the study's settings.
+    /// Simulates the procedure for `params` with the study's settings and the BET model.
     pub fn evaluate(&self, params: &[f64]) -> Result<Evaluation> {
-        self.evaluate_with(params, &self.sim)
+        self.evaluate_observed(params, &self.sim, None, None, |_| {})
     }
 
-    /// Simulates with other run settings (e.g. stopping at the target, for an optimizer).
-    pub fn evaluate_with(&self, params: &[f64], run: &sim::Scenario) -> Result<Evaluation> {
-        self.evaluate_observed(params, run, None, None, |_| {})
+    /// H(X) of the procedure for `params` at `fidelity`, the flight stopping at the target distance; raising
+    /// `stop` ends the flight with an error.
+    pub fn objective(
+        &self,
+        params: &[f64],
+        fidelity: Fidelity,
+        stop: Option<&AtomicBool>,
+    ) -> Result<f64> {
+        let run = sim::Scenario {
+            after_target_s: None,
+            ..self.sim.clone()
+        };
+        let flow = self.flow_for(params, fidelity)?;
+        self.evaluate_observed(params, &run, stop, flow.as_ref(), |_| {})
+            .map(|e| e.objective_m)
     }
 
-    /// Flies the procedure for `params` with the study's settings, telling `sink` about the flight as it goes;
-    /// raising `stop` ends the flight with an error.
+    /// Flies the procedure for `params` at `fidelity` with the study's settings, telling `sink` about the flight
+    /// as it goes; raising `stop` ends the flight with an error.
     pub fn fly(
         &self,
         label: &str,
         params: &[f64],
+        fidelity: Fidelity,
         sink: &mut dyn Sink,
         stop: &AtomicBool,
     ) -> Result<Evaluation> {
-        self.fly_observed(label, params, sink, stop, None)
+        let flow = self.flow_for(params, fidelity)?;
+        let flow = flow.as_ref();
+        sink.event(&RunEvent::FlightStarted { label });
+        let mut next_planes = 0.0;
+        let mut snapshots = self.field_times_s.iter().peekable();
+        let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), flow, |sample| {
+            sink.event(&RunEvent::Sample { label, sample });
+            let Some(flow) = flow else { return };
+            let flow = flow.borrow();
+            if sample.t >= next_planes {
+                let planes = flow.planes();
+                sink.event(&RunEvent::FlowPlanes {
+                    label,
+                    t: sample.t,
+                    planes: &planes,
+                });
+                next_planes += FLOW_PLANE_INTERVAL_S;
+            }
+            // The first step at or after a requested time (within a rounding of it).
+            if snapshots.next_if(|&&t| sample.t >= t - 1e-9).is_some() {
+                while snapshots.next_if(|&&t| sample.t >= t - 1e-9).is_some() {}
+                sink.event(&RunEvent::FlowSnapshot {
+                    label,
+                    t: sample.t,
+                    flow: &flow.flow,
+                    hub: flow.hub(),
+                });
+            }
+        })?;
+        sink.event(&RunEvent::FlightFinished {
+            label,
+            evaluation: &evaluation,
+        });
+        Ok(evaluation)
     }
 
-    /// As `fly`, with the rotor's loads from the flow solver: the aircraft flies in a box of air that travels
-    /// with it, spun up for `spin_up_s` with the aircraft at rest before the start.
-    pub fn fly_in_flow(
+    /// The flow a flight at `fidelity` flies in: none for the BET model; for the flow solver a box of air that
+    /// travels with the aircraft, spun up for `spin_up_s` with the aircraft at rest before the start.
+    fn flow_for(
         &self,
-        label: &str,
         params: &[f64],
-        sink: &mut dyn Sink,
-        stop: &AtomicBool,
-        settings: &FlowSettings,
-    ) -> Result<Evaluation> {
+        fidelity: Fidelity,
+    ) -> Result<Option<RefCell<CoupledFlow<'_>>>> {
+        if fidelity == Fidelity::Bet {
+            return Ok(None);
+        }
         let procedure = self.procedure(params);
         let at_rest = Simulator {
             aircraft: &self.aircraft,
@@ -398,6 +503,7 @@ impl Study {
         };
         let start = at_rest.initial_state();
         let hub = self.aircraft.rotor.spec.hub_height_m + start[1].max(0.0);
+        let settings = &self.flow;
         let mut flow = CoupledFlow::new(
             &self.aircraft.rotor,
             &self.aircraft.air,
@@ -408,39 +514,7 @@ impl Study {
         .map_err(Error::input)?;
         flow.spin_up(settings.spin_up_s, &at_rest.condition(&start, 0.0))
             .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
-        let flow = RefCell::new(flow);
-        self.fly_observed(label, params, sink, stop, Some(&flow))
-    }
-
-    fn fly_observed(
-        &self,
-        label: &str,
-        params: &[f64],
-        sink: &mut dyn Sink,
-        stop: &AtomicBool,
-        flow: Option<&RefCell<CoupledFlow>>,
-    ) -> Result<Evaluation> {
-        sink.event(&RunEvent::FlightStarted { label });
-        let mut next_planes = 0.0;
-        let evaluation = self.evaluate_observed(params, &self.sim, Some(stop), flow, |sample| {
-            sink.event(&RunEvent::Sample { label, sample });
-            if let Some(flow) = flow
-                && sample.t >= next_planes
-            {
-                let planes = flow.borrow().planes();
-                sink.event(&RunEvent::FlowPlanes {
-                    label,
-                    t: sample.t,
-                    planes: &planes,
-                });
-                next_planes += FLOW_PLANE_INTERVAL_S;
-            }
-        })?;
-        sink.event(&RunEvent::FlightFinished {
-            label,
-            evaluation: &evaluation,
-        });
-        Ok(evaluation)
+        Ok(Some(RefCell::new(flow)))
     }
 
     fn evaluate_observed(
@@ -478,6 +552,22 @@ impl Study {
             feasible,
         })
     }
+}
+
+/// Flight times as a study takes them: finite, from 0 to `max_time`, increasing.
+pub fn check_times(times: &[f64], max_time: f64) -> std::result::Result<Vec<f64>, String> {
+    for (k, &t) in times.iter().enumerate() {
+        if !(0.0..=max_time).contains(&t) {
+            return Err(format!("{t} s is outside the flight, 0 to {max_time} s"));
+        }
+        if k > 0 && t <= times[k - 1] {
+            return Err(format!(
+                "the times must increase ({} then {t})",
+                times[k - 1]
+            ));
+        }
+    }
+    Ok(times.to_vec())
 }
 
 /// Loads an aircraft preset, its airfoil polars and builds the models.

@@ -2,13 +2,13 @@
 //! paper's constraints), its optimizer settings from the preset, and parameter sweeps.
 
 use super::preset::PresetText;
-use super::{Evaluation, Study};
+use super::{Evaluation, Fidelity, Study};
 use crate::error::{Error, Result};
 use crate::events::{RunEvent, Sink};
 use crate::optim::{self, FdStep, OptimError, Outcome, Problem, Sense, Settings};
 use rayon::prelude::*;
 use serde::Deserialize;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// The preset's optional `[optimizer]` table; every key defaults to `Settings::default()`.
@@ -16,6 +16,9 @@ use std::time::Instant;
 #[serde(deny_unknown_fields)]
 pub(super) struct OptimizerFile {
     max_iterations: Option<usize>,
+    /// The iteration cap when the flights are flown in the flow solver (each one costs seconds, not
+    /// milliseconds).
+    cfd_max_iterations: Option<usize>,
     max_evaluations: Option<usize>,
     gradient_tolerance: Option<f64>,
     objective_tolerance: Option<f64>,
@@ -32,14 +35,24 @@ enum FdStepFile {
     Value(f64),
 }
 
+/// Iterations of an optimization with the flow solver when the preset does not say.
+const CFD_MAX_ITERATIONS: usize = 4;
+
 impl OptimizerFile {
-    pub(super) fn settings(&self, text: &PresetText) -> Result<Settings> {
+    /// The settings, and the iteration cap with the flow solver.
+    pub(super) fn settings(&self, text: &PresetText) -> Result<(Settings, usize)> {
         let d = Settings::default();
         let count = |key: &str, v: Option<usize>, default: usize, hi: usize| -> Result<usize> {
             let v = v.unwrap_or(default);
             text.check_range(&format!("optimizer.{key}"), v as f64, 1.0, hi as f64, "")?;
             Ok(v)
         };
+        let cfd_max_iterations = count(
+            "cfd_max_iterations",
+            self.cfd_max_iterations,
+            CFD_MAX_ITERATIONS,
+            10_000,
+        )?;
         let tolerance = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
             let v = v.unwrap_or(default);
             text.check_range(&format!("optimizer.{key}"), v, 0.0, 1.0, "")?;
@@ -59,7 +72,7 @@ impl OptimizerFile {
                 FdStep::Fixed(*h)
             }
         };
-        Ok(Settings {
+        let settings = Settings {
             max_iterations: count(
                 "max_iterations",
                 self.max_iterations,
@@ -95,17 +108,92 @@ impl OptimizerFile {
                 64,
             )?,
             fd_step,
-        })
+        };
+        Ok((settings, cfd_max_iterations))
     }
 }
 
-/// A finished optimization: the optimizer's outcome and the full flights of the start and the optimum.
+/// The fidelities an optimization runs with, in turn, each from the optimum of the one before.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum FidelityPlan {
+    /// The BET model only.
+    #[default]
+    Bet,
+    /// The flow solver only, from the preset's start procedure.
+    Cfd,
+    /// Multi-fidelity: the BET model to its optimum, then the flow solver from there.
+    Multi,
+}
+
+impl FidelityPlan {
+    pub fn stages(self) -> &'static [Fidelity] {
+        match self {
+            FidelityPlan::Bet => &[Fidelity::Bet],
+            FidelityPlan::Cfd => &[Fidelity::Cfd],
+            FidelityPlan::Multi => &[Fidelity::Bet, Fidelity::Cfd],
+        }
+    }
+
+    /// The fidelity of the result (and of a single flight flown with this plan).
+    pub fn last(self) -> Fidelity {
+        *self.stages().last().expect("a plan has a stage")
+    }
+
+    /// How the window names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FidelityPlan::Bet => "BET",
+            FidelityPlan::Cfd => "CFD",
+            FidelityPlan::Multi => "BET then CFD",
+        }
+    }
+
+    /// How the command line and the files name it.
+    pub fn key(self) -> &'static str {
+        match self {
+            FidelityPlan::Bet => "bet",
+            FidelityPlan::Cfd => "cfd",
+            FidelityPlan::Multi => "multi",
+        }
+    }
+}
+
+/// A finished optimization at one fidelity: the optimizer's outcome and the full flights, at that fidelity, of
+/// the study's start procedure and of the optimum.
 #[derive(Debug, Clone)]
 pub struct Optimization {
+    pub fidelity: Fidelity,
     pub outcome: Outcome,
     pub initial: Evaluation,
     pub optimized: Evaluation,
     pub wall_time_s: f64,
+    /// In a multi-fidelity study, the optimization this one continued from (its optimum was this one's start).
+    pub previous: Option<Box<Optimization>>,
+}
+
+impl Optimization {
+    /// The stages in the order they ran, this one last.
+    pub fn stages(&self) -> Vec<&Optimization> {
+        let mut stages = self.previous.as_ref().map_or(Vec::new(), |p| p.stages());
+        stages.push(self);
+        stages
+    }
+
+    /// Simulations over all the stages.
+    pub fn evaluations_total(&self) -> usize {
+        self.stages().iter().map(|s| s.outcome.evaluations).sum()
+    }
 }
 
 /// One swept parameter and its values.
@@ -159,40 +247,98 @@ impl Study {
         }
     }
 
-    /// H(X) of the procedure for `params`, the flight stopping at the target distance.
-    pub fn objective(&self, params: &[f64]) -> Result<f64> {
-        let run = crate::sim::Scenario {
-            after_target_s: None,
-            ..self.sim.clone()
-        };
-        self.evaluate_with(params, &run).map(|e| e.objective_m)
+    /// The optimizer's settings for flights at `fidelity`.
+    pub fn optimizer_settings(&self, fidelity: Fidelity) -> Settings {
+        match fidelity {
+            Fidelity::Bet => self.optimizer,
+            Fidelity::Cfd => Settings {
+                max_iterations: self.cfd_max_iterations,
+                ..self.optimizer
+            },
+        }
     }
 
-    /// Optimizes the procedure from the study's start values. `sink` hears of every evaluation and iteration,
-    /// then of the initial and the optimized flights; `cancel` stops the run at the next batch, keeping the best
-    /// procedure found.
-    pub fn optimize(&self, sink: &mut dyn Sink, cancel: &AtomicBool) -> Result<Optimization> {
+    /// Optimizes the procedure with each fidelity of `plan` in turn: the first from the study's start values,
+    /// each next one from the optimum before it. `sink` hears when each stage starts, of every evaluation and
+    /// iteration, then of each stage's initial and optimized flights and its end; `cancel` stops the run at the
+    /// next batch of flights (a flight in the flow solver at its next step), keeping the best procedure found,
+    /// and skips the stages still to come.
+    pub fn optimize(
+        &self,
+        plan: FidelityPlan,
+        sink: &mut dyn Sink,
+        cancel: &AtomicBool,
+    ) -> Result<Optimization> {
+        let stages = plan.stages();
+        let mut done: Option<Optimization> = None;
+        for (index, &fidelity) in stages.iter().enumerate() {
+            if done.is_some() && cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            sink.event(&RunEvent::StageStarted {
+                fidelity,
+                index,
+                count: stages.len(),
+            });
+            let start = done
+                .as_ref()
+                .map_or_else(|| self.parameter_values(), |d| d.outcome.x.clone());
+            let mut stage = match self.optimize_from(&start, fidelity, sink, cancel) {
+                Ok(stage) => stage,
+                // Stopped before this stage's start was flown: the result is the stage before.
+                Err(_) if done.is_some() && cancel.load(Ordering::Relaxed) => break,
+                Err(e) => return Err(e),
+            };
+            stage.previous = done.map(Box::new);
+            done = Some(stage);
+        }
+        Ok(done.expect("a plan has a stage"))
+    }
+
+    /// One stage: optimizes from `start` with flights at `fidelity`.
+    fn optimize_from(
+        &self,
+        start: &[f64],
+        fidelity: Fidelity,
+        sink: &mut dyn Sink,
+        cancel: &AtomicBool,
+    ) -> Result<Optimization> {
         let started = Instant::now();
-        let start = self.parameter_values();
-        let objective = |x: &[f64]| self.objective(x).map_err(|e| e.to_string());
+        // Flights in the flow solver take seconds: a stop ends them at their next step, and the optimizer
+        // drops the batch they were in.
+        let stop = (fidelity == Fidelity::Cfd).then_some(cancel);
+        let objective = |x: &[f64]| self.objective(x, fidelity, stop).map_err(|e| e.to_string());
         let outcome = optim::optimize(
             &objective,
             &self.problem(),
-            &start,
-            &self.optimizer,
+            start,
+            &self.optimizer_settings(fidelity),
             &mut |e| sink.event(&RunEvent::Optimizer(e)),
             cancel,
         )
-        .map_err(|e| self.start_error(e))?;
+        .map_err(|e| match e {
+            OptimError::StartFailed(_) if cancel.load(Ordering::Relaxed) => {
+                Error::run("the optimization was stopped before its start point was flown")
+            }
+            e => self.start_error(e),
+        })?;
         // The two flights of the result are flown whole, even after a stop.
         let fly_whole = AtomicBool::new(false);
-        let initial = self.fly("initial", &start, sink, &fly_whole)?;
-        let optimized = self.fly("optimized", &outcome.x, sink, &fly_whole)?;
+        let initial = self.fly(
+            "initial",
+            &self.parameter_values(),
+            fidelity,
+            sink,
+            &fly_whole,
+        )?;
+        let optimized = self.fly("optimized", &outcome.x, fidelity, sink, &fly_whole)?;
         let optimization = Optimization {
+            fidelity,
             outcome,
             initial,
             optimized,
             wall_time_s: started.elapsed().as_secs_f64(),
+            previous: None,
         };
         sink.event(&RunEvent::OptimizationFinished {
             optimization: &optimization,
@@ -231,7 +377,9 @@ impl Study {
                     params[i] = a.values[rest % a.values.len()];
                     rest /= a.values.len();
                 }
-                let objective = self.objective(&params).map_err(|e| e.to_string());
+                let objective = self
+                    .objective(&params, Fidelity::Bet, None)
+                    .map_err(|e| e.to_string());
                 on_point();
                 SweepPoint {
                     feasible: problem.is_feasible(&params),

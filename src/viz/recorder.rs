@@ -13,7 +13,7 @@ use crate::flow::fields::{Plane, PlaneField};
 use crate::model::rotor::{BetRotor, RotorCondition};
 use crate::optim::{self, Event};
 use crate::sim::Sample;
-use crate::study::Study;
+use crate::study::{Fidelity, Study};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TextLogView,
     TimeSeriesView, Vertical,
@@ -110,6 +110,10 @@ struct Log {
     /// The disc-field pixel layout, made with the first field.
     raster: Option<DiscRaster>,
     best: f64,
+    /// Where the iteration and evaluation timelines of the optimization's stage under way start, and where
+    /// they are: a multi-fidelity study's stages follow one another on them.
+    stage_start: [i64; 2],
+    timeline_end: [i64; 2],
     /// One markdown row per optimizer iteration, for the summary that shows on every timeline.
     summary: Vec<String>,
     /// The first logging error, reported when the recording is closed.
@@ -142,6 +146,8 @@ impl Log {
             flight: None,
             raster: None,
             best: f64::NEG_INFINITY,
+            stage_start: [0; 2],
+            timeline_end: [-1; 2],
             summary: Vec::new(),
             error: None,
         };
@@ -489,9 +495,32 @@ impl Log {
         }
     }
 
-    fn evaluation(&mut self, r: &optim::EvaluationRecord) {
+    /// A stage of the optimization begins: its timelines go on from the last stage's, its best starts afresh
+    /// (the objective is another model's).
+    fn stage(&mut self, fidelity: Fidelity, index: usize, count: usize) {
+        if count < 2 {
+            return;
+        }
+        self.stage_start = self.timeline_end.map(|end| end + 1);
+        self.best = f64::NEG_INFINITY;
+        let from = if index == 0 {
+            "from the start procedure".to_string()
+        } else {
+            "from the optimum of the stage before".to_string()
+        };
+        let line = format!("stage {} of {count}: {} {from}", index + 1, fidelity.name());
         self.rec.reset_time();
-        self.rec.set_time_sequence("evaluation", r.index as i64);
+        self.rec.set_time_sequence("iteration", self.stage_start[0]);
+        let r = self.rec.log("optimizer/log", &TextLog::new(line.clone()));
+        self.check(r);
+        self.summary.push(format!("| **{line}** | | | |"));
+    }
+
+    fn evaluation(&mut self, r: &optim::EvaluationRecord) {
+        let at = self.stage_start[1] + r.index as i64;
+        self.timeline_end[1] = at;
+        self.rec.reset_time();
+        self.rec.set_time_sequence("evaluation", at);
         if let Ok(v) = r.value {
             self.best = self.best.max(v);
             let results = [
@@ -514,8 +543,10 @@ impl Log {
     }
 
     fn iteration(&mut self, it: &optim::IterationRecord) {
+        let at = self.stage_start[0] + it.iteration as i64;
+        self.timeline_end[0] = at;
         self.rec.reset_time();
-        self.rec.set_time_sequence("iteration", it.iteration as i64);
+        self.rec.set_time_sequence("iteration", at);
         let params = self.describe(&it.x);
         let results = [
             self.rec
@@ -562,7 +593,7 @@ impl Log {
             .collect();
         self.rec.reset_time();
         self.rec
-            .set_time_sequence("iteration", o.iterations.len().saturating_sub(1) as i64);
+            .set_time_sequence("iteration", self.timeline_end[0]);
         let text = format!(
             "stopped: {} after {} simulations; optimum {}; active constraints: {}",
             o.stop.describe(),
@@ -595,6 +626,7 @@ impl Log {
             Message::FlightFinished(last) => self.flight_finished(last.as_ref()),
             Message::Evaluation(r) => self.evaluation(&r),
             Message::Iteration(it) => self.iteration(&it),
+            Message::Stage(fidelity, index, count) => self.stage(fidelity, index, count),
             Message::OptimizationFinished(outcome) => self.optimization_finished(&outcome),
             Message::FlowPlanes(t, planes) => self.flow_planes(t, &planes),
         }
@@ -608,6 +640,7 @@ enum Message {
     FlightFinished(Option<Sample>),
     Evaluation(optim::EvaluationRecord),
     Iteration(optim::IterationRecord),
+    Stage(Fidelity, usize, usize),
     OptimizationFinished(Box<optim::Outcome>),
     FlowPlanes(f64, Vec<PlaneField>),
 }
@@ -686,18 +719,25 @@ impl Recorder {
 
 impl Sink for Recorder {
     fn event(&mut self, event: &RunEvent) {
-        let message = match event {
+        let message = match *event {
             RunEvent::FlightStarted { label } => Message::FlightStarted(label.to_string()),
-            RunEvent::Sample { sample, .. } => Message::Sample(**sample),
+            RunEvent::Sample { sample, .. } => Message::Sample(*sample),
             RunEvent::FlightFinished { evaluation, .. } => {
                 Message::FlightFinished(evaluation.trajectory.samples.last().copied())
             }
-            RunEvent::Optimizer(Event::Evaluation(r)) => Message::Evaluation((*r).clone()),
-            RunEvent::Optimizer(Event::Iteration(it)) => Message::Iteration((*it).clone()),
+            RunEvent::StageStarted {
+                fidelity,
+                index,
+                count,
+            } => Message::Stage(fidelity, index, count),
+            RunEvent::Optimizer(Event::Evaluation(r)) => Message::Evaluation(r.clone()),
+            RunEvent::Optimizer(Event::Iteration(it)) => Message::Iteration(it.clone()),
             RunEvent::OptimizationFinished { optimization } => {
                 Message::OptimizationFinished(Box::new(optimization.outcome.clone()))
             }
-            RunEvent::FlowPlanes { t, planes, .. } => Message::FlowPlanes(*t, planes.to_vec()),
+            RunEvent::FlowPlanes { t, planes, .. } => Message::FlowPlanes(t, planes.to_vec()),
+            // The planes of the flow are recorded; its whole field is for files (`--fields`).
+            RunEvent::FlowSnapshot { .. } => return,
         };
         // The thread only stops when the recorder is closed; a disconnected queue means it panicked, which close
         // reports.
