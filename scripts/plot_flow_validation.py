@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Plots the flow solver's validation (docs/figures/flow_validation.png, shown in docs/validation.md): the
 Taylor-Green decay, the Re 100 cavity against Ghia et al., the hovering actuator disc against momentum theory,
-and the virtual blades against the BET model in hover, forward flight and autorotation.
+the virtual blades against the BET model in hover, forward flight and autorotation, the rotor in ground effect
+against Cheeseman-Bennett and Hayden, and the immersed sphere's drag against Johnson & Patel.
 
-Runs the validation tests with GYROLAB_VALIDATION_OUT set, so that they write their comparisons as CSV, then
+Runs the validation tests (the long ones too, some 10 minutes) with GYROLAB_VALIDATION_OUT set, so that they write their comparisons as CSV, then
 plots those. Needs matplotlib. Usage: python3 scripts/plot_flow_validation.py [CSV_DIR]   (from the repository
 root; with CSV_DIR, plots the CSV files already there instead of running the tests)
 """
@@ -24,9 +25,12 @@ def main():
         out = Path(tempfile.mkdtemp(prefix="gyrolab-validation-"))
         env = dict(os.environ, GYROLAB_VALIDATION_OUT=str(out))
         subprocess.run(
-            ["cargo", "test", "--release", "--test", "flow_validation"], check=True, cwd=ROOT, env=env
+            ["cargo", "test", "--release", "--test", "flow_validation", "--", "--include-ignored"],
+            check=True,
+            cwd=ROOT,
+            env=env,
         )
-    fig, ax = plt.subplots(2, 3, figsize=(16, 9))
+    fig, ax = plt.subplots(3, 3, figsize=(16, 13.5))
 
     tg = read_csv(out / "taylor_green.csv")
     a = ax[0, 0]
@@ -87,6 +91,33 @@ def main():
     a.axhline(bet["bet_rpm"][0], color="k", ls="--", label="BET autorotation speed")
     a.set(title="Autorotation at 25 m/s, shaft 8°, θ 2°", xlabel="flow time [s]", ylabel="rotor speed [rpm]")
     a.legend()
+
+    ground = read_csv(out / "ground_effect.csv")
+    a = ax[2, 0]
+    z = [0.4 + 0.02 * i for i in range(131)]
+    a.plot(z, [1.0 - (0.25 / v) ** 2 for v in z], "k--", label="Cheeseman & Bennett 1955")
+    a.plot(z, [1.0 / (0.9926 + 0.03794 * (2.0 / v) ** 2) for v in z], "k:", label="Hayden 1976 (flight data)")
+    a.plot(ground["z_over_r"], ground["kappa_ratio"], "C0o", ms=8, label="virtual blades, 6 cells per radius")
+    a.set(
+        title="Hover in ground effect: induced power at a given thrust",
+        xlabel="hub height z / R",
+        ylabel="κ / κ∞,  κ = v / √(T / 2ρA)",
+    )
+    a.legend(fontsize=8)
+
+    a = ax[2, 1]
+    a.plot(ground["z_over_r"], ground["thrust_ratio"], "C0o-", label="virtual blades")
+    a.plot(ground["z_over_r"], ground["thrust_ratio_bet"], "C1s--", label="BET with Cheeseman & Bennett")
+    a.set(title="Thrust at the same collective and rotor speed", xlabel="hub height z / R", ylabel="T / T∞")
+    a.legend(fontsize=8)
+
+    sphere = read_csv(out / "sphere_drag.csv")
+    a = ax[2, 2]
+    a.bar([0], sphere["cd"], 0.4, label="immersed sphere, 8 cells across")
+    a.bar([0.45], sphere["reference"], 0.4, label="Johnson & Patel 1999 (body-fitted)")
+    a.set_xticks([0.225], [f"Re {sphere['re'][0]:.0f}"])
+    a.set(title="Sphere in a uniform stream: drag", ylabel="C_D")
+    a.legend(fontsize=8)
 
     fig.tight_layout()
     FIG.mkdir(parents=True, exist_ok=True)

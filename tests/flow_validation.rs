@@ -511,3 +511,147 @@ fn a_diverging_flow_is_an_error_not_a_result() {
     let message = failed.expect("the flow blows up");
     assert!(message.contains("diverged at t ="), "{message}");
 }
+
+/// A sphere in a uniform stream at Re = U D / ν = 100 (steady, with a standing wake), as an immersed solid 8 cells
+/// across: the drag the penalization takes out of the air against the body-fitted simulations of Johnson & Patel
+/// (1999), C_D = 1.087, and no flow through the solid. At 8 cells across, the boundary layer (about D / √Re thick)
+/// spans about one cell, which over-predicts the drag: +12 % here, +21 % at Re 300 (C_D 0.795 against 0.656, the
+/// same run with ν = U D / 300); the tolerance is 20 %.
+#[test]
+fn an_immersed_sphere_has_the_drag_of_a_sphere() {
+    use gyrolab::flow::Solid;
+    let (d, speed, re, reference) = (1.0, 1.0, 100.0, 1.087);
+    let h = d / 8.0;
+    let grid = Grid {
+        n: [80, 48, 48],
+        h,
+        origin: [-3.0, -3.0, -3.0],
+    };
+    let stream = [speed, 0.0, 0.0];
+    let slip = Boundary::Slip;
+    let boundaries = Boundaries([
+        [Boundary::Inflow(stream), Boundary::Outflow],
+        [slip, slip],
+        [slip, slip],
+    ]);
+    let mut flow = Flow::new(grid, boundaries, speed * d / re).unwrap();
+    flow.set_velocity(0, |_| speed);
+    let sphere = Solid::ellipsoid(&grid, [0.0; 3], [0.5 * d; 3], [0.0; 3]);
+    let volume = sphere.volume(&grid);
+    let exact = PI * d.powi(3) / 6.0;
+    assert!(
+        (volume / exact - 1.0).abs() < 0.02,
+        "volume {volume} of {exact}"
+    );
+    flow.solid = Some(sphere);
+    let (settle, end) = (25.0, 40.0);
+    let (mut impulse, mut span) = (0.0, 0.0);
+    while flow.time < end {
+        let dt = flow.stable_step(0.8).min(end - flow.time);
+        flow.step(dt).unwrap();
+        let taken = flow.solid.as_mut().unwrap().take_impulse()[0];
+        if flow.time > settle {
+            impulse += taken;
+            span += dt;
+        }
+    }
+    let cd = impulse / span / (0.5 * speed * speed * PI * d * d / 4.0);
+    // The cells around the sphere's centre.
+    let centre = flow.centre_velocity(25, 25, 25);
+    eprintln!(
+        "immersed sphere, Re {re}, D = 8 cells: C_D {cd:.3} (Johnson & Patel {reference}); u at the centre \
+         {centre:?}"
+    );
+    record(
+        "sphere_drag",
+        "re,cd,reference",
+        [format!("{re},{cd},{reference}")],
+    );
+    assert!(centre.iter().all(|v| v.abs() < 0.01 * speed));
+    assert!((cd / reference - 1.0).abs() < 0.2, "C_D {cd}");
+}
+
+/// The hovering rotor near the ground against two published models of the induced power at a given thrust:
+/// Cheeseman & Bennett's image source (`reference.md`), 1 - (R / 4z)², and Hayden's fit to flight measurements
+/// of several helicopters (1976, as quoted by Leishman, *Principles of Helicopter Aerodynamics*),
+/// 1 / (0.9926 + 0.03794 (2R / z)²). The virtual blades are held at one collective and rotor speed at hub heights
+/// z/R = 0.5, 1 and 2 and out of ground effect; the induced velocity over its momentum value for the thrust,
+/// κ = v / √(T / 2ρA), against the models' factor. The measurements scatter between the two models (Hayden's is
+/// the stronger effect below z/R = 1.2): the virtual blades must fall within that band, widened by 5 %. The box is
+/// widened to 4 radii each way (at 2.5 the wall jet leaving the sides fed back into the disc, and κ/κ∞ at z/R = 2
+/// was 2 % above C-B's). The wake that hits the ground is unsteady: the loads are averaged over 2.5 box-crossing
+/// times after 1.3. A long run (3 minutes on 2 cores):
+/// `cargo test --release --test flow_validation -- --ignored ground --nocapture`.
+#[test]
+#[ignore]
+fn a_rotor_in_ground_effect_falls_between_cheeseman_bennett_and_hayden() {
+    use gyrolab::flow::rotor_flow::{FlowSettings, RotorFlow};
+    use gyrolab::model::rotor::RotorCondition;
+    let ac =
+        gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
+    let radius = ac.rotor.spec.radius_m;
+    let settings = FlowSettings {
+        ahead_radii: 4.0,
+        behind_radii: 4.0,
+        side_radii: 4.0,
+        above_radii: 4.0,
+        ..FlowSettings::default()
+    };
+    let momentum = |thrust: f64| (thrust / (2.0 * ac.air.density * ac.rotor.disc_area())).sqrt();
+    let heights = [0.5, 1.0, 2.0, 1000.0 / radius];
+    let loads: Vec<_> = heights
+        .iter()
+        .map(|zr| {
+            let condition = RotorCondition {
+                omega: 400.0 * PI / 30.0,
+                collective: 4f64.to_radians(),
+                shaft_tilt: 0.0,
+                velocity: [0.0, 0.0],
+                height: zr * radius,
+            };
+            let (bet, induced) = ac.rotor.steady(&condition);
+            let mut case = RotorFlow::new(&ac.rotor, &ac.air, &condition, &settings).unwrap();
+            let crossing = case.crossing_time(induced);
+            let cfd = case
+                .averaged(
+                    condition.omega,
+                    condition.collective,
+                    1.3 * crossing,
+                    2.5 * crossing,
+                )
+                .unwrap();
+            (cfd, bet)
+        })
+        .collect();
+    let (free, free_bet) = &loads[3];
+    let kappa = |l: &gyrolab::model::rotor::RotorLoads| l.induced_velocity / momentum(l.thrust);
+    let mut rows = Vec::new();
+    for (zr, (cfd, bet)) in heights.iter().zip(&loads).take(3) {
+        let ratio = kappa(cfd) / kappa(free);
+        let cb = 1.0 - (0.25 / zr).powi(2);
+        let hayden = 1.0 / (0.9926 + 0.03794 * (2.0 / zr).powi(2));
+        let thrust = cfd.thrust / free.thrust;
+        let thrust_bet = bet.thrust / free_bet.thrust;
+        eprintln!(
+            "z/R {zr}: κ/κ∞ {ratio:.4} (C-B {cb:.4}, Hayden {hayden:.4}); thrust at the same collective \
+             ×{thrust:.4} (BET with C-B ×{thrust_bet:.4})"
+        );
+        rows.push(format!("{zr},{ratio},{cb},{hayden},{thrust},{thrust_bet}"));
+        let (low, high) = (cb.min(hayden), cb.max(hayden));
+        assert!(
+            ratio > 0.95 * low && ratio < 1.05 * high,
+            "z/R {zr}: κ/κ∞ {ratio} outside [{low}, {high}] ± 5 %"
+        );
+    }
+    record(
+        "ground_effect",
+        "z_over_r,kappa_ratio,cheeseman_bennett,hayden,thrust_ratio,thrust_ratio_bet",
+        rows,
+    );
+    for w in loads.windows(2) {
+        assert!(
+            w[0].0.thrust > w[1].0.thrust,
+            "the thrust rises toward the ground"
+        );
+    }
+}

@@ -9,8 +9,10 @@ pub mod fields;
 pub mod grid;
 pub mod pressure;
 pub mod rotor_flow;
+pub mod solid;
 pub mod solver;
 
 pub use boundary::{Boundaries, Boundary};
 pub use grid::{Field, Grid};
+pub use solid::Solid;
 pub use solver::Flow;

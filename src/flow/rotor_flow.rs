@@ -34,6 +34,11 @@ pub struct FlowSettings {
     /// rest before the start (the pre-rotated rotor's wake) [s].
     pub climb_m: f64,
     pub spin_up_s: f64,
+    /// For a flight: whether the fuselage is a solid in the flow, and whether the propeller blows its slipstream
+    /// into it. Off by default: at 6 cells per radius both lie within a cell of the rotor's disc and are smeared
+    /// into it (docs/validation.md).
+    pub fuselage: bool,
+    pub propeller: bool,
 }
 
 impl Default for FlowSettings {
@@ -49,6 +54,8 @@ impl Default for FlowSettings {
             courant: 0.8,
             climb_m: 25.0,
             spin_up_s: 3.0,
+            fuselage: false,
+            propeller: false,
         }
     }
 }

@@ -7,6 +7,7 @@
 use super::boundary::Boundaries;
 use super::grid::{Field, Grid};
 use super::pressure::Poisson;
+use super::solid::Solid;
 use rayon::prelude::*;
 
 /// Wray's RK3: stage weights of the new and the previous right-hand side.
@@ -27,6 +28,8 @@ pub struct Flow {
     pub p: Field,
     /// Body force per unit mass on the faces [m/s²], added to every stage (zero unless a caller sets it).
     pub force: [Field; 3],
+    /// A solid the flow goes round (the fuselage), if there is one.
+    pub solid: Option<Solid>,
     pub time: f64,
     rhs: [Field; 3],
     previous: [Field; 3],
@@ -65,6 +68,7 @@ impl Flow {
             u: zeros(),
             p: Field::zeros(&grid),
             force: zeros(),
+            solid: None,
             time: 0.0,
             rhs: zeros(),
             previous: zeros(),
@@ -134,6 +138,9 @@ impl Flow {
                         *u += gamma * r + rho * *prev;
                         *prev = *r;
                     });
+                if let Some(solid) = &mut self.solid {
+                    solid.penalize(c, &mut self.u[c], self.grid.h.powi(3));
+                }
                 self.boundaries.fill_velocity(&self.grid, c, &mut self.u[c]);
             }
             self.project(alpha * dt);
@@ -305,6 +312,8 @@ impl Flow {
         let fc = &u[c];
         let dims = fc.dims;
         let sc = fc.stride(c);
+        assert!(first >= 1 && last <= g.n[c]);
+        assert!(u.iter().chain([force, eddy]).all(|f| f.dims == g.padded()));
         self.rhs[c]
             .data
             .par_chunks_mut(dims[0] * dims[1])
@@ -315,56 +324,86 @@ impl Flow {
                     return;
                 }
                 let range = |d: usize| if d == c { first..=last } else { 1..=g.n[d] };
-                for j in range(1) {
-                    let base = fc.index(0, j, k);
-                    for i in range(0) {
-                        let n = base + i;
-                        // The eddy viscosity at a cell centre and on the edge between the c-face and its
-                        // neighbour along d (the four cells around it).
-                        let nu_cell = |m: usize| if TURBULENT { nu + eddy.data[m] } else { nu };
-                        let mut total = force.data[n];
-                        for (d, fd) in u.iter().enumerate() {
-                            let sd = fd.stride(d);
-                            if d == c {
-                                let centre_plus = 0.5 * (fc.data[n + sc] + fc.data[n]);
-                                let centre_minus = 0.5 * (fc.data[n] + fc.data[n - sc]);
-                                let advection =
-                                    (centre_plus * centre_plus - centre_minus * centre_minus) / h;
-                                let tau_plus =
-                                    2.0 * nu_cell(n + sc) * (fc.data[n + sc] - fc.data[n]) / h;
-                                let tau_minus =
-                                    2.0 * nu_cell(n) * (fc.data[n] - fc.data[n - sc]) / h;
-                                total += (tau_plus - tau_minus) / h - advection;
-                            } else {
-                                let ud_plus = 0.5 * (fd.data[n] + fd.data[n + sc]);
-                                let uc_plus = 0.5 * (fc.data[n] + fc.data[n + sd]);
-                                let ud_minus = 0.5 * (fd.data[n - sd] + fd.data[n - sd + sc]);
-                                let uc_minus = 0.5 * (fc.data[n] + fc.data[n - sd]);
-                                let advection = (ud_plus * uc_plus - ud_minus * uc_minus) / h;
-                                let edge = |m: usize| {
-                                    if !TURBULENT {
-                                        nu
-                                    } else {
-                                        0.25 * (nu_cell(m)
-                                            + nu_cell(m + sc)
-                                            + nu_cell(m + sd)
-                                            + nu_cell(m + sc + sd))
-                                    }
-                                };
-                                let tau_plus = edge(n)
-                                    * ((fc.data[n + sd] - fc.data[n]) / h
-                                        + (fd.data[n + sc] - fd.data[n]) / h);
-                                let tau_minus = edge(n - sd)
-                                    * ((fc.data[n] - fc.data[n - sd]) / h
-                                        + (fd.data[n - sd + sc] - fd.data[n - sd]) / h);
-                                total += (tau_plus - tau_minus) / h - advection;
+                // SAFETY: (i, j, k) runs over interior faces (checked above: `first` >= 1, `last` <= n), and
+                // every read is at most one stride from it along each direction, inside the padded arrays,
+                // which all have the grid's padded dimensions.
+                unsafe {
+                    for j in range(1) {
+                        let base = fc.index(0, j, k);
+                        for i in range(0) {
+                            let n = base + i;
+                            // The eddy viscosity at a cell centre and on the edge between the c-face and its
+                            // neighbour along d (the four cells around it).
+                            let nu_cell = |m: usize| {
+                                if TURBULENT {
+                                    nu + at(&eddy.data, m)
+                                } else {
+                                    nu
+                                }
+                            };
+                            let mut total = at(&force.data, n);
+                            for (d, fd) in u.iter().enumerate() {
+                                let sd = fd.stride(d);
+                                if d == c {
+                                    let centre_plus =
+                                        0.5 * (at(&fc.data, n + sc) + at(&fc.data, n));
+                                    let centre_minus =
+                                        0.5 * (at(&fc.data, n) + at(&fc.data, n - sc));
+                                    let advection = (centre_plus * centre_plus
+                                        - centre_minus * centre_minus)
+                                        / h;
+                                    let tau_plus = 2.0
+                                        * nu_cell(n + sc)
+                                        * (at(&fc.data, n + sc) - at(&fc.data, n))
+                                        / h;
+                                    let tau_minus =
+                                        2.0 * nu_cell(n) * (at(&fc.data, n) - at(&fc.data, n - sc))
+                                            / h;
+                                    total += (tau_plus - tau_minus) / h - advection;
+                                } else {
+                                    let ud_plus = 0.5 * (at(&fd.data, n) + at(&fd.data, n + sc));
+                                    let uc_plus = 0.5 * (at(&fc.data, n) + at(&fc.data, n + sd));
+                                    let ud_minus =
+                                        0.5 * (at(&fd.data, n - sd) + at(&fd.data, n - sd + sc));
+                                    let uc_minus = 0.5 * (at(&fc.data, n) + at(&fc.data, n - sd));
+                                    let advection = (ud_plus * uc_plus - ud_minus * uc_minus) / h;
+                                    let edge = |m: usize| {
+                                        if !TURBULENT {
+                                            nu
+                                        } else {
+                                            0.25 * (nu_cell(m)
+                                                + nu_cell(m + sc)
+                                                + nu_cell(m + sd)
+                                                + nu_cell(m + sc + sd))
+                                        }
+                                    };
+                                    let tau_plus = edge(n)
+                                        * ((at(&fc.data, n + sd) - at(&fc.data, n)) / h
+                                            + (at(&fd.data, n + sc) - at(&fd.data, n)) / h);
+                                    let tau_minus = edge(n - sd)
+                                        * ((at(&fc.data, n) - at(&fc.data, n - sd)) / h
+                                            + (at(&fd.data, n - sd + sc) - at(&fd.data, n - sd))
+                                                / h);
+                                    total += (tau_plus - tau_minus) / h - advection;
+                                }
                             }
+                            layer[i + dims[0] * j] = total;
                         }
-                        layer[i + dims[0] * j] = total;
                     }
                 }
             });
     }
+}
+
+/// `data[m]` without the bounds check, in the momentum loop that reads each face's neighbours.
+///
+/// # Safety
+/// `m < data.len()`.
+#[inline(always)]
+unsafe fn at(data: &[f64], m: usize) -> f64 {
+    debug_assert!(m < data.len());
+    // SAFETY: the caller's contract.
+    unsafe { *data.get_unchecked(m) }
 }
 
 fn max_abs(v: &[f64]) -> f64 {

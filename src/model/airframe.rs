@@ -8,6 +8,18 @@ use serde::Deserialize;
 pub struct AirframeSpec {
     /// Equivalent flat-plate drag area f = D / q [m²].
     pub drag_area_m2: f64,
+    pub fuselage: FuselageSpec,
+}
+
+/// The fuselage pod as the flow solver sees it: an ellipsoid, level, on the symmetry plane.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuselageSpec {
+    pub length_m: f64,
+    pub width_m: f64,
+    pub height_m: f64,
+    /// Its centre from the rotor hub: ahead, up [m].
+    pub centre_from_hub_m: [f64; 2],
 }
 
 impl AirframeSpec {

@@ -28,6 +28,8 @@ pub struct PropellerSpec {
     pub engine_power_kw: f64,
     /// Induced power over ideal momentum power (1.1 to 1.2 for propellers).
     pub induced_power_factor: f64,
+    /// The propeller's hub from the rotor hub: ahead, up [m] (where the flow solver puts its slipstream).
+    pub centre_from_hub_m: [f64; 2],
     pub polars: Vec<String>,
     pub airfoil: String,
 }

@@ -298,10 +298,12 @@ impl Simulator<'_, '_> {
                 )));
             }
             if let Some(flow) = self.flow {
-                let cond = self.rotor_condition(&y1, &self.procedure.controls(t1));
+                let controls = self.procedure.controls(t1);
+                let cond = self.rotor_condition(&y1, &controls);
                 let acceleration = (y1[2] - y[2]) / dt;
+                let propeller = self.aircraft.propeller.loads(controls.theta_p, y1[2]);
                 flow.borrow_mut()
-                    .advance(t1, &cond, acceleration)
+                    .advance(t1, &cond, acceleration, &propeller)
                     .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
             }
             (f, sample) = self.derivative(t1, &y1);

@@ -504,16 +504,16 @@ impl Study {
         let start = at_rest.initial_state();
         let hub = self.aircraft.rotor.spec.hub_height_m + start[1].max(0.0);
         let settings = &self.flow;
-        let mut flow = CoupledFlow::new(
-            &self.aircraft.rotor,
-            &self.aircraft.air,
-            hub,
-            settings.climb_m,
-            settings,
+        let mut flow = CoupledFlow::new(&self.aircraft, hub, settings.climb_m, settings)
+            .map_err(Error::input)?;
+        let controls = procedure.controls(0.0);
+        let propeller = self.aircraft.propeller.loads(controls.theta_p, 0.0);
+        flow.spin_up(
+            settings.spin_up_s,
+            &at_rest.condition(&start, 0.0),
+            &propeller,
         )
-        .map_err(Error::input)?;
-        flow.spin_up(settings.spin_up_s, &at_rest.condition(&start, 0.0))
-            .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
+        .map_err(|e| Error::run(format!("the flow solver: {e}")))?;
         Ok(Some(RefCell::new(flow)))
     }
 
@@ -652,6 +652,25 @@ pub fn load_aircraft(path: &Path) -> Result<Aircraft> {
         20.0,
         "m^2",
     )?;
+    let body = &f.airframe.fuselage;
+    for (key, v) in [
+        ("length_m", body.length_m),
+        ("width_m", body.width_m),
+        ("height_m", body.height_m),
+    ] {
+        text.check_range(&format!("airframe.fuselage.{key}"), v, 0.1, 20.0, "m")?;
+    }
+    for (key, at) in [
+        (
+            "airframe.fuselage.centre_from_hub_m",
+            body.centre_from_hub_m,
+        ),
+        ("propeller.centre_from_hub_m", p.centre_from_hub_m),
+    ] {
+        for v in at {
+            text.check_range(key, v, -20.0, 20.0, "m")?;
+        }
+    }
     let g = &f.gear;
     text.check_range(
         "gear.stiffness_n_per_m",
