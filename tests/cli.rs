@@ -371,6 +371,20 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
     }
     let summary = read_json(&dir.join("one/summary.json"));
     assert_eq!(summary["fidelity"], "cfd");
+    // With the fuselage a solid in the flow and the propeller's slipstream in it, the flight differs.
+    let dressed = dir.join("dressed");
+    std::fs::create_dir_all(&dressed).unwrap();
+    let dressed_study = coarse_flow_study(&dressed, "fuselage = true\npropeller = true\n");
+    let o = simulate(&dressed_study, &dressed.join("out"), &["--fidelity", "cfd"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let with_both = read_json(&dressed.join("out/summary.json"))["objective_m"]
+        .as_f64()
+        .unwrap();
+    let without = summary["objective_m"].as_f64().unwrap();
+    assert!(
+        with_both.is_finite() && with_both != without,
+        "{with_both} against {without}"
+    );
     // Snapshots at the first steps at or after 0 and 2.5 s (the preset's steps are 0.05 s).
     let flight = fields.join("simulation");
     for t in ["000.00", "002.50"] {

@@ -1,5 +1,7 @@
 //! The flow solver against exact and published solutions: the decay of the 2-D Taylor–Green vortex, the
-//! lid-driven cavity at Re 100 (and, as a longer run, Re 1000) against Ghia, Ghia & Shin (1982).
+//! lid-driven cavity at Re 100 (and, as a longer run, Re 1000) against Ghia, Ghia & Shin (1982), the hovering
+//! actuator disc against momentum theory, the virtual blades against the BET model, the rotor in ground effect
+//! (a longer run) against Cheeseman–Bennett and Hayden, an immersed sphere's drag, and both takeoffs coupled.
 
 use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
 use std::f64::consts::PI;
@@ -211,6 +213,11 @@ fn hovering_actuator_disc_follows_momentum_theory() {
     // The axial velocity on the axis, averaged over the same time (the axis is the face line between the
     // middle cells: average the four around it).
     let mut axis = vec![0.0; grid.n[2]];
+    // The downwash across the wake two radii below the disc, along x through the axis, averaged likewise.
+    let wake_layer = (1..=grid.n[2])
+        .find(|&k| grid.centre(1, 1, k)[2] >= -2.0 * radius)
+        .unwrap();
+    let mut across = vec![0.0; grid.n[0]];
     let end = 24.0;
     while flow.time < end {
         flow.clear_force();
@@ -232,6 +239,10 @@ fn hovering_actuator_disc_follows_momentum_theory() {
                 let centre = |a, b| flow.centre_velocity(a, b, k + 1)[2];
                 *w -= 0.25
                     * (centre(i, j) + centre(i + 1, j) + centre(i, j + 1) + centre(i + 1, j + 1));
+            }
+            for (a, w) in across.iter_mut().enumerate() {
+                let centre = |b| flow.centre_velocity(a + 1, b, wake_layer)[2];
+                *w -= 0.5 * (centre(j) + centre(j + 1));
             }
         }
     }
@@ -259,6 +270,51 @@ fn hovering_actuator_disc_follows_momentum_theory() {
         2.0 * v_h
     );
     assert!((far / (2.0 * v_h) - 1.0).abs() < 0.1, "{far}");
+    // The wake's radius there: where the downwash falls to half its value on the axis (outward from the axis
+    // on both sides, interpolated), against the contracted slipstream of momentum theory, R / √2.
+    let across: Vec<(f64, f64)> = across
+        .iter()
+        .enumerate()
+        .map(|(a, w)| (grid.centre(a + 1, 1, 1)[0].abs(), w / samples as f64))
+        .collect();
+    let centre_w = across
+        .iter()
+        .filter(|(x, _)| *x < 0.5 * h + 1e-9)
+        .map(|p| p.1)
+        .sum::<f64>()
+        / 2.0;
+    let half_radius = |side: &mut dyn Iterator<Item = (f64, f64)>| {
+        let points: Vec<(f64, f64)> = side.collect();
+        let k = points
+            .windows(2)
+            .position(|w| w[0].1 >= 0.5 * centre_w && w[1].1 < 0.5 * centre_w)
+            .unwrap();
+        let ((x0, w0), (x1, w1)) = (points[k], points[k + 1]);
+        x0 + (w0 - 0.5 * centre_w) / (w0 - w1) * (x1 - x0)
+    };
+    let middle = grid.n[0] / 2;
+    let right = half_radius(&mut across[middle..].iter().copied());
+    let left = half_radius(&mut across[..middle].iter().rev().copied());
+    let wake_radius = 0.5 * (left + right);
+    eprintln!(
+        "actuator disc: wake radius {wake_radius:.3} R two radii below (half-downwash), momentum theory {:.3} R",
+        1.0 / 2f64.sqrt()
+    );
+    // Momentum theory is inviscid; this disc is at Re 200 on its diameter and its momentum is spread over two
+    // cells, so its wake mixes with the air around it and can only be wider: from R / √2 to 15 % more.
+    let theory = 1.0 / 2f64.sqrt();
+    assert!(
+        wake_radius > 0.98 * theory && wake_radius < 1.15 * theory,
+        "wake radius {wake_radius}"
+    );
+    record(
+        "actuator_disc_wake",
+        "x_over_r,w_over_vh",
+        across
+            .iter()
+            .enumerate()
+            .map(|(a, (_, w))| format!("{},{}", grid.centre(a + 1, 1, 1)[0] / radius, w / v_h)),
+    );
     eprintln!(
         "actuator disc: induced velocity {v_disc:.3} m/s against momentum theory {v_h:.3} ({:+.1} %)",
         100.0 * (v_disc / v_h - 1.0)

@@ -283,7 +283,13 @@ impl Study {
             let start = done
                 .as_ref()
                 .map_or_else(|| self.parameter_values(), |d| d.outcome.x.clone());
-            let mut stage = match self.optimize_from(&start, fidelity, sink, cancel) {
+            // The flights of an earlier stage are told apart by their fidelity ("optimized_bet").
+            let suffix = if index + 1 < stages.len() {
+                format!("_{}", fidelity.key())
+            } else {
+                String::new()
+            };
+            let mut stage = match self.optimize_from(&start, fidelity, &suffix, sink, cancel) {
                 Ok(stage) => stage,
                 // Stopped before this stage's start was flown: the result is the stage before.
                 Err(_) if done.is_some() && cancel.load(Ordering::Relaxed) => break,
@@ -295,11 +301,13 @@ impl Study {
         Ok(done.expect("a plan has a stage"))
     }
 
-    /// One stage: optimizes from `start` with flights at `fidelity`.
+    /// One stage: optimizes from `start` with flights at `fidelity`; its two flights are labelled "initial" and
+    /// "optimized", followed by `suffix`.
     fn optimize_from(
         &self,
         start: &[f64],
         fidelity: Fidelity,
+        suffix: &str,
         sink: &mut dyn Sink,
         cancel: &AtomicBool,
     ) -> Result<Optimization> {
@@ -325,13 +333,19 @@ impl Study {
         // The two flights of the result are flown whole, even after a stop.
         let fly_whole = AtomicBool::new(false);
         let initial = self.fly(
-            "initial",
+            &format!("initial{suffix}"),
             &self.parameter_values(),
             fidelity,
             sink,
             &fly_whole,
         )?;
-        let optimized = self.fly("optimized", &outcome.x, fidelity, sink, &fly_whole)?;
+        let optimized = self.fly(
+            &format!("optimized{suffix}"),
+            &outcome.x,
+            fidelity,
+            sink,
+            &fly_whole,
+        )?;
         let optimization = Optimization {
             fidelity,
             outcome,

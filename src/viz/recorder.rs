@@ -210,9 +210,12 @@ impl Log {
 
     fn flight_started(&mut self, label: &str) {
         self.flush_series();
+        // An earlier stage's flights ("optimized_bet") in lighter or other colours than the result's.
         let color = match label {
             "initial" => Color::from_rgb(150, 150, 150),
             "optimized" => Color::from_rgb(220, 60, 60),
+            l if l.starts_with("initial") => Color::from_rgb(200, 200, 200),
+            l if l.starts_with("optimized") => Color::from_rgb(230, 150, 40),
             _ => Color::from_rgb(40, 120, 220),
         };
         let r = self.rotor.spec.radius_m as f32;
@@ -293,8 +296,8 @@ impl Log {
         let pose = due(&mut f.next_pose, POSE_INTERVAL_S);
         let path = due(&mut f.next_path, PATH_INTERVAL_S);
         let field = due(&mut f.next_field, FIELD_INTERVAL_S);
-        // The disc fields show the flight of interest: a simulation's, or the optimized one (not the start).
-        let field = field && f.label != "initial";
+        // The disc fields show the flight of interest: a simulation's, or the result's optimum.
+        let field = field && matches!(f.label.as_str(), "simulation" | "optimized");
         if f.last_send.elapsed() >= SEND_INTERVAL {
             self.flush_series();
         }
