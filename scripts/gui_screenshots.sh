@@ -72,6 +72,7 @@ sleep "${OPTIMIZE_WAIT:-8}"
 close_window
 
 open_window presets/classic.toml
+xdotool key ctrl+1 # the editor (the window reopens on the tab it was closed on)
 shot workbench_editor
 xdotool key F6 # Optimize; the window shows the results when it ends (about 2 s here)
 shot workbench_results "${OPTIMIZE_WAIT:-8}"

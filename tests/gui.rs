@@ -164,7 +164,7 @@ fn optimizing_improves_the_objective_and_the_table_shows_it() {
     // The comparison pairs the start and the optimum.
     h.get_by_label("Compare").click();
     h.run_ok();
-    for flight in ["start 1", "optimized 1"] {
+    for flight in ["start 1 (BET)", "optimized 1 (BET)"] {
         assert!(
             h.query_all_by_label(flight).count() >= 1,
             "{flight} is listed"

@@ -209,17 +209,12 @@ impl Workbench {
             Rerun::File(path) => Some(Target::File(path.clone())),
         };
         self.error = None;
+        let plan = self.memory.fidelity;
         self.status = match kind {
-            Kind::Simulate => "simulating…".into(),
-            Kind::Optimize => "optimizing…".into(),
+            Kind::Simulate => format!("simulating ({})…", plan.last().name()),
+            Kind::Optimize => format!("optimizing ({})…", plan.name()),
         };
-        self.job = Some(Job::start(
-            kind,
-            Arc::new(doc.study()),
-            self.memory.fidelity,
-            record,
-            ctx,
-        ));
+        self.job = Some(Job::start(kind, Arc::new(doc.study()), plan, record, ctx));
     }
 
     pub fn stop(&mut self) {
