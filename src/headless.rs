@@ -8,7 +8,7 @@ use crate::model::Aircraft;
 use crate::model::rotor::RotorCondition;
 use crate::optim::Event;
 use crate::output::{self, prepare_dir, write_atomic, write_json};
-use crate::study::optimize::{Axis, FidelityPlan, Optimization};
+use crate::study::optimize::{Axis, FidelityPlan, Optimization, stage_flight_name};
 use crate::study::{self, Evaluation, Fidelity, Study, trim};
 use crate::viz::colormap::{FLOW_SPEED, FieldScale, field_png};
 use crate::viz::recorder::{Recorder, Target};
@@ -329,15 +329,12 @@ pub fn write_simulation(
 /// The files of an optimization: the two trajectories of its result, those of the stages before it (a
 /// multi-fidelity study's BET stage: `trajectory_initial_bet.csv`, ...), then result.json.
 pub fn write_optimization(out: &Path, study: &Study, result: &Optimization) -> Result<()> {
-    for stage in result.stages() {
-        let suffix = if std::ptr::eq(stage, result) {
-            String::new()
-        } else {
-            format!("_{}", stage.fidelity.key())
-        };
+    let stages = result.stages();
+    for (k, stage) in stages.iter().enumerate() {
         for (name, eval) in [("initial", &stage.initial), ("optimized", &stage.optimized)] {
+            let name = stage_flight_name(name, stage.fidelity, k + 1 < stages.len());
             write_atomic(
-                &out.join(format!("trajectory_{name}{suffix}.csv")),
+                &out.join(format!("trajectory_{name}.csv")),
                 output::trajectory_csv(&eval.trajectory).as_bytes(),
             )?;
         }

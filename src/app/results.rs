@@ -130,9 +130,10 @@ impl Results {
         self.runs += 1;
         let n = self.runs;
         let mut history = Vec::new();
-        for stage in optimization.stages() {
+        let stages = optimization.stages();
+        for (k, stage) in stages.iter().enumerate() {
             let fidelity = stage.fidelity.name();
-            if !std::ptr::eq(stage, optimization.as_ref()) {
+            if k + 1 < stages.len() {
                 let name = format!("optimized {n}, {fidelity} stage");
                 self.keep(name, &study, stage.optimized.clone());
             }

@@ -196,6 +196,16 @@ impl Optimization {
     }
 }
 
+/// The name of a stage's flight `name` ("initial", "optimized"): an earlier stage's carries its fidelity
+/// ("optimized_bet"), so that its flights and files stand apart from the result's.
+pub fn stage_flight_name(name: &str, fidelity: Fidelity, earlier: bool) -> String {
+    if earlier {
+        format!("{name}_{}", fidelity.key())
+    } else {
+        name.to_string()
+    }
+}
+
 /// One swept parameter and its values.
 #[derive(Debug, Clone)]
 pub struct Axis {
@@ -283,13 +293,8 @@ impl Study {
             let start = done
                 .as_ref()
                 .map_or_else(|| self.parameter_values(), |d| d.outcome.x.clone());
-            // The flights of an earlier stage are told apart by their fidelity ("optimized_bet").
-            let suffix = if index + 1 < stages.len() {
-                format!("_{}", fidelity.key())
-            } else {
-                String::new()
-            };
-            let mut stage = match self.optimize_from(&start, fidelity, &suffix, sink, cancel) {
+            let earlier = index + 1 < stages.len();
+            let mut stage = match self.optimize_from(&start, fidelity, earlier, sink, cancel) {
                 Ok(stage) => stage,
                 // Stopped before this stage's start was flown: the result is the stage before.
                 Err(_) if done.is_some() && cancel.load(Ordering::Relaxed) => break,
@@ -301,13 +306,13 @@ impl Study {
         Ok(done.expect("a plan has a stage"))
     }
 
-    /// One stage: optimizes from `start` with flights at `fidelity`; its two flights are labelled "initial" and
-    /// "optimized", followed by `suffix`.
+    /// One stage: optimizes from `start` with flights at `fidelity`; its two flights are named by
+    /// `stage_flight_name`, `earlier` when a stage comes after it.
     fn optimize_from(
         &self,
         start: &[f64],
         fidelity: Fidelity,
-        suffix: &str,
+        earlier: bool,
         sink: &mut dyn Sink,
         cancel: &AtomicBool,
     ) -> Result<Optimization> {
@@ -333,14 +338,14 @@ impl Study {
         // The two flights of the result are flown whole, even after a stop.
         let fly_whole = AtomicBool::new(false);
         let initial = self.fly(
-            &format!("initial{suffix}"),
+            &stage_flight_name("initial", fidelity, earlier),
             &self.parameter_values(),
             fidelity,
             sink,
             &fly_whole,
         )?;
         let optimized = self.fly(
-            &format!("optimized{suffix}"),
+            &stage_flight_name("optimized", fidelity, earlier),
             &outcome.x,
             fidelity,
             sink,
