@@ -146,7 +146,11 @@ impl Flow {
             self.project(alpha * dt);
             self.time += alpha * dt;
         }
-        if !self.u.iter().all(|f| f.data.iter().all(|v| v.is_finite())) {
+        if !self
+            .u
+            .iter()
+            .all(|f| f.data.par_iter().all(|v| v.is_finite()))
+        {
             return Err(format!(
                 "the flow diverged at t = {:.4} s: reduce the time step or refine the grid",
                 self.time
@@ -204,6 +208,7 @@ impl Flow {
         let h = g.h;
         {
             let u = &self.u;
+            let scale = 1.0 / (h * tau);
             let rhs = self.poisson.rhs_mut();
             rhs.par_chunks_mut(nx * ny)
                 .enumerate()
@@ -214,21 +219,25 @@ impl Flow {
                             let div: f64 = (0..3)
                                 .map(|c| u[c].data[n] - u[c].data[n - u[c].stride(c)])
                                 .sum();
-                            layer[i + nx * j] = div / (h * tau);
+                            layer[i + nx * j] = div * scale;
                         }
                     }
                 });
         }
         self.poisson.solve();
         let solution = self.poisson.solution();
-        let p = &mut self.p;
-        for k in 0..g.n[2] {
-            for j in 0..ny {
-                for i in 0..nx {
-                    p.set(i + 1, j + 1, k + 1, solution[i + nx * (j + ny * k)]);
+        let dims = self.p.dims;
+        self.p
+            .data
+            .par_chunks_mut(dims[0] * dims[1])
+            .skip(1)
+            .zip(solution.par_chunks(nx * ny))
+            .for_each(|(layer, solved)| {
+                for (j, row) in solved.chunks(nx).enumerate() {
+                    let start = 1 + dims[0] * (j + 1);
+                    layer[start..start + nx].copy_from_slice(row);
                 }
-            }
-        }
+            });
         self.boundaries.fill_pressure(&g, &mut self.p);
         for c in 0..3 {
             let (first, last) = self.boundaries.projected_faces(&g, c);
@@ -264,7 +273,8 @@ impl Flow {
         let h = g.h;
         let u = &self.u;
         let dims = self.eddy.dims;
-        let scale = (cs * h).powi(2);
+        // (C_s h)² |S|, with the gradients below taken times h.
+        let scale = cs * cs * h;
         self.eddy
             .data
             .par_chunks_mut(dims[0] * dims[1])
@@ -276,24 +286,23 @@ impl Flow {
                 for j in 1..=g.n[1] {
                     for i in 1..=g.n[0] {
                         let n = u[0].index(i, j, k);
-                        // ∂u_c/∂x_d at the centre: the face difference for c = d, else the average of the four
+                        // h ∂u_c/∂x_d at the centre: the face difference for c = d, else the average of the four
                         // edge differences around the centre.
                         let grad = |c: usize, d: usize| {
-                            let f = &u[c];
-                            let (sc, sd) = (f.stride(c), f.stride(d));
+                            let f = &u[c].data;
+                            let (sc, sd) = (u[c].stride(c), u[c].stride(d));
                             if c == d {
-                                return (f.data[n] - f.data[n - sc]) / h;
+                                return f[n] - f[n - sc];
                             }
-                            let face = |m: usize| (f.data[m + sd] - f.data[m - sd]) / (2.0 * h);
-                            0.5 * (face(n) + face(n - sc))
+                            0.25 * ((f[n + sd] - f[n - sd]) + (f[n - sc + sd] - f[n - sc - sd]))
                         };
-                        let mut s2 = 0.0;
-                        for c in 0..3 {
-                            for d in 0..3 {
-                                let s = 0.5 * (grad(c, d) + grad(d, c));
-                                s2 += s * s;
-                            }
-                        }
+                        let shear = |c: usize, d: usize| 0.5 * (grad(c, d) + grad(d, c));
+                        let (s00, s11, s22) = (grad(0, 0), grad(1, 1), grad(2, 2));
+                        let (s01, s02, s12) = (shear(0, 1), shear(0, 2), shear(1, 2));
+                        let s2 = s00 * s00
+                            + s11 * s11
+                            + s22 * s22
+                            + 2.0 * (s01 * s01 + s02 * s02 + s12 * s12);
                         layer[i + dims[0] * j] = scale * (2.0 * s2).sqrt();
                     }
                 }
@@ -304,94 +313,153 @@ impl Flow {
     /// The right-hand side of the momentum equation of component `c` at its unknown faces: −∇·(u u_c), the
     /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force.
     /// `TURBULENT` adds the eddy viscosity (a constant, so that the laminar loop does not test it).
+    /// Each row of faces is summed in one pass per direction: simple loops that the compiler vectorizes.
     fn momentum_rhs<const TURBULENT: bool>(&mut self, c: usize) {
         let g = self.grid;
-        let h = g.h;
         let (first, last) = self.boundaries.interior_faces(&g, c);
-        let (u, force, eddy, nu) = (&self.u, &self.force[c], &self.eddy, self.viscosity);
+        let (u, force, eddy) = (&self.u, &self.force[c], &self.eddy);
+        let stencil = Stencil::<TURBULENT> {
+            inv_h: 1.0 / g.h,
+            nu: self.viscosity,
+            eddy: &eddy.data,
+        };
         let fc = &u[c];
         let dims = fc.dims;
         let sc = fc.stride(c);
         assert!(first >= 1 && last <= g.n[c]);
         assert!(u.iter().chain([force, eddy]).all(|f| f.dims == g.padded()));
+        let range = |d: usize| {
+            if d == c {
+                first..last + 1
+            } else {
+                1..g.n[d] + 1
+            }
+        };
         self.rhs[c]
             .data
             .par_chunks_mut(dims[0] * dims[1])
             .enumerate()
             .for_each(|(k, layer)| {
-                let k_range = if c == 2 { first..=last } else { 1..=g.n[2] };
-                if !k_range.contains(&k) {
+                if !range(2).contains(&k) {
                     return;
                 }
-                let range = |d: usize| if d == c { first..=last } else { 1..=g.n[d] };
-                // SAFETY: (i, j, k) runs over interior faces (checked above: `first` >= 1, `last` <= n), and
-                // every read is at most one stride from it along each direction, inside the padded arrays,
-                // which all have the grid's padded dimensions.
-                unsafe {
-                    for j in range(1) {
-                        let base = fc.index(0, j, k);
-                        for i in range(0) {
-                            let n = base + i;
-                            // The eddy viscosity at a cell centre and on the edge between the c-face and its
-                            // neighbour along d (the four cells around it).
-                            let nu_cell = |m: usize| {
-                                if TURBULENT {
-                                    nu + at(&eddy.data, m)
-                                } else {
-                                    nu
-                                }
-                            };
-                            let mut total = at(&force.data, n);
-                            for (d, fd) in u.iter().enumerate() {
-                                let sd = fd.stride(d);
-                                if d == c {
-                                    let centre_plus =
-                                        0.5 * (at(&fc.data, n + sc) + at(&fc.data, n));
-                                    let centre_minus =
-                                        0.5 * (at(&fc.data, n) + at(&fc.data, n - sc));
-                                    let advection = (centre_plus * centre_plus
-                                        - centre_minus * centre_minus)
-                                        / h;
-                                    let tau_plus = 2.0
-                                        * nu_cell(n + sc)
-                                        * (at(&fc.data, n + sc) - at(&fc.data, n))
-                                        / h;
-                                    let tau_minus =
-                                        2.0 * nu_cell(n) * (at(&fc.data, n) - at(&fc.data, n - sc))
-                                            / h;
-                                    total += (tau_plus - tau_minus) / h - advection;
-                                } else {
-                                    let ud_plus = 0.5 * (at(&fd.data, n) + at(&fd.data, n + sc));
-                                    let uc_plus = 0.5 * (at(&fc.data, n) + at(&fc.data, n + sd));
-                                    let ud_minus =
-                                        0.5 * (at(&fd.data, n - sd) + at(&fd.data, n - sd + sc));
-                                    let uc_minus = 0.5 * (at(&fc.data, n) + at(&fc.data, n - sd));
-                                    let advection = (ud_plus * uc_plus - ud_minus * uc_minus) / h;
-                                    let edge = |m: usize| {
-                                        if !TURBULENT {
-                                            nu
-                                        } else {
-                                            0.25 * (nu_cell(m)
-                                                + nu_cell(m + sc)
-                                                + nu_cell(m + sd)
-                                                + nu_cell(m + sc + sd))
-                                        }
-                                    };
-                                    let tau_plus = edge(n)
-                                        * ((at(&fc.data, n + sd) - at(&fc.data, n)) / h
-                                            + (at(&fd.data, n + sc) - at(&fd.data, n)) / h);
-                                    let tau_minus = edge(n - sd)
-                                        * ((at(&fc.data, n) - at(&fc.data, n - sd)) / h
-                                            + (at(&fd.data, n - sd + sc) - at(&fd.data, n - sd))
-                                                / h);
-                                    total += (tau_plus - tau_minus) / h - advection;
-                                }
+                let columns = range(0);
+                for j in range(1) {
+                    let start = fc.index(columns.start, j, k);
+                    let row = &mut layer[dims[0] * j..][columns.clone()];
+                    row.copy_from_slice(&force.data[start..start + row.len()]);
+                    // SAFETY: the row's faces are interior (checked above: `first` >= 1, `last` <= n), and every
+                    // read is at most one stride from them along each direction, inside the padded arrays, which
+                    // all have the grid's padded dimensions.
+                    unsafe {
+                        for (d, fd) in u.iter().enumerate() {
+                            if d == c {
+                                stencil.add_along(row, &fc.data, start, sc);
+                            } else {
+                                stencil.add_across(
+                                    row,
+                                    &fc.data,
+                                    &fd.data,
+                                    start,
+                                    sc,
+                                    fd.stride(d),
+                                );
                             }
-                            layer[i + dims[0] * j] = total;
                         }
                     }
                 }
             });
+    }
+}
+
+/// The momentum stencil's constants.
+struct Stencil<'a, const TURBULENT: bool> {
+    /// 1/h: the loop multiplies, because division is several times slower.
+    inv_h: f64,
+    /// The molecular viscosity [m²/s].
+    nu: f64,
+    /// The eddy viscosity at the cell centres (read only when `TURBULENT`).
+    eddy: &'a [f64],
+}
+
+impl<const TURBULENT: bool> Stencil<'_, TURBULENT> {
+    /// The effective viscosity at cell centre `m`.
+    #[inline(always)]
+    unsafe fn nu_cell(&self, m: usize) -> f64 {
+        if TURBULENT {
+            // SAFETY: the caller's contract.
+            self.nu + unsafe { at(self.eddy, m) }
+        } else {
+            self.nu
+        }
+    }
+
+    /// Adds to each face of `row` (the c-faces from index `start` on) the advection and the viscous stress along
+    /// its own direction, whose stride is `sc`.
+    ///
+    /// # Safety
+    /// Every face of the row, one stride `sc` either way, is inside `fc` and the eddy viscosity.
+    #[inline(always)]
+    unsafe fn add_along(&self, row: &mut [f64], fc: &[f64], start: usize, sc: usize) {
+        let inv_h = self.inv_h;
+        for (i, total) in row.iter_mut().enumerate() {
+            let n = start + i;
+            // SAFETY: the caller's contract.
+            unsafe {
+                let (minus, centre, plus) = (at(fc, n - sc), at(fc, n), at(fc, n + sc));
+                let centre_plus = 0.5 * (plus + centre);
+                let centre_minus = 0.5 * (centre + minus);
+                let advection = centre_plus * centre_plus - centre_minus * centre_minus;
+                let stress = 2.0
+                    * (self.nu_cell(n + sc) * (plus - centre) - self.nu_cell(n) * (centre - minus));
+                *total += (stress * inv_h - advection) * inv_h;
+            }
+        }
+    }
+
+    /// Adds to each face of `row` the advection of u_c by u_d and the shear stress across direction d (stride
+    /// `sd`), the stress on the edges between the c-face and its neighbours along d.
+    ///
+    /// # Safety
+    /// Every face of the row, one stride `sc` and one `sd` either way, is inside `fc`, `fd` and the eddy
+    /// viscosity.
+    #[inline(always)]
+    unsafe fn add_across(
+        &self,
+        row: &mut [f64],
+        fc: &[f64],
+        fd: &[f64],
+        start: usize,
+        sc: usize,
+        sd: usize,
+    ) {
+        let inv_h = self.inv_h;
+        // The viscosity on the edge whose four cells start at centre m.
+        // SAFETY: the caller's contract.
+        let edge = |m: usize| unsafe {
+            if TURBULENT {
+                0.25 * (self.nu_cell(m)
+                    + self.nu_cell(m + sc)
+                    + self.nu_cell(m + sd)
+                    + self.nu_cell(m + sc + sd))
+            } else {
+                self.nu
+            }
+        };
+        for (i, total) in row.iter_mut().enumerate() {
+            let n = start + i;
+            // SAFETY: the caller's contract.
+            unsafe {
+                let (uc, uc_up, uc_down) = (at(fc, n), at(fc, n + sd), at(fc, n - sd));
+                let (ud, ud_next) = (at(fd, n), at(fd, n + sc));
+                let (ud_down, ud_down_next) = (at(fd, n - sd), at(fd, n - sd + sc));
+                let advection = 0.25
+                    * ((ud + ud_next) * (uc + uc_up) - (ud_down + ud_down_next) * (uc + uc_down));
+                let stress = edge(n) * ((uc_up - uc) + (ud_next - ud))
+                    - edge(n - sd) * ((uc - uc_down) + (ud_down_next - ud_down));
+                *total += (stress * inv_h - advection) * inv_h;
+            }
+        }
     }
 }
 
