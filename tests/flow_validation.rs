@@ -500,30 +500,24 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
 /// that goes wrong, not the model difference, which the note reports.
 #[test]
 fn both_takeoffs_fly_coupled_to_the_flow() {
-    use gyrolab::study::Study;
+    use gyrolab::study::{Fidelity, Study};
     use std::sync::atomic::AtomicBool;
     for preset in ["presets/classic.toml", "presets/jump.toml"] {
         let study = Study::load(std::path::Path::new(preset)).unwrap();
         let params = study.parameter_values();
         let go = AtomicBool::new(false);
-        let bet = study
-            .fly(
-                "bet",
-                &params,
-                gyrolab::study::Fidelity::Bet,
-                &mut |_: &gyrolab::events::RunEvent| {},
-                &go,
-            )
-            .unwrap();
-        let cfd = study
-            .fly(
-                "cfd",
-                &params,
-                gyrolab::study::Fidelity::Cfd,
-                &mut |_: &gyrolab::events::RunEvent| {},
-                &go,
-            )
-            .unwrap();
+        let fly = |fidelity: Fidelity| {
+            study
+                .fly(
+                    fidelity.key(),
+                    &params,
+                    fidelity,
+                    &mut |_: &gyrolab::events::RunEvent| {},
+                    &go,
+                )
+                .unwrap()
+        };
+        let (bet, cfd) = (fly(Fidelity::Bet), fly(Fidelity::Cfd));
         let (tb, tc) = (&bet.trajectory, &cfd.trajectory);
         let (lb, lc) = (tb.liftoff.unwrap(), tc.liftoff.unwrap());
         eprintln!(
