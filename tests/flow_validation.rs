@@ -324,6 +324,32 @@ fn hovering_actuator_disc_follows_momentum_theory() {
     assert!((v_disc / v_h - 1.0).abs() < 0.05, "{v_disc}");
 }
 
+/// The rotor held at `condition` as virtual blades in a box with `settings`, its loads averaged over
+/// `averaging_crossings` box-crossing times after 1.3, and the BET model's steady loads there: (flow, BET).
+fn held_in_flow(
+    ac: &gyrolab::model::Aircraft,
+    condition: &gyrolab::model::rotor::RotorCondition,
+    settings: &gyrolab::flow::rotor_flow::FlowSettings,
+    averaging_crossings: f64,
+) -> (
+    gyrolab::model::rotor::RotorLoads,
+    gyrolab::model::rotor::RotorLoads,
+) {
+    let (bet, induced) = ac.rotor.steady(condition);
+    let mut case =
+        gyrolab::flow::rotor_flow::RotorFlow::new(&ac.rotor, &ac.air, condition, settings).unwrap();
+    let crossing = case.crossing_time(induced);
+    let cfd = case
+        .averaged(
+            condition.omega,
+            condition.collective,
+            1.3 * crossing,
+            averaging_crossings * crossing,
+        )
+        .unwrap();
+    (cfd, bet)
+}
+
 /// The G600 rotor as virtual blades in the flow (default grid: 6 cells per radius) and the BET model at the same
 /// condition: the same section tables and flap balance, but the flow solver's own induced velocity instead of
 /// uniform momentum inflow.
@@ -337,7 +363,7 @@ fn virtual_blades_and_bet(
     gyrolab::model::rotor::RotorLoads,
     gyrolab::model::rotor::RotorLoads,
 ) {
-    use gyrolab::flow::rotor_flow::{FlowSettings, RotorFlow};
+    use gyrolab::flow::rotor_flow::FlowSettings;
     use gyrolab::model::rotor::RotorCondition;
     let ac =
         gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
@@ -348,18 +374,7 @@ fn virtual_blades_and_bet(
         velocity: [airspeed, 0.0],
         height: 1000.0,
     };
-    let (bet, induced) = ac.rotor.steady(&condition);
-    let mut case =
-        RotorFlow::new(&ac.rotor, &ac.air, &condition, &FlowSettings::default()).unwrap();
-    let crossing = case.crossing_time(induced);
-    let cfd = case
-        .averaged(
-            condition.omega,
-            condition.collective,
-            1.3 * crossing,
-            0.7 * crossing,
-        )
-        .unwrap();
+    let (cfd, bet) = held_in_flow(&ac, &condition, &FlowSettings::default(), 0.7);
     record(
         name,
         "quantity,virtual_blades,bet",
@@ -635,7 +650,7 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
 #[test]
 #[ignore]
 fn a_rotor_in_ground_effect_falls_between_cheeseman_bennett_and_hayden() {
-    use gyrolab::flow::rotor_flow::{FlowSettings, RotorFlow};
+    use gyrolab::flow::rotor_flow::FlowSettings;
     use gyrolab::model::rotor::RotorCondition;
     let ac =
         gyrolab::study::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
@@ -659,18 +674,7 @@ fn a_rotor_in_ground_effect_falls_between_cheeseman_bennett_and_hayden() {
                 velocity: [0.0, 0.0],
                 height: zr * radius,
             };
-            let (bet, induced) = ac.rotor.steady(&condition);
-            let mut case = RotorFlow::new(&ac.rotor, &ac.air, &condition, &settings).unwrap();
-            let crossing = case.crossing_time(induced);
-            let cfd = case
-                .averaged(
-                    condition.omega,
-                    condition.collective,
-                    1.3 * crossing,
-                    2.5 * crossing,
-                )
-                .unwrap();
-            (cfd, bet)
+            held_in_flow(&ac, &condition, &settings, 2.5)
         })
         .collect();
     let (free, free_bet) = &loads[3];
