@@ -46,8 +46,9 @@ pub struct Preview {
     pub latest: Option<Flown>,
     /// From the edit to the first frame that shows its flight.
     pub latency: Option<Duration>,
-    /// Parameters asked for and not yet shown.
-    pending: Option<Vec<f64>>,
+    /// Whether the newest request's flight has not arrived yet. An id, not the parameters: a change of the
+    /// conditions or the aircraft asks again for the same parameters.
+    pending: bool,
 }
 
 impl Preview {
@@ -77,7 +78,7 @@ impl Preview {
             ctx: ctx.clone(),
         });
         wake.notify_one();
-        self.pending = Some(params.to_vec());
+        self.pending = true;
     }
 
     /// Takes the flights that arrived (a flight that finishes after a newer one is dropped); returns whether
@@ -91,8 +92,8 @@ impl Preview {
             if self.latest.as_ref().is_some_and(|l| l.id > flown.id) {
                 continue;
             }
-            if self.pending.as_ref() == Some(&flown.params) {
-                self.pending = None;
+            if flown.id == self.asked {
+                self.pending = false;
             }
             self.latency = Some(flown.asked.elapsed());
             self.latest = Some(flown);
@@ -103,7 +104,7 @@ impl Preview {
 
     /// Whether a requested flight has not arrived yet.
     pub fn is_busy(&self) -> bool {
-        self.pending.is_some()
+        self.pending
     }
 }
 
