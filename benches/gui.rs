@@ -1,12 +1,13 @@
-//! The workbench's frame time while an optimization runs in the background, and the live preview's latency
-//! after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
+//! The workbench's frame time while an optimization runs in the background and while the playback plays, and
+//! the live preview's latency after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
 //! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
-//! under 16 ms while optimizing, a preview shown within one 60 Hz frame (16 ms) of the edit, a Stop within a
+//! under 16 ms while optimizing, a playback frame under 8 ms, a preview shown within one 60 Hz frame (16 ms) of the edit, a Stop within a
 //! fraction of a second.
 //!
 //! `cargo bench --bench gui` prints the distributions.
 
 use egui_kittest::Harness;
+use gyrolab::app::playback::Layout;
 use gyrolab::app::{Memory, Tab, Workbench};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -114,6 +115,29 @@ fn stop_latencies(preset: &Path, runs: usize) -> Vec<Duration> {
         .collect()
 }
 
+/// Frames of the playback of `preset`'s optimum beside its start (ghost or lanes), played at ×1 from the start
+/// to the end of the flights.
+fn playback_frames(preset: &Path, layout: Layout) -> Vec<Duration> {
+    let mut h = harness(preset);
+    let ctx = h.ctx.clone();
+    h.state_mut()
+        .start(gyrolab::app::jobs::Kind::Optimize, &ctx);
+    while h.state().is_running() {
+        frame(&mut h);
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let w = h.state_mut();
+    w.memory.tab = Tab::Playback;
+    w.playback.layout = layout;
+    w.playback.seek(0.0);
+    w.playback.playing = true;
+    let mut frames = Vec::new();
+    while h.state().playback.playing {
+        frames.push(frame(&mut h));
+    }
+    frames
+}
+
 fn harness(preset: &Path) -> Harness<'static, Workbench> {
     let presets = preset.parent().unwrap();
     let mut app = Workbench::new(Memory::default(), presets);
@@ -142,6 +166,13 @@ fn main() {
         let frames = frames_while_optimizing(&presets.join(preset), tab);
         report(
             &format!("frame while optimizing {preset}, {tab:?} view"),
+            frames,
+        );
+    }
+    for layout in [Layout::Ghost, Layout::Lanes] {
+        let frames = playback_frames(&presets.join("classic.toml"), layout);
+        report(
+            &format!("playback frame, classic.toml, start and optimum, {layout:?}"),
             frames,
         );
     }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
 # screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
-# start and optimized procedures, and the jump takeoff's editor.
+# start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
+# lanes), presenter mode (the window zoomed), and the jump takeoff's editor.
 #
 #   apt-get install xvfb xdotool imagemagick     # the X server, the keyboard, `import`
 #   cargo build --release
@@ -74,8 +75,19 @@ close_window
 open_window presets/classic.toml
 xdotool key ctrl+1 # the editor (the window reopens on the tab it was closed on)
 shot workbench_editor
-xdotool key F6 # Optimize; the window shows the results when it ends (about 2 s here)
-shot workbench_results "${OPTIMIZE_WAIT:-8}"
+xdotool key F6 # Optimize; the window plays the optimum back when it ends (about 2 s here)
+sleep "${OPTIMIZE_WAIT:-8}"
+# The playback held at 10.7 s, the optimum's liftoff: Space pauses, Home rewinds, Shift+Right is 1 s, Right 0.1 s.
+xdotool key space Home
+for _ in $(seq 10); do xdotool key shift+Right; done
+for _ in $(seq 7); do xdotool key Right; done
+shot workbench_playback
+xdotool key ctrl+2 # the results, with the playback's time as their cursor
+shot workbench_results
 xdotool key ctrl+3 # Compare
 shot workbench_compare
+xdotool key ctrl+4 # presenter mode: the playback zoomed ×1.3 (Ctrl +), the start in its own lane
+xdotool key ctrl+plus ctrl+plus ctrl+plus l
+shot workbench_presenter
+xdotool key ctrl+0
 close_window

@@ -6,6 +6,7 @@ use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use gyrolab::app::document::Document;
+use gyrolab::app::playback::Layout;
 use gyrolab::app::results::Latest;
 use gyrolab::app::{Memory, Rerun, Tab, Workbench};
 use gyrolab::control::Curve;
@@ -75,7 +76,13 @@ fn picking_a_scenario_and_simulating_shows_the_flight() {
 
     h.get_by_label("Simulate").click();
     wait_for(&mut h, "the simulation", |w| !w.is_running());
-    assert_eq!(h.state().memory.tab, Tab::Results);
+    assert_eq!(
+        h.state().memory.tab,
+        Tab::Playback,
+        "a run opens its playback"
+    );
+    h.get_by_label("Results").click();
+    h.run_ok();
     let Some(Latest::Simulation { evaluation, .. }) = &h.state().results.latest else {
         panic!("no simulation result: {:?}", h.state().error);
     };
@@ -160,6 +167,14 @@ fn optimizing_improves_the_objective_and_the_table_shows_it() {
     assert!(values.windows(2).all(|w| w[1] >= w[0]), "{values:?}");
     assert!(o.optimized.feasible);
     let optimum = o.optimized.params.clone();
+    // The playback shows the optimum with the start beside it.
+    let w = h.state();
+    assert_eq!(w.memory.tab, Tab::Playback);
+    let name = |i: Option<usize>| i.map(|i| w.results.flights[i].name.clone());
+    assert_eq!(name(w.playback.main).as_deref(), Some("optimized 1 (BET)"));
+    assert_eq!(name(w.playback.other).as_deref(), Some("start 1 (BET)"));
+    h.get_by_label("Results").click();
+    h.run_ok();
     h.get_by_label_contains(&format!("{start:.3} m to {end:.3} m"));
     // The comparison pairs the start and the optimum.
     h.get_by_label("Compare").click();
@@ -356,7 +371,17 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     h.get_by_label("Results").click();
     h.run_ok();
     h.get_by_label("symmetry plane (x right, z up)");
+    // The playback follows the flight under way.
+    h.get_by_label("Playback").click();
+    h.run_ok();
+    wait_for(&mut h, "the flight under way in the playback", |w| {
+        w.playback.t > 0.5 || !w.is_running()
+    });
+    assert!(h.state().is_running(), "the flight is still under way");
+    h.get_by_label("following the flight under way");
     wait_for(&mut h, "the coupled flight", |w| !w.is_running());
+    h.get_by_label("Results").click();
+    h.run_ok();
     let Some(Latest::Simulation {
         evaluation, flow, ..
     }) = &h.state().results.latest
@@ -432,6 +457,8 @@ fn a_multi_fidelity_optimization_goes_on_with_cfd_and_shows_both_stages() {
         o.optimized.objective_m,
         o.optimized.objective_m - o.initial.objective_m
     );
+    h.get_by_label("Results").click();
+    h.run_ok();
     h.get_by_label(&heading);
     h.get_by_label("Compare").click();
     h.run_ok();
@@ -582,4 +609,197 @@ fn flown(study: &gyrolab::study::Study) -> f64 {
         .evaluate(&study.parameter_values())
         .unwrap()
         .objective_m
+}
+
+/// The playback after a simulation: it opens on the flight, playing from the start at the frames' pace; Space pauses,
+/// the arrow keys scrub (0.1 s, with Shift 1 s), Home and End go to the ends. Its time is the cursor of every
+/// plot against time in the results, and a click on one of those plots moves the playback there.
+#[test]
+fn the_playback_plays_scrubs_and_is_the_plots_cursor() {
+    let mut h = workbench();
+    h.get_by_label("Simulate").click();
+    wait_for(&mut h, "the simulation", |w| !w.is_running());
+    assert_eq!(h.state().memory.tab, Tab::Playback);
+    let end = match &h.state().results.latest {
+        Some(Latest::Simulation { evaluation, .. }) => evaluation.trajectory.final_time(),
+        _ => panic!("no simulation: {:?}", h.state().error),
+    };
+    // Playing: each frame moves the time on by the frame's time (capped at 0.1 s), times the speed (×1).
+    assert!(h.state().playback.playing);
+    h.state_mut().playback.seek(0.0);
+    h.run_ok();
+    h.get_by_label("Play").click();
+    h.step();
+    let t0 = h.state().playback.t;
+    let mut frames = 0.0;
+    for _ in 0..5 {
+        h.step();
+        frames += f64::from(h.ctx.input(|i| i.stable_dt)).min(0.1);
+    }
+    let played = h.state().playback.t - t0;
+    assert!(
+        played > 0.0 && (played - frames).abs() < 1e-6,
+        "5 frames of {frames} s played {played} s"
+    );
+    h.key_press(Key::Space);
+    h.run_ok();
+    let paused = h.state().playback.t;
+    assert!(!h.state().playback.playing);
+    h.run_steps(3);
+    assert_eq!(h.state().playback.t, paused, "paused");
+    h.key_press(Key::ArrowRight);
+    h.run_ok();
+    assert!((h.state().playback.t - (paused + 0.1)).abs() < 1e-9);
+    h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+    h.run_ok();
+    assert!((h.state().playback.t - (paused + 1.1)).abs() < 1e-9);
+    h.key_press(Key::End);
+    h.run_ok();
+    assert_eq!(h.state().playback.t, end);
+    h.key_press(Key::Home);
+    h.run_ok();
+    assert_eq!(h.state().playback.t, 0.0);
+
+    // The time cursor: one line on each of the four plots against time.
+    h.state_mut().playback.seek(5.0);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num2);
+    h.run_ok();
+    assert_eq!(h.state().memory.tab, Tab::Results);
+    assert_eq!(h.query_all_by_label("t = 5.00 s").count(), 4);
+    // A click on the height plot moves the playback to the time under the pointer.
+    let title = h.get_by_label("Height H(t)").rect();
+    let at = Pos2::new(title.center().x + 120.0, title.bottom() + 80.0);
+    h.hover_at(at);
+    h.run_ok();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_ok();
+    }
+    let t = h.state().playback.t;
+    assert!(t != 5.0 && (0.0..=end).contains(&t), "clicked to {t}");
+    assert_eq!(
+        h.query_all_by_label(&format!("t = {t:.2} s")).count(),
+        4,
+        "every plot follows the click"
+    );
+}
+
+/// Two flights in the playback: the start as a ghost beside the optimum on one runway, or each in its lane; and
+/// the whole window's zoom (Ctrl +, Ctrl 0), remembered by the next window.
+#[test]
+fn the_playback_shows_two_flights_and_the_window_zooms() {
+    let mut h = workbench();
+    h.get_by_label("Optimize").click();
+    h.step();
+    wait_for(&mut h, "the optimization", |w| !w.is_running());
+    assert_eq!(h.state().memory.tab, Tab::Playback);
+    assert_eq!(h.state().playback.layout, Layout::Ghost);
+    h.get_by_label("lanes").click();
+    h.run_ok();
+    assert_eq!(h.state().playback.layout, Layout::Lanes);
+    h.key_press(Key::L);
+    h.run_ok();
+    assert_eq!(
+        h.state().playback.layout,
+        Layout::Ghost,
+        "L toggles the layout"
+    );
+    let other = h
+        .state()
+        .playback
+        .other
+        .expect("the start beside the optimum");
+    // "with" none: the optimum alone.
+    h.get_by_label("with").click();
+    h.run_ok();
+    h.get_by_label("none").click();
+    h.run_ok();
+    assert_eq!(h.state().playback.other, None);
+    assert!(other < h.state().results.flights.len());
+
+    assert_eq!(h.ctx.zoom_factor(), 1.0);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Plus);
+    h.run_ok();
+    h.run_ok();
+    assert!((h.ctx.zoom_factor() - 1.1).abs() < 1e-6);
+    let memory = h.state().memory.clone();
+    assert_eq!(memory.zoom, Some(h.ctx.zoom_factor()));
+    let mut again = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .build_ui_state(
+            |ui, app: &mut Workbench| app.ui(ui),
+            Workbench::new(memory, &presets()),
+        );
+    again.run_ok();
+    assert!(
+        (again.ctx.zoom_factor() - 1.1).abs() < 1e-6,
+        "the zoom is remembered"
+    );
+    again.key_press_modifiers(Modifiers::COMMAND, Key::Num0);
+    again.run_ok();
+    again.run_ok();
+    assert_eq!(again.ctx.zoom_factor(), 1.0);
+    assert_eq!(again.state().memory.zoom, None);
+}
+
+/// Every plot of the results (after a simulation and after an optimization) and of the comparison: no two lines
+/// share a colour and a line style, every legend entry is its own, and a quantity has the same colour in every
+/// plot it is in.
+#[test]
+fn no_two_lines_of_a_plot_share_colour_and_style() {
+    use gyrolab::app::compare::comparison_figures;
+    use gyrolab::app::plots::Figure;
+    use gyrolab::app::results::{Flight, figures};
+    use std::sync::Arc;
+    let study = Arc::new(gyrolab::load_study(&presets().join("classic.toml")).unwrap());
+    let optimized = study
+        .optimize(
+            gyrolab::study::FidelityPlan::Bet,
+            &mut |_: &gyrolab::study::RunEvent| {},
+            gyrolab::study::Cancel::stop_only(&std::sync::atomic::AtomicBool::new(false)),
+        )
+        .unwrap();
+    let (evaluation, second) = (optimized.initial.clone(), optimized.optimized.clone());
+    let optimization = Latest::Optimization {
+        study: study.clone(),
+        optimization: Box::new(optimized),
+        history: Vec::new(),
+    };
+    let simulation = Latest::Simulation {
+        study: study.clone(),
+        evaluation: evaluation.clone(),
+        fidelity: Fidelity::Bet,
+        flow: Vec::new(),
+    };
+    let flight = |name: &str, evaluation: &gyrolab::study::Evaluation| Flight {
+        name: name.into(),
+        study: study.clone(),
+        evaluation: evaluation.clone(),
+    };
+    let (a, b) = (flight("A", &evaluation), flight("B", &second));
+    let mut all: Vec<Figure> = figures(&simulation);
+    all.extend(figures(&optimization));
+    all.extend(comparison_figures(&a, &b));
+    let mut colours = std::collections::HashMap::new();
+    for figure in &all {
+        for (i, l) in figure.lines.iter().enumerate() {
+            for m in &figure.lines[i + 1..] {
+                assert!(
+                    (l.color, l.style) != (m.color, m.style),
+                    "{}: {} and {} look alike",
+                    figure.title,
+                    l.label,
+                    m.label
+                );
+                assert_ne!(l.label, m.label, "{}", figure.title);
+            }
+            let c = colours.entry((l.quantity, l.role)).or_insert(l.color);
+            assert_eq!(*c, l.color, "{} in {}", l.label, figure.title);
+        }
+    }
 }

@@ -29,9 +29,13 @@ pub enum Action {
     Undo,
     Redo,
     Show(Tab),
+    /// Moves the playback to this flight time [s] (a click on a plot).
+    Seek(f64),
     /// Takes the latest optimum as the draft.
     UseOptimum,
     /// Flies the study with the aircraft preset at this path (once the study is checked with it).
     SwitchAircraft(PathBuf),
+    /// Fills the screen with the window, or gives it back its frame.
+    FullScreen,
     Quit,
 }

@@ -3,7 +3,7 @@
 //! fields in step with the handles, and the preview flight.
 
 use super::document::Document;
-use super::plots::{self, LIMIT, SIMULATION};
+use super::plots::{self, COLLECTIVE, LIMIT, PATH, PROPELLER_PITCH, SHAFT_TILT};
 use super::preview::Preview;
 use crate::control::{Curve, Handle, Procedure};
 use crate::optim::LinearConstraint;
@@ -101,7 +101,11 @@ impl Editor {
                 for (_, h) in handles.iter().filter(|(_, h)| h.ends_ramp) {
                     rate_limit_lines(plot, &procedure, h, view.rate, view.rate_name, view.y_range);
                 }
-                let color = if broken.is_empty() { SIMULATION } else { LIMIT };
+                let own = match curve {
+                    Curve::PhiR => SHAFT_TILT.color,
+                    Curve::Theta0 => COLLECTIVE.color,
+                };
+                let color = if broken.is_empty() { own } else { LIMIT };
                 plot.line(
                     curve_line(&procedure, curve, view.t_end)
                         .color(color)
@@ -447,7 +451,7 @@ fn propeller_plot(ui: &mut egui::Ui, doc: &Document, height: f32) {
                     [t, procedure.controls(t).theta_p.to_degrees()]
                 })
                 .collect();
-            plot.line(Line::new("θ_P", points).color(SIMULATION));
+            plot.line(Line::new("θ_P", points).color(PROPELLER_PITCH.color));
         });
 }
 
@@ -455,25 +459,23 @@ fn propeller_plot(ui: &mut egui::Ui, doc: &Document, height: f32) {
 fn preview_plot(ui: &mut egui::Ui, doc: &Document, preview: &Preview, height: f32) {
     let target = doc.draft.target_distance_m;
     let flight = preview.latest.as_ref().and_then(|f| f.result.as_ref().ok());
-    let series: Vec<plots::Series> = flight
-        .map(|e| plots::Series {
-            name: "preview",
-            trajectory: &e.trajectory,
-            color: SIMULATION,
-        })
-        .into_iter()
-        .collect();
-    plots::flight_plot(ui, "preview path", height, plots::PATH, &series, |plot| {
-        plots::target_line(plot, target);
-        if let Some(e) = flight {
-            plot.points(
-                Points::new(
-                    format!("H(X) = {:.2} m", e.objective_m),
-                    vec![[target, e.objective_m]],
-                )
-                .radius(5.0)
-                .color(LIMIT),
-            );
-        }
-    });
+    ui.strong("Preview: trajectory z(x)");
+    plots::plot("preview path")
+        .height(height)
+        .x_axis_label("x [m]")
+        .y_axis_label(PATH.y_label)
+        .show(ui, |plot| {
+            plots::target_line(plot, target);
+            if let Some(e) = flight {
+                plot.line(plots::line("preview", &e.trajectory, PATH.point).color(PATH.color));
+                plot.points(
+                    Points::new(
+                        format!("H(X) = {:.2} m", e.objective_m),
+                        vec![[target, e.objective_m]],
+                    )
+                    .radius(5.0)
+                    .color(LIMIT),
+                );
+            }
+        });
 }

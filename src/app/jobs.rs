@@ -4,6 +4,7 @@
 use crate::error::panic_message;
 use crate::flow::PlaneField;
 use crate::optim::{Event, IterationRecord};
+use crate::sim::{Sample, Trajectory};
 use crate::study::{
     Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Optimization, RunEvent, Study,
 };
@@ -32,6 +33,8 @@ enum Update {
     FlowPlanes(Vec<PlaneField>),
     /// The position of the flight being flown [m].
     Distance(f64),
+    /// A sample of the simulation being flown, for the playback to follow.
+    Sample(Box<Sample>),
     Stage {
         fidelity: Fidelity,
         index: usize,
@@ -55,7 +58,13 @@ pub struct Progress {
     pub stage: Option<Stage>,
     /// The newest planes of the flow, for a flight flown in it.
     pub flow: Vec<PlaneField>,
+    /// The simulation under way so far, a sample every `LIVE_SPACING_S` (the playback follows it).
+    pub live: Option<Trajectory>,
 }
+
+/// The live flight keeps a sample this far apart at most, so its memory is bounded by the flight's time limit
+/// rather than its step count [s].
+const LIVE_SPACING_S: f64 = 0.02;
 
 /// A stage of an optimization under way.
 #[derive(Debug, Clone)]
@@ -143,6 +152,14 @@ impl Job {
         loop {
             match self.updates.try_recv() {
                 Ok(Update::Distance(x)) => self.progress.distance_m = x,
+                Ok(Update::Sample(sample)) => {
+                    let live = self.progress.live.get_or_insert_with(|| Trajectory {
+                        samples: Vec::new(),
+                        liftoff: None,
+                        target: None,
+                    });
+                    live.samples.push(*sample);
+                }
                 Ok(Update::FlowPlanes(planes)) => self.progress.flow = planes,
                 Ok(Update::Stage {
                     fidelity,
@@ -214,9 +231,16 @@ fn run(
     let mut recording = Recording::open(record, study, &warn)?;
     let result = {
         let mut tee = Recording::sink(&mut recording);
+        let mut last_live = f64::NEG_INFINITY;
         let mut sink = |e: &RunEvent| {
             match e {
-                RunEvent::Sample { sample, .. } => send(Update::Distance(sample.distance())),
+                RunEvent::Sample { sample, .. } => {
+                    send(Update::Distance(sample.distance()));
+                    if kind == Kind::Simulate && sample.t >= last_live + LIVE_SPACING_S {
+                        last_live = sample.t;
+                        send(Update::Sample(Box::new(**sample)));
+                    }
+                }
                 RunEvent::FlowPlanes { planes, .. } => send(Update::FlowPlanes(planes.to_vec())),
                 &RunEvent::StageStarted {
                     fidelity,

@@ -57,11 +57,17 @@ impl MenuBar<'_> {
                     ("Editor  Ctrl+1", Tab::Editor),
                     ("Results  Ctrl+2", Tab::Results),
                     ("Compare  Ctrl+3", Tab::Compare),
+                    ("Playback  Ctrl+4", Tab::Playback),
                 ] {
                     if ui.selectable_label(self.tab == tab, name).clicked() {
                         actions.push(Action::Show(tab));
                         ui.close();
                     }
+                }
+                ui.separator();
+                egui::gui_zoom::zoom_menu_buttons(ui);
+                if menu_item(ui, true, "Full screen  F11") {
+                    actions.push(Action::FullScreen);
                 }
             });
         });

@@ -1,10 +1,11 @@
 //! The workbench window (eframe). [`workbench`] holds its state and applies what the panels report: the menu
 //! bar ([`menu`]), the run bar ([`run_bar`]), the study panel ([`study_panel`]), the procedure editor with its
-//! live preview ([`editor`], [`preview`]), the results and the comparison of flights ([`results`]); each panel
+//! live preview ([`editor`], [`preview`]), the results and the comparison of flights ([`results`]), the takeoff
+//! played back ([`playback`]); each panel
 //! is a struct whose `ui()` returns [`action::Action`]s. Runs go on background threads ([`jobs`]).
 
 pub mod action;
-mod compare;
+pub mod compare;
 mod conditions_panel;
 mod dialogs;
 pub mod document;
@@ -12,6 +13,7 @@ pub mod editor;
 mod flow_pictures;
 pub mod jobs;
 mod menu;
+pub mod playback;
 pub mod plots;
 pub mod preview;
 pub mod results;
@@ -35,6 +37,7 @@ pub enum Tab {
     Editor,
     Results,
     Compare,
+    Playback,
 }
 
 /// Where the runs are streamed for the Rerun viewer.
@@ -58,6 +61,8 @@ pub struct Memory {
     pub rerun: Rerun,
     /// The aerodynamics of Simulate (the last of the plan's) and Optimize.
     pub fidelity: FidelityPlan,
+    /// The whole window's scale (View → zoom, Ctrl + / Ctrl - / Ctrl 0); none: 1.
+    pub zoom: Option<f32>,
 }
 
 /// Whether a window can be opened (winit's own test: an X11 or Wayland display is named).

@@ -1,81 +1,319 @@
-//! Plots of flights shared by the editor, the results and the comparison: one flight is one line per plot, in
-//! its own colour, under its own name.
+//! Plots of flights shared by the editor, the results, the comparison and the playback. The rule that makes them
+//! readable at a glance: a quantity has one colour everywhere (Okabe and Ito's colour-blind-safe palette), and the
+//! flights in a plot are told apart by line style (the flight of interest solid, the one it is compared with
+//! dashed and dimmer); every legend entry names both.
 
 use crate::sim::{Sample, Trajectory};
 use egui::Color32;
-use egui_plot::{GridInput, Legend, Line, Plot, PlotPoints, PlotUi, VLine, uniform_grid_spacer};
+use egui_plot::{
+    GridInput, GridMark, Legend, Line, LineStyle, Plot, PlotPoints, PlotUi, Points, VLine,
+    uniform_grid_spacer,
+};
 
-/// Colours of the flights: the start procedure, the optimized one, a single simulation, the second of a
-/// comparison.
-pub const START: Color32 = Color32::from_rgb(100, 160, 230);
-pub const OPTIMIZED: Color32 = Color32::from_rgb(250, 160, 50);
-pub const SIMULATION: Color32 = Color32::from_rgb(120, 200, 120);
-pub const LIMIT: Color32 = Color32::from_rgb(230, 80, 80);
+/// Okabe and Ito's palette (*Color Universal Design*, 2008), the black replaced by a light grey on the dark theme.
+pub mod palette {
+    use egui::Color32;
+    pub const ORANGE: Color32 = Color32::from_rgb(230, 159, 0);
+    pub const SKY_BLUE: Color32 = Color32::from_rgb(86, 180, 233);
+    pub const BLUISH_GREEN: Color32 = Color32::from_rgb(0, 158, 115);
+    pub const YELLOW: Color32 = Color32::from_rgb(240, 228, 66);
+    pub const BLUE: Color32 = Color32::from_rgb(0, 114, 178);
+    pub const VERMILLION: Color32 = Color32::from_rgb(213, 94, 0);
+    pub const REDDISH_PURPLE: Color32 = Color32::from_rgb(204, 121, 167);
+    pub const GREY: Color32 = Color32::from_rgb(200, 200, 200);
+}
+
+/// Limits, broken constraints and the target: the palette's warning colour.
+pub const LIMIT: Color32 = palette::VERMILLION;
+
+/// How a flight is drawn in a plot that shows two: the flight of interest (the optimum, a simulation, the
+/// comparison's flight B) solid, the one it is measured against (the start, flight A) dashed and dimmer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Role {
+    Main,
+    Reference,
+}
+
+impl Role {
+    pub fn style(self) -> LineStyle {
+        match self {
+            Role::Main => LineStyle::Solid,
+            Role::Reference => LineStyle::dashed_loose(),
+        }
+    }
+
+    /// The colour of `quantity` for this flight.
+    pub fn tint(self, color: Color32) -> Color32 {
+        match self {
+            Role::Main => color,
+            Role::Reference => color.gamma_multiply(0.75),
+        }
+    }
+}
 
 /// One flight in a plot.
 pub struct Series<'a> {
     pub name: &'a str,
     pub trajectory: &'a Trajectory,
-    pub color: Color32,
+    pub role: Role,
 }
 
-/// A quantity of a flight against time or distance, with its axis names.
+/// What the horizontal axis of a flight plot is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    Time,
+    Distance,
+}
+
+/// A quantity of a flight against time or distance, with its name, axis label and colour.
 #[derive(Clone, Copy)]
 pub struct Quantity {
-    pub title: &'static str,
-    pub x_label: &'static str,
+    pub name: &'static str,
+    pub axis: Axis,
     pub y_label: &'static str,
+    /// Its unit, the axis label of a plot of several quantities.
+    pub unit: &'static str,
+    pub color: Color32,
     pub point: fn(&Sample) -> [f64; 2],
 }
 
 pub const PATH: Quantity = Quantity {
-    title: "Trajectory z(x)",
-    x_label: "x [m]",
+    name: "z(x)",
+    axis: Axis::Distance,
     y_label: "z [m]",
+    unit: "m",
+    color: palette::SKY_BLUE,
     point: |s| [s.distance(), s.height()],
 };
 pub const HEIGHT: Quantity = Quantity {
-    title: "Height H(t)",
-    x_label: "t [s]",
+    name: "H(t)",
+    axis: Axis::Time,
     y_label: "H [m]",
+    unit: "m",
+    color: palette::SKY_BLUE,
     point: |s| [s.t, s.height()],
 };
 pub const ROTOR_SPEED: Quantity = Quantity {
-    title: "Rotor speed Ω(t)",
-    x_label: "t [s]",
+    name: "Ω",
+    axis: Axis::Time,
     y_label: "Ω [rpm]",
+    unit: "rpm",
+    color: palette::BLUISH_GREEN,
     point: |s| [s.t, s.rotor_rpm()],
 };
 pub const SHAFT_TILT: Quantity = Quantity {
-    title: "Rotor shaft tilt φ_R(t)",
-    x_label: "t [s]",
+    name: "φ_R",
+    axis: Axis::Time,
     y_label: "φ_R [deg]",
+    unit: "deg",
+    color: palette::ORANGE,
     point: |s| [s.t, s.controls.phi_r.to_degrees()],
 };
 pub const COLLECTIVE: Quantity = Quantity {
-    title: "Blade collective θ₀(t)",
-    x_label: "t [s]",
+    name: "θ₀",
+    axis: Axis::Time,
     y_label: "θ₀ [deg]",
+    unit: "deg",
+    color: palette::REDDISH_PURPLE,
     point: |s| [s.t, s.controls.theta0.to_degrees()],
 };
+pub const PROPELLER_PITCH: Quantity = Quantity {
+    name: "θ_P",
+    axis: Axis::Time,
+    y_label: "θ_P [deg]",
+    unit: "deg",
+    color: palette::YELLOW,
+    point: |s| [s.t, s.controls.theta_p.to_degrees()],
+};
+pub const ROTOR_THRUST: Quantity = Quantity {
+    name: "rotor thrust",
+    axis: Axis::Time,
+    y_label: "[kN]",
+    unit: "kN",
+    color: palette::SKY_BLUE,
+    point: |s| [s.t, 1e-3 * s.rotor.thrust],
+};
+pub const PROPELLER_THRUST: Quantity = Quantity {
+    name: "propeller thrust",
+    axis: Axis::Time,
+    y_label: "[kN]",
+    unit: "kN",
+    color: palette::ORANGE,
+    point: |s| [s.t, 1e-3 * s.propeller.thrust],
+};
+pub const GEAR_REACTION: Quantity = Quantity {
+    name: "gear reaction",
+    axis: Axis::Time,
+    y_label: "[kN]",
+    unit: "kN",
+    color: palette::BLUISH_GREEN,
+    point: |s| [s.t, 1e-3 * s.gear_force],
+};
+/// The colour of the objective history H(X) per iteration.
+pub const OBJECTIVE: Color32 = palette::YELLOW;
 
-/// A named number of a sample.
-pub type Reading = (&'static str, fn(&Sample) -> f64);
+/// A plot of one or more quantities of one or two flights: what the results, the comparison and the editor show,
+/// and what the tests check (no two lines of a figure share a colour and a style).
+pub struct Figure<'a> {
+    pub id: &'static str,
+    pub title: &'static str,
+    pub y_label: String,
+    pub axis: Axis,
+    pub lines: Vec<FlightLine<'a>>,
+    /// The target distance, marked on a plot against x.
+    pub target_m: Option<f64>,
+}
 
-/// The forces of a flight, each a line.
-pub const FORCES: [Reading; 3] = [
-    ("rotor thrust", |s| s.rotor.thrust),
-    ("propeller thrust", |s| s.propeller.thrust),
-    ("gear reaction", |s| s.gear_force),
-];
+/// One quantity of one flight.
+pub struct FlightLine<'a> {
+    pub quantity: &'static str,
+    pub label: String,
+    pub color: Color32,
+    pub style: LineStyle,
+    pub trajectory: &'a Trajectory,
+    pub point: fn(&Sample) -> [f64; 2],
+    pub role: Role,
+}
 
-/// A plot with the window's style: grid lines and labels at 1-2-5 steps (egui_plot's default powers of ten
-/// leave a 0-6 kN axis with a single label), a translucent legend.
+impl<'a> Figure<'a> {
+    /// `quantities` (sharing an axis and a unit) of every flight; a legend entry says the quantity and the flight.
+    pub fn new(
+        id: &'static str,
+        title: &'static str,
+        quantities: &[Quantity],
+        flights: &[Series<'a>],
+    ) -> Figure<'a> {
+        let lines = flights
+            .iter()
+            .flat_map(|f| {
+                quantities.iter().map(move |q| FlightLine {
+                    quantity: q.name,
+                    label: if quantities.len() == 1 {
+                        f.name.to_string()
+                    } else {
+                        format!("{} ({})", q.name, f.name)
+                    },
+                    color: f.role.tint(q.color),
+                    style: f.role.style(),
+                    trajectory: f.trajectory,
+                    point: q.point,
+                    role: f.role,
+                })
+            })
+            .collect();
+        Figure {
+            id,
+            title,
+            y_label: match quantities {
+                [one] => one.y_label.to_string(),
+                [first, ..] => format!("[{}]", first.unit),
+                [] => String::new(),
+            },
+            axis: quantities.first().map_or(Axis::Time, |q| q.axis),
+            lines,
+            target_m: None,
+        }
+    }
+
+    pub fn with_target(mut self, target_m: f64) -> Figure<'a> {
+        self.target_m = Some(target_m);
+        self
+    }
+
+    /// Draws the figure with the playback's time cursor; returns the flight time the user clicked, if any.
+    pub fn show(&self, ui: &mut egui::Ui, height: f32, cursor_s: Option<f64>) -> Option<f64> {
+        let mut clicked = None;
+        ui.vertical(|ui| {
+            ui.strong(self.title);
+            let x_label = match self.axis {
+                Axis::Time => "t [s]",
+                Axis::Distance => "x [m]",
+            };
+            let response = plot(self.id)
+                .height(height)
+                .x_axis_label(x_label)
+                .y_axis_label(self.y_label.as_str())
+                .show(ui, |plot| {
+                    for l in &self.lines {
+                        plot.line(
+                            line(l.label.clone(), l.trajectory, l.point)
+                                .color(l.color)
+                                .style(l.style),
+                        );
+                    }
+                    if let Some(x) = self.target_m {
+                        target_line(plot, x);
+                    }
+                    if let Some(t) = cursor_s {
+                        self.cursor(plot, t);
+                    }
+                    plot.response()
+                        .clicked()
+                        .then(|| plot.pointer_coordinate())
+                        .flatten()
+                });
+            if let Some(p) = response.inner {
+                clicked = self.time_at(p.x);
+            }
+        });
+        clicked
+    }
+
+    /// The playback's time on the plot: a vertical line on a plot against time, a dot on each flight's path.
+    fn cursor(&self, plot: &mut PlotUi, t: f64) {
+        match self.axis {
+            Axis::Time => plot.vline(
+                VLine::new(format!("t = {t:.2} s"), t)
+                    .color(palette::GREY)
+                    .width(1.0),
+            ),
+            Axis::Distance => {
+                for l in &self.lines {
+                    if let Some(s) = l.trajectory.sample_at(t) {
+                        plot.points(
+                            Points::new("", vec![(l.point)(s)])
+                                .radius(4.0)
+                                .color(l.color),
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The flight time at a clicked abscissa: itself against time; where the main flight reaches x against x.
+    fn time_at(&self, x: f64) -> Option<f64> {
+        match self.axis {
+            Axis::Time => Some(x.max(0.0)),
+            Axis::Distance => {
+                let main = self.lines.iter().find(|l| l.role == Role::Main)?;
+                main.trajectory
+                    .samples
+                    .iter()
+                    .find(|s| s.distance() >= x)
+                    .or(main.trajectory.samples.last())
+                    .map(|s| s.t)
+            }
+        }
+    }
+}
+
+/// A plot with the window's style: grid lines at 1-2-5 steps (egui_plot's default powers of ten leave a 0-6 kN
+/// axis with a single label), tick labels with as many decimals as their step needs (so that a 4.0-4.5° axis
+/// does not read "4, 4, 4"), a translucent legend.
 pub fn plot(id: impl egui::AsIdSalt) -> Plot<'static> {
     Plot::new(id)
         .legend(Legend::default().background_alpha(0.6))
         .x_grid_spacer(uniform_grid_spacer(one_two_five))
         .y_grid_spacer(uniform_grid_spacer(one_two_five))
+        .x_axis_formatter(|mark, _| tick_label(mark))
+        .y_axis_formatter(|mark, _| tick_label(mark))
+}
+
+/// A tick's value with the decimals its step needs: 0.5 needs one, 2 none.
+pub fn tick_label(mark: GridMark) -> String {
+    let decimals = (-mark.step_size.log10() - 1e-9).ceil().max(0.0) as usize;
+    format!("{:.*}", decimals.min(6), mark.value)
 }
 
 /// Three grid steps from the sequence 1, 2, 5, 10, 20, …: the finest at least the smallest step egui_plot can
@@ -94,37 +332,24 @@ fn one_two_five(input: GridInput) -> [f64; 3] {
     [fine, medium, nice(4.0 * medium)]
 }
 
+/// A quantity of a flight as a line. The inner points of a run of equal values are left out: a constant control
+/// is then one segment, which egui_plot dashes evenly (it restarts the dash pattern on every segment).
 pub fn line(
     name: impl Into<String>,
     t: &Trajectory,
     point: fn(&Sample) -> [f64; 2],
 ) -> Line<'static> {
-    let points: PlotPoints = t.samples.iter().map(point).collect();
-    Line::new(name, points)
-}
-
-/// A titled plot of `quantity` for each flight; `decorate` adds markers (the target distance, limits).
-pub fn flight_plot(
-    ui: &mut egui::Ui,
-    id: &str,
-    height: f32,
-    quantity: Quantity,
-    flights: &[Series],
-    decorate: impl FnOnce(&mut PlotUi),
-) {
-    ui.vertical(|ui| {
-        ui.strong(quantity.title);
-        plot(id)
-            .height(height)
-            .x_axis_label(quantity.x_label)
-            .y_axis_label(quantity.y_label)
-            .show(ui, |plot| {
-                for f in flights {
-                    plot.line(line(f.name, f.trajectory, quantity.point).color(f.color));
-                }
-                decorate(plot);
-            });
-    });
+    let all: Vec<[f64; 2]> = t.samples.iter().map(point).collect();
+    let kept: Vec<[f64; 2]> = all
+        .iter()
+        .enumerate()
+        .filter(|&(i, p)| {
+            let same = |j: Option<&[f64; 2]>| j.is_some_and(|q| q[1] == p[1]);
+            !(i > 0 && same(all.get(i - 1)) && same(all.get(i + 1)))
+        })
+        .map(|(_, p)| *p)
+        .collect();
+    Line::new(name, PlotPoints::from(kept))
 }
 
 /// The target distance as a vertical line (on plots against x).
@@ -132,11 +357,26 @@ pub fn target_line(plot: &mut PlotUi, target_m: f64) {
     plot.vline(
         VLine::new(format!("target X = {target_m:.0} m"), target_m)
             .color(LIMIT)
-            .style(egui_plot::LineStyle::dashed_loose()),
+            .style(LineStyle::dashed_loose()),
     );
 }
 
 /// The height of the plots in a grid of `rows` rows filling the space left.
 pub fn row_height(ui: &egui::Ui, rows: usize, below: f32) -> f32 {
     ((ui.available_height() - below) / rows as f32 - 28.0).max(120.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_never_repeat_a_value() {
+        let label = |value, step_size| tick_label(GridMark { value, step_size });
+        let ticks: Vec<String> = [4.0, 4.5, 5.0].iter().map(|&v| label(v, 0.5)).collect();
+        assert_eq!(ticks, ["4.0", "4.5", "5.0"]);
+        assert_eq!(label(6.0, 2.0), "6");
+        assert_eq!(label(0.02, 0.01), "0.02");
+        assert_eq!(label(200.0, 100.0), "200");
+    }
 }

@@ -3,7 +3,8 @@
 
 use super::flow_pictures::FlowPictures;
 use super::plots::{
-    self, COLLECTIVE, HEIGHT, OPTIMIZED, PATH, ROTOR_SPEED, SHAFT_TILT, START, Series,
+    self, COLLECTIVE, Figure, GEAR_REACTION, HEIGHT, OBJECTIVE, PATH, PROPELLER_THRUST,
+    ROTOR_SPEED, ROTOR_THRUST, Role, SHAFT_TILT, Series,
 };
 use crate::error::Result;
 use crate::flow::PlaneField;
@@ -12,7 +13,7 @@ use crate::output::{
     ResultSet, SIMULATION_FILES, optimization_files, write_optimization, write_simulation,
 };
 use crate::study::{Evaluation, Fidelity, Optimization, Study};
-use egui_plot::{Line, PlotPoints, Points};
+use egui_plot::{Line, Points};
 use std::path::Path;
 use std::sync::Arc;
 
@@ -165,8 +166,14 @@ impl Results {
         }
     }
 
-    /// The latest run's plots and table; `live` is the objective history of an optimization still running.
-    pub fn ui(&mut self, ui: &mut egui::Ui, live: Option<&[IterationRecord]>) {
+    /// The latest run's plots and table; `live` is the objective history of an optimization still running,
+    /// `cursor_s` the playback's time. Returns the flight time the user clicked on a plot.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        live: Option<&[IterationRecord]>,
+        cursor_s: f64,
+    ) -> Option<f64> {
         let flow = match &self.latest {
             Some(Latest::Simulation { flow, .. }) => flow.clone(),
             _ => Vec::new(),
@@ -177,60 +184,21 @@ impl Results {
             } else {
                 ui.label("Run a simulation (F5) or an optimization (F6) to see its results here.");
             }
-            return;
+            return None;
         };
-        let (study, flights, history): (&Study, Vec<Series>, &[IterationRecord]) = match latest {
-            Latest::Simulation {
-                study, evaluation, ..
-            } => (
-                study,
-                vec![Series {
-                    name: "simulation",
-                    trajectory: &evaluation.trajectory,
-                    color: plots::SIMULATION,
-                }],
-                &[],
-            ),
-            Latest::Optimization {
-                study,
-                optimization,
-                history,
-            } => (
-                study,
-                vec![
-                    Series {
-                        name: "start",
-                        trajectory: &optimization.initial.trajectory,
-                        color: START,
-                    },
-                    Series {
-                        name: "optimized",
-                        trajectory: &optimization.optimized.trajectory,
-                        color: OPTIMIZED,
-                    },
-                ],
-                history,
-            ),
+        let history = match latest {
+            Latest::Simulation { .. } => &[][..],
+            Latest::Optimization { history, .. } => history,
         };
         let history = live.unwrap_or(history);
         summary_line(ui, latest);
-        let target = study.setup.target_distance_m;
         let h = plots::row_height(ui, 3, 210.0);
+        let figures = figures(latest);
+        let mut clicked = None;
         ui.columns(2, |cols| {
-            plots::flight_plot(&mut cols[0], "results path", h, PATH, &flights, |p| {
-                plots::target_line(p, target)
-            });
-            plots::flight_plot(&mut cols[1], "results height", h, HEIGHT, &flights, |_| {});
-            plots::flight_plot(
-                &mut cols[0],
-                "results rotor",
-                h,
-                ROTOR_SPEED,
-                &flights,
-                |_| {},
-            );
-            forces_plot(&mut cols[1], &flights, h);
-            controls_plot(&mut cols[0], &flights, h);
+            for (k, figure) in figures.iter().enumerate() {
+                clicked = clicked.or(figure.show(&mut cols[k % 2], h, Some(cursor_s)));
+            }
             // A simulation has no objective history; one flown in the flow shows the flow there instead.
             if flow.is_empty() {
                 objective_plot(&mut cols[1], history, h);
@@ -241,6 +209,7 @@ impl Results {
         egui::ScrollArea::vertical()
             .id_salt("results table")
             .show(ui, |ui| table(ui, latest));
+        clicked
     }
 
     /// The speed on the planes through the hub (0 to 40 m/s, viridis), each cell a square.
@@ -321,59 +290,58 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
     }
 }
 
-fn forces_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
-    ui.vertical(|ui| {
-        ui.strong("Forces");
-        plots::plot("results forces")
-            .height(height)
-            .x_axis_label("t [s]")
-            .y_axis_label("force [kN]")
-            .show(ui, |plot| {
-                let styles = [
-                    egui_plot::LineStyle::Solid,
-                    egui_plot::LineStyle::dashed_loose(),
-                ];
-                for (f, style) in flights.iter().rev().zip(styles) {
-                    for (k, (name, force)) in plots::FORCES.iter().enumerate() {
-                        let points: PlotPoints = f
-                            .trajectory
-                            .samples
-                            .iter()
-                            .map(|s| [s.t, 1e-3 * force(s)])
-                            .collect();
-                        let shade = [1.0, 0.75, 0.5][k];
-                        plot.line(
-                            Line::new(format!("{name} ({})", f.name), points)
-                                .color(f.color.gamma_multiply(shade))
-                                .style(style),
-                        );
-                    }
-                }
-            });
-    });
+/// The flights of a run: the simulation, or the start (the reference) and the optimum.
+pub fn series(latest: &Latest) -> Vec<Series<'_>> {
+    match latest {
+        Latest::Simulation { evaluation, .. } => vec![Series {
+            name: "simulation",
+            trajectory: &evaluation.trajectory,
+            role: Role::Main,
+        }],
+        Latest::Optimization { optimization, .. } => vec![
+            Series {
+                name: "start",
+                trajectory: &optimization.initial.trajectory,
+                role: Role::Reference,
+            },
+            Series {
+                name: "optimized",
+                trajectory: &optimization.optimized.trajectory,
+                role: Role::Main,
+            },
+        ],
+    }
 }
 
-fn controls_plot(ui: &mut egui::Ui, flights: &[Series], height: f32) {
-    ui.vertical(|ui| {
-        ui.strong("Procedure φ_R(t), θ₀(t)");
-        plots::plot("results controls")
-            .height(height)
-            .x_axis_label("t [s]")
-            .y_axis_label("[deg]")
-            .show(ui, |plot| {
-                for f in flights {
-                    plot.line(
-                        plots::line(format!("φ_R ({})", f.name), f.trajectory, SHAFT_TILT.point)
-                            .color(f.color),
-                    );
-                    plot.line(
-                        plots::line(format!("θ₀ ({})", f.name), f.trajectory, COLLECTIVE.point)
-                            .color(f.color)
-                            .style(egui_plot::LineStyle::dashed_loose()),
-                    );
-                }
-            });
-    });
+/// The results view's plots of the flights, in reading order (left column, right column).
+pub fn figures(latest: &Latest) -> Vec<Figure<'_>> {
+    let study = match latest {
+        Latest::Simulation { study, .. } | Latest::Optimization { study, .. } => study,
+    };
+    let flights = series(latest);
+    vec![
+        Figure::new("results path", "Trajectory z(x)", &[PATH], &flights)
+            .with_target(study.setup.target_distance_m),
+        Figure::new("results height", "Height H(t)", &[HEIGHT], &flights),
+        Figure::new(
+            "results rotor",
+            "Rotor speed Ω(t)",
+            &[ROTOR_SPEED],
+            &flights,
+        ),
+        Figure::new(
+            "results forces",
+            "Forces",
+            &[ROTOR_THRUST, PROPELLER_THRUST, GEAR_REACTION],
+            &flights,
+        ),
+        Figure::new(
+            "results controls",
+            "Procedure φ_R(t), θ₀(t)",
+            &[SHAFT_TILT, COLLECTIVE],
+            &flights,
+        ),
+    ]
 }
 
 fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
@@ -388,8 +356,8 @@ fn objective_plot(ui: &mut egui::Ui, history: &[IterationRecord], height: f32) {
                     .iter()
                     .map(|it| [it.iteration as f64, it.value])
                     .collect();
-                plot.line(Line::new("H(X)", points.clone()).color(OPTIMIZED));
-                plot.points(Points::new("", points).radius(3.0).color(OPTIMIZED));
+                plot.line(Line::new("H(X)", points.clone()).color(OBJECTIVE));
+                plot.points(Points::new("", points).radius(3.0).color(OBJECTIVE));
             });
     });
 }

@@ -1,4 +1,5 @@
-//! The keyboard shortcuts, as actions (none while a text field has the keyboard).
+//! The keyboard shortcuts, as actions (none while a text field has the keyboard). The zoom keys (Ctrl +, Ctrl -,
+//! Ctrl 0) are egui's own; the playback's keys are the playback's ([`super::playback`]).
 
 use super::Tab;
 use super::action::{Action, Dialog};
@@ -14,8 +15,9 @@ const REDO_Y: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::
 const SIMULATE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F5);
 const OPTIMIZE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F6);
 const STOP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
+const FULL_SCREEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F11);
 const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
-const TABS: [(KeyboardShortcut, Tab); 3] = [
+const TABS: [(KeyboardShortcut, Tab); 4] = [
     (
         KeyboardShortcut::new(Modifiers::COMMAND, Key::Num1),
         Tab::Editor,
@@ -27,6 +29,10 @@ const TABS: [(KeyboardShortcut, Tab); 3] = [
     (
         KeyboardShortcut::new(Modifiers::COMMAND, Key::Num3),
         Tab::Compare,
+    ),
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND, Key::Num4),
+        Tab::Playback,
     ),
 ];
 
@@ -49,6 +55,7 @@ pub fn pressed(ctx: &egui::Context) -> Vec<Action> {
         (SIMULATE, Action::Run(Kind::Simulate)),
         (OPTIMIZE, Action::Run(Kind::Optimize)),
         (STOP, Action::Stop),
+        (FULL_SCREEN, Action::FullScreen),
         (QUIT, Action::Quit),
     ] {
         if pressed(&shortcut) {

@@ -7,6 +7,7 @@ use super::document::{self, Document};
 use super::editor::Editor;
 use super::jobs::{Finished, Job, Kind};
 use super::menu::MenuBar;
+use super::playback::{Playback, Shown};
 use super::preview::Preview;
 use super::results::Results;
 use super::run_bar::RunBar;
@@ -32,6 +33,7 @@ pub struct Workbench {
     pub preview: Preview,
     pub job: Option<Job>,
     pub results: Results,
+    pub playback: Playback,
     /// Where the bundled presets are.
     presets_dir: PathBuf,
     study_panel: StudyPanel,
@@ -43,6 +45,8 @@ pub struct Workbench {
     title: String,
     /// CPU time of the last frame (UI pass, tessellation, paint call), from eframe.
     pub frame_cpu: Option<f32>,
+    /// Whether the remembered zoom has been set.
+    zoom_restored: bool,
 }
 
 impl Workbench {
@@ -56,6 +60,7 @@ impl Workbench {
             preview: Preview::default(),
             job: None,
             results: Results::default(),
+            playback: Playback::default(),
             presets_dir: presets_dir.to_path_buf(),
             study_panel: StudyPanel::new(presets_dir),
             dialogs: Dialogs::default(),
@@ -63,6 +68,7 @@ impl Workbench {
             png_to: None,
             title: String::new(),
             frame_cpu: None,
+            zoom_restored: false,
         }
     }
 
@@ -177,6 +183,12 @@ impl Workbench {
     /// One frame of the window: the news, the shortcuts, the panels, then what they asked for.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        // The zoom the window was closed with, once; then the zoom egui's keys and the View menu set.
+        match (self.zoom_restored, self.memory.zoom) {
+            (false, Some(zoom)) => ctx.set_zoom_factor(zoom),
+            _ => self.memory.zoom = Some(ctx.zoom_factor()).filter(|z| *z != 1.0),
+        }
+        self.zoom_restored = true;
         let mut actions = self.take_news(&ctx);
         actions.extend(shortcuts::pressed(&ctx));
         let menu = MenuBar {
@@ -224,6 +236,7 @@ impl Workbench {
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),
             Action::Show(tab) => self.memory.tab = tab,
+            Action::Seek(t) => self.playback.seek(t),
             Action::UseOptimum => {
                 if let Some(doc) = &mut self.doc
                     && let Some(o) = self.results.optimum_for(doc.loaded())
@@ -243,6 +256,10 @@ impl Workbench {
                         Err(e) => self.error = Some(e.to_string()),
                     }
                 }
+            }
+            Action::FullScreen => {
+                let full = ctx.input(|i| i.viewport().fullscreen.unwrap_or(false));
+                ctx.send_viewport_cmd(egui::ViewportCommand::Fullscreen(!full));
             }
             Action::Quit => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
         }
@@ -289,7 +306,8 @@ impl Workbench {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
                 self.results
                     .add_simulation(job.study, e, job.plan.last(), job.progress.flow);
-                self.memory.tab = Tab::Results;
+                self.playback.show_run(self.results.flights.len(), false);
+                self.memory.tab = Tab::Playback;
             }
             Ok(Finished::Optimization(o)) => {
                 self.status = format!(
@@ -299,7 +317,8 @@ impl Workbench {
                     o.outcome.stop.describe()
                 );
                 self.results.add_optimization(job.study, o);
-                self.memory.tab = Tab::Results;
+                self.playback.show_run(self.results.flights.len(), true);
+                self.memory.tab = Tab::Playback;
             }
             Err(e) => {
                 self.status = "the run failed".into();
@@ -319,6 +338,7 @@ impl Workbench {
                 ("Editor", Tab::Editor),
                 ("Results", Tab::Results),
                 ("Compare", Tab::Compare),
+                ("Playback", Tab::Playback),
             ] {
                 ui.selectable_value(&mut self.memory.tab, tab, name);
             }
@@ -355,12 +375,26 @@ impl Workbench {
                     self.results.flow_ui(ui, &job.progress.flow);
                     ui.separator();
                 }
-                self.results.ui(ui, live);
+                actions.extend(self.results.ui(ui, live, self.playback.t).map(Action::Seek));
                 if let Some(path) = self.png_to.take() {
                     save_plots_png(ui.ctx(), rect, path);
                 }
             }
-            Tab::Compare => self.results.compare_ui(ui),
+            Tab::Compare => {
+                let seek = self.results.compare_ui(ui, self.playback.t);
+                actions.extend(seek.map(Action::Seek));
+            }
+            Tab::Playback => {
+                let live = self.job.as_ref().and_then(|j| {
+                    j.progress.live.as_ref().map(|trajectory| Shown {
+                        name: "the simulation under way",
+                        study: &j.study,
+                        trajectory,
+                        objective_m: None,
+                    })
+                });
+                self.playback.ui(ui, &self.results.flights, live);
+            }
         }
         actions
     }

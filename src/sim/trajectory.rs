@@ -110,4 +110,24 @@ impl Trajectory {
     pub fn final_time(&self) -> f64 {
         self.samples.last().map_or(0.0, |s| s.t)
     }
+
+    /// The samples around time `t` and where `t` lies between them (0 at the first, 1 at the second), for
+    /// drawing the flight at any time; `t` outside the flight is held at its ends.
+    pub fn bracket(&self, t: f64) -> Option<(&Sample, &Sample, f64)> {
+        let first = self.samples.first()?;
+        let after = self.samples.partition_point(|s| s.t <= t);
+        if after == 0 {
+            return Some((first, first, 0.0));
+        }
+        let a = &self.samples[after - 1];
+        let Some(b) = self.samples.get(after) else {
+            return Some((a, a, 0.0));
+        };
+        Some((a, b, ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0)))
+    }
+
+    /// The sample nearest before time `t` (the first one before the flight starts).
+    pub fn sample_at(&self, t: f64) -> Option<&Sample> {
+        self.bracket(t).map(|(a, _, _)| a)
+    }
 }
