@@ -1,7 +1,7 @@
 //! The workbench's frame time while an optimization runs in the background and while the playback plays, and
 //! the live preview's latency after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
 //! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
-//! under 16 ms while optimizing, a playback frame under 8 ms, a preview shown within one 60 Hz frame (16 ms) of the edit, a Stop within a
+//! under 16 ms while optimizing, a playback frame under 8 ms, a 25 × 25 landscape within 10 s, a preview shown within one 60 Hz frame (16 ms) of the edit, a Stop within a
 //! fraction of a second.
 //!
 //! `cargo bench --bench gui` prints the distributions.
@@ -138,6 +138,25 @@ fn playback_frames(preset: &Path, layout: Layout) -> Vec<Duration> {
     frames
 }
 
+/// From Compute to the frame that shows the whole 25 × 25 landscape of `preset` over its first two
+/// parameters, the window showing it; and the frames meanwhile.
+fn landscape_time(preset: &Path) -> (Duration, Vec<Duration>) {
+    let mut h = harness(preset);
+    h.state_mut().memory.tab = Tab::Landscape;
+    frame(&mut h);
+    let study = std::sync::Arc::new(h.state().doc.as_ref().unwrap().study());
+    let started = Instant::now();
+    let ctx = h.ctx.clone();
+    h.state_mut().landscape.start(study, &ctx);
+    let mut frames = Vec::new();
+    while h.state().landscape.is_running() {
+        frames.push(frame(&mut h));
+        std::thread::sleep(Duration::from_millis(16));
+    }
+    frame(&mut h);
+    (started.elapsed(), frames)
+}
+
 fn harness(preset: &Path) -> Harness<'static, Workbench> {
     let presets = preset.parent().unwrap();
     let mut app = Workbench::new(Memory::default(), presets);
@@ -176,6 +195,12 @@ fn main() {
             frames,
         );
     }
+    let (took, frames) = landscape_time(&presets.join("classic.toml"));
+    println!(
+        "landscape 25 x 25 of classic.toml (D1 x F1): {:.2} s to the last point shown",
+        took.as_secs_f64()
+    );
+    report("frame while the landscape fills", frames);
     for preset in ["classic.toml", "jump.toml"] {
         let latencies = preview_latencies(&presets.join(preset));
         report(

@@ -803,3 +803,84 @@ fn no_two_lines_of_a_plot_share_colour_and_style() {
         }
     }
 }
+
+/// The landscape: H(X) over two parameters fills in the background (the same values as the headless sweep of
+/// those boxes), a run can be cancelled, and a click takes that point into the draft, which Ctrl+Z undoes.
+#[test]
+fn the_landscape_fills_cancels_and_a_click_loads_its_point() {
+    let mut h = workbench();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num5);
+    h.run_ok();
+    assert_eq!(h.state().memory.tab, Tab::Landscape);
+    h.state_mut().landscape.points = 9;
+    h.get_by_label("Compute").click();
+    h.run_ok();
+    wait_for(&mut h, "the landscape", |w| !w.landscape.is_running());
+    assert_eq!(h.state().landscape.progress(), Some((81, 81)));
+    h.get_by_label("81 of 81 flights");
+    let study = gyrolab::load_study(&presets().join("classic.toml")).unwrap();
+    let axis = |i: usize| gyrolab::study::Axis {
+        name: study.parameters[i].name.clone(),
+        lo: study.parameters[i].min,
+        hi: study.parameters[i].max,
+        count: 9,
+    };
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let swept = study.sweep(&[axis(0), axis(1)], &|| {}, &stop).unwrap();
+    let shown = h.state().landscape.values();
+    for (k, (p, v)) in swept.iter().zip(&shown).enumerate() {
+        let v = v.as_ref().expect("every point is done");
+        assert_eq!(
+            v.as_ref().ok().map(|x| x.to_bits()),
+            p.objective.as_ref().ok().map(|x| x.to_bits()),
+            "point {k}"
+        );
+    }
+
+    // A click on the picture takes that point into the draft; Ctrl+Z takes it back.
+    let before = params(&h);
+    let label = h.get_by_label_contains("Click to take a point").rect();
+    let at = Pos2::new(label.left() + 300.0, label.bottom() + 250.0);
+    h.hover_at(at);
+    h.run_ok();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_ok();
+    }
+    let after = params(&h);
+    assert_ne!(after[..2], before[..2], "the click moved D1 and F1");
+    assert_eq!(after[2], before[2], "F2 is held");
+    for (i, v) in after.iter().take(2).enumerate() {
+        let p = &study.parameters[i];
+        assert!((p.min..=p.max).contains(v), "{} = {v}", p.name);
+        assert_eq!((v * 100.0).round() / 100.0, *v, "on the editor's 0.01 grid");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(params(&h), before);
+
+    // A big landscape cancelled soon after it starts stops there.
+    h.state_mut().landscape.points = 61;
+    h.get_by_label("Compute").click();
+    h.run_ok();
+    assert!(h.state().landscape.is_running());
+    h.get_by_label("Cancel").click();
+    h.run_ok();
+    assert!(!h.state().landscape.is_running());
+    std::thread::sleep(Duration::from_millis(300));
+    h.run_ok();
+    let (done, total) = h.state().landscape.progress().unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    h.run_ok();
+    assert_eq!(
+        h.state().landscape.progress(),
+        Some((done, total)),
+        "nothing flies after Cancel"
+    );
+    assert!(done < total / 4, "{done} of {total}");
+}

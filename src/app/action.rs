@@ -33,6 +33,8 @@ pub enum Action {
     Seek(f64),
     /// Takes the latest optimum as the draft.
     UseOptimum,
+    /// Takes these parameter values as the draft (a point of the landscape), undoably.
+    UseParameters(Vec<f64>),
     /// Flies the study with the aircraft preset at this path (once the study is checked with it).
     SwitchAircraft(PathBuf),
     /// Fills the screen with the window, or gives it back its frame.

@@ -58,6 +58,7 @@ impl MenuBar<'_> {
                     ("Results  Ctrl+2", Tab::Results),
                     ("Compare  Ctrl+3", Tab::Compare),
                     ("Playback  Ctrl+4", Tab::Playback),
+                    ("Landscape  Ctrl+5", Tab::Landscape),
                 ] {
                     if ui.selectable_label(self.tab == tab, name).clicked() {
                         actions.push(Action::Show(tab));

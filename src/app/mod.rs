@@ -1,7 +1,7 @@
 //! The workbench window (eframe). [`workbench`] holds its state and applies what the panels report: the menu
 //! bar ([`menu`]), the run bar ([`run_bar`]), the study panel ([`study_panel`]), the procedure editor with its
 //! live preview ([`editor`], [`preview`]), the results and the comparison of flights ([`results`]), the takeoff
-//! played back ([`playback`]); each panel
+//! played back ([`playback`]), the objective's landscape ([`landscape`]); each panel
 //! is a struct whose `ui()` returns [`action::Action`]s. Runs go on background threads ([`jobs`]).
 
 pub mod action;
@@ -12,6 +12,7 @@ pub mod document;
 pub mod editor;
 mod flow_pictures;
 pub mod jobs;
+pub mod landscape;
 mod menu;
 pub mod playback;
 pub mod plots;
@@ -38,6 +39,7 @@ pub enum Tab {
     Results,
     Compare,
     Playback,
+    Landscape,
 }
 
 /// Where the runs are streamed for the Rerun viewer.

@@ -106,23 +106,35 @@ impl Results {
         });
     }
 
-    /// The optimum of the latest run, when it was an optimization of a study with the parameters of `study`.
-    pub fn optimum_for(&self, study: &Study) -> Option<Vec<f64>> {
+    /// The latest run's optimization and its iterations, when it was one of a study with the parameters of
+    /// `study`.
+    fn optimization_for(&self, study: &Study) -> Option<(&Optimization, &[IterationRecord])> {
         match &self.latest {
             Some(Latest::Optimization {
                 study: optimized,
                 optimization,
-                ..
+                history,
             }) if optimized
                 .parameters
                 .iter()
                 .map(|p| &p.name)
                 .eq(study.parameters.iter().map(|p| &p.name)) =>
             {
-                Some(optimization.optimized.params.clone())
+                Some((optimization, history))
             }
             _ => None,
         }
+    }
+
+    /// The optimum of the latest run, when it was an optimization of a study with the parameters of `study`.
+    pub fn optimum_for(&self, study: &Study) -> Option<Vec<f64>> {
+        self.optimization_for(study)
+            .map(|(o, _)| o.optimized.params.clone())
+    }
+
+    /// The iterations of the latest run, when it was an optimization of a study with the parameters of `study`.
+    pub fn history_for(&self, study: &Study) -> Option<&[IterationRecord]> {
+        self.optimization_for(study).map(|(_, h)| h)
     }
 
     fn keep(&mut self, name: String, study: &Arc<Study>, evaluation: Evaluation) {

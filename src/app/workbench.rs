@@ -6,6 +6,7 @@ use super::dialogs::Dialogs;
 use super::document::{self, Document};
 use super::editor::Editor;
 use super::jobs::{Finished, Job, Kind};
+use super::landscape::Landscape;
 use super::menu::MenuBar;
 use super::playback::{Playback, Shown};
 use super::preview::Preview;
@@ -34,6 +35,7 @@ pub struct Workbench {
     pub job: Option<Job>,
     pub results: Results,
     pub playback: Playback,
+    pub landscape: Landscape,
     /// Where the bundled presets are.
     presets_dir: PathBuf,
     study_panel: StudyPanel,
@@ -61,6 +63,7 @@ impl Workbench {
             job: None,
             results: Results::default(),
             playback: Playback::default(),
+            landscape: Landscape::default(),
             presets_dir: presets_dir.to_path_buf(),
             study_panel: StudyPanel::new(presets_dir),
             dialogs: Dialogs::default(),
@@ -246,6 +249,12 @@ impl Workbench {
                     self.memory.tab = Tab::Editor;
                 }
             }
+            Action::UseParameters(params) => {
+                if let Some(doc) = &mut self.doc {
+                    doc.draft.params = params;
+                    doc.checkpoint();
+                }
+            }
             Action::SwitchAircraft(path) => {
                 if let Some(doc) = &mut self.doc {
                     match doc.switch_aircraft(&path) {
@@ -339,6 +348,7 @@ impl Workbench {
                 ("Results", Tab::Results),
                 ("Compare", Tab::Compare),
                 ("Playback", Tab::Playback),
+                ("Landscape", Tab::Landscape),
             ] {
                 ui.selectable_value(&mut self.memory.tab, tab, name);
             }
@@ -395,6 +405,15 @@ impl Workbench {
                 });
                 self.playback.ui(ui, &self.results.flights, live);
             }
+            Tab::Landscape => match &self.doc {
+                Some(doc) => {
+                    let history = self.results.history_for(doc.loaded());
+                    actions.extend(self.landscape.ui(ui, Arc::new(doc.study()), history));
+                }
+                None => {
+                    ui.label("Open a preset (Ctrl+O), or drop one on the window.");
+                }
+            },
         }
         actions
     }

@@ -21,7 +21,7 @@ pub use flight::{FlightId, Role};
 pub use optimize::Optimization;
 pub use robust::{Case, Measure, Robust, RobustReport};
 pub use safety::{Margin, Safety, SafetyLimits};
-pub use sweep::{Axis, SweepPoint};
+pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine, coarsest_stride};
 
 use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};

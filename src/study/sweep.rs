@@ -35,16 +35,41 @@ pub struct SweepPoint {
     pub feasible: bool,
 }
 
+/// A sweep's grid, checked against the study: the swept parameters' places among the study's, and the values
+/// every other parameter is held at.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    pub axes: Vec<Axis>,
+    index: Vec<usize>,
+    base: Vec<f64>,
+}
+
+impl Grid {
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(|a| a.count).product()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameters of point `k` (the first axis varies slowest).
+    pub fn params(&self, k: usize) -> Vec<f64> {
+        let mut params = self.base.clone();
+        let mut rest = k;
+        for (a, &i) in self.axes.iter().zip(&self.index).rev() {
+            params[i] = a.value(rest % a.count);
+            rest /= a.count;
+        }
+        params
+    }
+}
+
 impl Study {
-    /// H(X) over the grid of `axes` (the first axis varies slowest), the other parameters at their start values;
-    /// flights run in parallel, `on_point` is called as each one finishes; raising `stop` ends the flights
-    /// still to fly with an error. Each axis must lie inside its parameter's physical range.
-    pub fn sweep(
-        &self,
-        axes: &[Axis],
-        on_point: &(dyn Fn() + Sync),
-        stop: &AtomicBool,
-    ) -> Result<Vec<SweepPoint>> {
+    /// The grid of `axes`, the other parameters at their start values. Each axis must name a parameter and lie
+    /// inside its physical range.
+    pub fn sweep_grid(&self, axes: &[Axis]) -> Result<Grid> {
         let index: Vec<usize> = axes
             .iter()
             .map(|a| {
@@ -75,29 +100,96 @@ impl Study {
                 )));
             }
         }
-        let total: usize = axes.iter().map(|a| a.count).product();
-        let base = self.parameter_values();
-        let problem = self.problem();
-        let points = (0..total)
+        Ok(Grid {
+            axes: axes.to_vec(),
+            index,
+            base: self.parameter_values(),
+        })
+    }
+
+    /// Point `k` of `grid` flown with the BET model (to X only); raising `stop` ends its flight with an error.
+    pub fn sweep_point(&self, grid: &Grid, k: usize, stop: &AtomicBool) -> SweepPoint {
+        let params = grid.params(k);
+        let objective = self
+            .objective(&params, Fidelity::Bet, Some(stop))
+            .map_err(|e| e.to_string());
+        SweepPoint {
+            feasible: self.problem().is_feasible(&params),
+            params,
+            objective,
+        }
+    }
+
+    /// H(X) over the grid of `axes` (the first axis varies slowest), the other parameters at their start values;
+    /// flights run in parallel, `on_point` is called as each one finishes; raising `stop` ends the flights
+    /// still to fly with an error.
+    pub fn sweep(
+        &self,
+        axes: &[Axis],
+        on_point: &(dyn Fn() + Sync),
+        stop: &AtomicBool,
+    ) -> Result<Vec<SweepPoint>> {
+        let grid = self.sweep_grid(axes)?;
+        Ok((0..grid.len())
             .into_par_iter()
             .map(|k| {
-                let mut params = base.clone();
-                let mut rest = k;
-                for (a, &i) in axes.iter().zip(&index).rev() {
-                    params[i] = a.value(rest % a.count);
-                    rest /= a.count;
-                }
-                let objective = self
-                    .objective(&params, Fidelity::Bet, Some(stop))
-                    .map_err(|e| e.to_string());
+                let point = self.sweep_point(&grid, k, stop);
                 on_point();
-                SweepPoint {
-                    feasible: problem.is_feasible(&params),
-                    params,
-                    objective,
-                }
+                point
             })
-            .collect();
-        Ok(points)
+            .collect())
+    }
+}
+
+/// The points of an `nx` × `ny` grid (the first axis slowest) in coarse-to-fine order: every 2^L-th point of
+/// both axes first, then the points halfway between, and so on to every point, each once; so a picture drawn
+/// from the points so far covers the grid from the start and sharpens as it fills.
+pub fn coarse_to_fine(nx: usize, ny: usize) -> Vec<usize> {
+    let mut stride = coarsest_stride(nx.max(ny));
+    let mut order = Vec::with_capacity(nx * ny);
+    let mut seen = vec![false; nx * ny];
+    loop {
+        for i in (0..nx).step_by(stride) {
+            for j in (0..ny).step_by(stride) {
+                let k = i * ny + j;
+                if !seen[k] {
+                    seen[k] = true;
+                    order.push(k);
+                }
+            }
+        }
+        if stride == 1 {
+            return order;
+        }
+        stride /= 2;
+    }
+}
+
+/// The first stride of `coarse_to_fine` along `n` points: the largest power of two below `n`.
+pub fn coarsest_stride(n: usize) -> usize {
+    let mut stride = 1;
+    while stride * 2 < n {
+        stride *= 2;
+    }
+    stride
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coarse_to_fine;
+
+    #[test]
+    fn coarse_to_fine_visits_every_point_once_coarse_first() {
+        for (nx, ny) in [(1, 1), (2, 3), (25, 25), (7, 40)] {
+            let order = coarse_to_fine(nx, ny);
+            let mut sorted = order.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, (0..nx * ny).collect::<Vec<_>>());
+        }
+        // 25 × 25: the first 16 points are every 8th along both axes (0, 8, 16, 24), the corners among them.
+        let order = coarse_to_fine(25, 25);
+        let first: Vec<(usize, usize)> = order[..16].iter().map(|k| (k / 25, k % 25)).collect();
+        assert!(first.iter().all(|(i, j)| i % 8 == 0 && j % 8 == 0));
+        assert!(first.contains(&(24, 24)));
     }
 }
