@@ -39,7 +39,8 @@ fn recording(c: &mut Criterion) {
     });
     group.bench_function("classic flight, recorded", |b| {
         b.iter(|| {
-            let mut recorder = Recorder::open(&target, &study).unwrap();
+            let mut recorder =
+                Recorder::open(&target, &study, gyrolab::FlightId::SIMULATION).unwrap();
             let e = study
                 .fly(
                     gyrolab::FlightId::SIMULATION,
@@ -71,7 +72,8 @@ fn recording(c: &mut Criterion) {
     });
     group.bench_function("classic optimization, recorded", |b| {
         b.iter(|| {
-            let mut recorder = Recorder::open(&target, &study).unwrap();
+            let mut recorder =
+                Recorder::open(&target, &study, gyrolab::FlightId::OPTIMIZED).unwrap();
             let r = study
                 .optimize(
                     FidelityPlan::Bet,

@@ -31,6 +31,8 @@ struct Contents {
     timelines: BTreeMap<String, BTreeSet<String>>,
     statics: BTreeSet<String>,
     blueprint: bool,
+    /// The entities of the blueprint store: `view/ID` for each view.
+    blueprint_entities: BTreeSet<String>,
 }
 
 fn decode(path: &Path) -> Contents {
@@ -40,6 +42,16 @@ fn decode(path: &Path) -> Contents {
         match msg.expect("a valid recording") {
             LogMsg::SetStoreInfo(info) if info.info.store_id.kind() == StoreKind::Blueprint => {
                 c.blueprint = true
+            }
+            LogMsg::ArrowMsg(store, arrow) if store.kind() == StoreKind::Blueprint => {
+                let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+                c.blueprint_entities.insert(
+                    chunk
+                        .entity_path()
+                        .to_string()
+                        .trim_start_matches('/')
+                        .to_string(),
+                );
             }
             LogMsg::ArrowMsg(store, arrow) if store.kind() == StoreKind::Recording => {
                 let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
@@ -118,12 +130,13 @@ fn a_simulation_recording_matches_its_run() {
         assert_eq!(timelines(&c, &entity), ["sim_time"], "{entity}");
         assert!(c.statics.contains(&entity), "{entity} has its series style");
     }
-    // Poses every second and paths every 2 s, once more at the end each; disc fields every 4 s.
+    // Poses every 0.2 s and paths every 2 s, once more at the end each; disc fields every 4 s.
     for (entity, interval) in [
         ("trajectory/simulation", 2.0),
         ("scene/simulation/path", 2.0),
-        ("scene/simulation/aircraft", 1.0),
-        ("scene/simulation/aircraft/rotor", 1.0),
+        ("scene/simulation/aircraft", 0.2),
+        ("scene/simulation/aircraft/rotor", 0.2),
+        ("scene/simulation/aircraft/rotor/blades", 0.2),
     ] {
         assert_eq!(
             c.rows.get(entity),
@@ -139,13 +152,31 @@ fn a_simulation_recording_matches_its_run() {
         );
         assert!(c.statics.contains(&format!("{entity}/colorbar/bar")));
     }
+    // The scene: the runway with its marks, and the gyroplane from primitives.
     for entity in [
         "scene/runway",
+        "scene/runway/marks",
+        "scene/runway/labels",
         "scene/target",
+        "scene/simulation/aircraft/pod",
+        "scene/simulation/aircraft/mast",
+        "scene/simulation/aircraft/tail",
+        "scene/simulation/aircraft/gear",
+        "scene/simulation/aircraft/propeller",
         "scene/simulation/aircraft/rotor/disc",
+        "scene/simulation/aircraft/rotor/blades",
     ] {
         assert!(c.statics.contains(entity), "{entity}");
     }
+    // The views: the aircraft close up, the scene, the trajectory, a time-series panel per unit (angles, rotor speed, forces,
+    // airspeed, height) and the objective's, the two disc fields, the flow, the objective's history, the
+    // optimizer's summary and log.
+    let views = c
+        .blueprint_entities
+        .iter()
+        .filter(|e| e.starts_with("view/") && e.matches('/').count() == 1)
+        .count();
+    assert_eq!(views, 15, "{:?}", c.blueprint_entities);
     assert!(!c.rows.keys().any(|e| e.starts_with("optimizer")));
     assert!(
         !c.rows.keys().any(|e| e.starts_with("fields/flow")),
@@ -176,6 +207,10 @@ fn an_optimization_recording_matches_its_run() {
     assert!(c.blueprint);
     assert_eq!(c.rows.get("optimizer/objective_m"), Some(&iterations));
     assert_eq!(timelines(&c, "optimizer/objective_m"), ["iteration"]);
+    // The history also drawn statically, so that it shows on the timeline the viewer opens on.
+    for entity in ["optimizer/history/line", "optimizer/history/points"] {
+        assert!(c.statics.contains(entity), "{entity}");
+    }
     // One log line per iteration and the stop reason.
     assert_eq!(c.rows.get("optimizer/log"), Some(&(iterations + 1)));
     // Every evaluation flew (none failed on this preset): its objective, the best so far, and each parameter.

@@ -228,7 +228,11 @@ fn run(
     send: &dyn Fn(Update),
 ) -> crate::Result<Finished> {
     let warn = |m: String| send(Update::Notice(m));
-    let mut recording = Recording::open(record, study, &warn)?;
+    let focus = match kind {
+        Kind::Simulate => FlightId::SIMULATION,
+        Kind::Optimize => FlightId::OPTIMIZED,
+    };
+    let mut recording = Recording::open(record, study, focus, &warn)?;
     let result = {
         let mut tee = Recording::sink(&mut recording);
         let mut last_live = f64::NEG_INFINITY;

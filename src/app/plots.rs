@@ -1,7 +1,7 @@
 //! Plots of flights shared by the editor, the results, the comparison and the playback. The rule that makes them
-//! readable at a glance: a quantity has one colour everywhere (Okabe and Ito's colour-blind-safe palette), and the
-//! flights in a plot are told apart by line style (the flight of interest solid, the one it is compared with
-//! dashed and dimmer); every legend entry names both.
+//! readable at a glance: a quantity has one colour everywhere (Okabe and Ito's colour-blind-safe palette, shared
+//! with the Rerun recording), and the flights in a plot are told apart by line style (the flight of interest
+//! solid, the one it is compared with dashed and dimmer); every legend entry names both.
 
 use crate::sim::{Sample, Trajectory};
 use egui::Color32;
@@ -10,17 +10,21 @@ use egui_plot::{
     uniform_grid_spacer,
 };
 
-/// Okabe and Ito's palette (*Color Universal Design*, 2008), the black replaced by a light grey on the dark theme.
+/// The palette every view shares (`viz::palette`), as egui colours.
 pub mod palette {
+    use crate::viz::palette as rgb;
     use egui::Color32;
-    pub const ORANGE: Color32 = Color32::from_rgb(230, 159, 0);
-    pub const SKY_BLUE: Color32 = Color32::from_rgb(86, 180, 233);
-    pub const BLUISH_GREEN: Color32 = Color32::from_rgb(0, 158, 115);
-    pub const YELLOW: Color32 = Color32::from_rgb(240, 228, 66);
-    pub const BLUE: Color32 = Color32::from_rgb(0, 114, 178);
-    pub const VERMILLION: Color32 = Color32::from_rgb(213, 94, 0);
-    pub const REDDISH_PURPLE: Color32 = Color32::from_rgb(204, 121, 167);
-    pub const GREY: Color32 = Color32::from_rgb(200, 200, 200);
+    const fn of(c: rgb::Rgb) -> Color32 {
+        Color32::from_rgb(c[0], c[1], c[2])
+    }
+    pub const ORANGE: Color32 = of(rgb::ORANGE);
+    pub const SKY_BLUE: Color32 = of(rgb::SKY_BLUE);
+    pub const BLUISH_GREEN: Color32 = of(rgb::BLUISH_GREEN);
+    pub const YELLOW: Color32 = of(rgb::YELLOW);
+    pub const BLUE: Color32 = of(rgb::BLUE);
+    pub const VERMILLION: Color32 = of(rgb::VERMILLION);
+    pub const REDDISH_PURPLE: Color32 = of(rgb::REDDISH_PURPLE);
+    pub const GREY: Color32 = of(rgb::GREY);
 }
 
 /// Limits, broken constraints and the target: the palette's warning colour.

@@ -24,7 +24,7 @@ use crate::files::check_output_file;
 use crate::model::Aircraft;
 use crate::output::{FieldWriter, ResultSet};
 use crate::preset::{Preset, load_any, load_study};
-use crate::study::{Conditions, Evaluation, Fidelity, Study, check_times};
+use crate::study::{Conditions, Evaluation, Fidelity, FlightId, Study, check_times};
 use crate::viz::{Recording, Target};
 use cli::{Command, ConditionArgs, Record, RunArgs};
 use signals::Signals;
@@ -167,13 +167,14 @@ impl RunArgs {
         study: &Study,
         command: &str,
         files: &[&str],
+        focus: FlightId,
     ) -> Result<(ResultSet, Option<Recording>)> {
         let target = self.record.target();
         if let Some(Target::File(path)) = &target {
             check_output_file(path, "--rrd")?;
         }
         let set = ResultSet::open(&self.out, command, files)?;
-        let recording = Recording::open(target.as_ref(), study, &warn)?;
+        let recording = Recording::open(target.as_ref(), study, focus, &warn)?;
         Ok((set, recording))
     }
 }

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::optim::Event;
 use crate::output::{optimization_files, write_optimization};
 use crate::study::Measure;
-use crate::study::{FidelityPlan, RunEvent, Sink};
+use crate::study::{FidelityPlan, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
 
 pub fn run(args: &RunArgs, plan: FidelityPlan, signals: &Signals) -> Result<()> {
@@ -17,7 +17,8 @@ pub fn run(args: &RunArgs, plan: FidelityPlan, signals: &Signals) -> Result<()> 
     study.check_start()?;
     let files = optimization_files(plan.stages());
     let names: Vec<&str> = files.iter().map(String::as_str).collect();
-    let (set, mut recording) = args.open_outputs(&study, "optimize", &names)?;
+    let (set, mut recording) =
+        args.open_outputs(&study, "optimize", &names, FlightId::OPTIMIZED)?;
     let bar = progress_bar(
         0,
         "{spinner} {prefix}iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",

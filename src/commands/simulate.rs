@@ -11,7 +11,8 @@ use crate::viz::Recording;
 
 pub fn run(args: &RunArgs, fidelity: Fidelity, signals: &Signals) -> Result<()> {
     let (study, mut writer) = args.study(fidelity)?;
-    let (set, mut recording) = args.open_outputs(&study, "simulate", SIMULATION_FILES)?;
+    let (set, mut recording) =
+        args.open_outputs(&study, "simulate", SIMULATION_FILES, FlightId::SIMULATION)?;
     let params = study.parameter_values();
     let run = {
         let mut record_event = Recording::sink(&mut recording);

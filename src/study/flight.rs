@@ -24,6 +24,8 @@ pub struct FlightId {
 
 impl FlightId {
     pub const SIMULATION: FlightId = FlightId::of(Role::Simulation);
+    /// The optimum of an optimization (of its last stage).
+    pub const OPTIMIZED: FlightId = FlightId::of(Role::Optimized);
 
     pub const fn of(role: Role) -> FlightId {
         FlightId {

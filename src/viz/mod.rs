@@ -1,7 +1,8 @@
-//! Everything a front end shows that is not physics: colormaps and field images, the Rerun recorder, and the
-//! lifecycle of one run's recording.
+//! Everything a front end shows that is not physics: colormaps and field images, the colour palette, the Rerun
+//! recorder, and the lifecycle of one run's recording.
 
 pub mod colormap;
+pub mod palette;
 mod recorder;
 mod recording;
 

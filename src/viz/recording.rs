@@ -5,7 +5,7 @@
 use super::recorder::{Recorder, Target};
 use crate::error::{Error, Result};
 use crate::files::temp_path;
-use crate::study::{RunEvent, Sink, Study};
+use crate::study::{FlightId, RunEvent, Sink, Study};
 use std::path::PathBuf;
 
 /// A Rerun recording of one run (`--rrd FILE` or `--viewer`, or the window's Rerun choice). A file is written under a temporary name
@@ -18,24 +18,26 @@ pub struct Recording {
 }
 
 impl Recording {
-    /// `warn` hears why a viewer could not be reached (the run then goes on without it).
+    /// `focus` is the flight the viewer's close view follows (the simulation, or the optimum); `warn` hears why
+    /// a viewer could not be reached (the run then goes on without it).
     pub fn open(
         target: Option<&Target>,
         study: &Study,
+        focus: FlightId,
         warn: &dyn Fn(String),
     ) -> Result<Option<Recording>> {
         match target {
             None => Ok(None),
             Some(Target::File(path)) => {
                 let tmp = temp_path(path);
-                let recorder = Recorder::open(&Target::File(tmp.clone()), study)
+                let recorder = Recorder::open(&Target::File(tmp.clone()), study, focus)
                     .map_err(|e| Error::in_file(path, None, format!("--rrd: {e}")))?;
                 Ok(Some(Recording {
                     recorder,
                     file: Some((tmp, path.clone())),
                 }))
             }
-            Some(Target::Viewer) => match Recorder::open(&Target::Viewer, study) {
+            Some(Target::Viewer) => match Recorder::open(&Target::Viewer, study, focus) {
                 Ok(recorder) => Ok(Some(Recording {
                     recorder,
                     file: None,

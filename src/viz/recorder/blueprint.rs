@@ -1,37 +1,48 @@
 //! The viewer's layout, sent from Rust so that it opens laid out.
 
+use super::flight::PANELS;
 use super::log::{DISC_INFLOW, DISC_LOADING, FLOW_FIELDS, HEIGHT_EXAGGERATION};
+use super::optimizer_log::HISTORY;
+use crate::study::FlightId;
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TextLogView,
     TimeSeriesView, Vertical,
 };
 
-/// The viewer's layout: the 3-D scene and the trajectory; the controls, the rotor and forces, the objective; the
-/// rotor-disc fields, the flow fields (for the flow solver) and the optimizer's log.
-pub(super) fn blueprint() -> Blueprint {
+/// The viewer's layout: the aircraft close up, the 3-D scene and the trajectory; a panel per unit (angles, rotor speed, forces,
+/// airspeed, height) and the objective; the rotor-disc fields, the flow fields (for the flow solver), the
+/// objective's history drawn on every timeline, and the optimizer's summary and log.
+pub(super) fn blueprint(focus: FlightId) -> Blueprint {
+    let series = PANELS.iter().map(|(title, entities)| {
+        TimeSeriesView::new(*title)
+            .with_contents(entities.iter().map(|e| format!("{e}/**")))
+            .into()
+    });
     Blueprint::new(Vertical::new([
         Horizontal::new([
+            // Its origin the aircraft, its contents the aircraft alone: the camera starts close and follows it.
+            Spatial3DView::new(format!("the aircraft ({focus}), close"))
+                .with_origin(format!("scene/{focus}/aircraft"))
+                .into(),
             Spatial3DView::new("scene").with_origin("scene").into(),
             Spatial2DView::new(format!("trajectory z(x), height ×{HEIGHT_EXAGGERATION}"))
                 .with_origin("trajectory")
                 .into(),
         ])
         .into(),
-        Horizontal::new([
-            TimeSeriesView::new("controls [deg]")
-                .with_origin("controls")
-                .into(),
-            TimeSeriesView::new("rotor, propeller, flight")
-                .with_contents(["rotor/**", "propeller/**", "flight/**"])
-                .into(),
-            TimeSeriesView::new("objective H(X) [m] (iteration, evaluation timelines)")
+        Horizontal::new(
+            series
+                .chain([TimeSeriesView::new(
+                    "objective H(X) [m] (iteration, evaluation timelines)",
+                )
                 .with_contents([
                     "optimizer/objective_m",
                     "optimizer/best_m",
                     "optimizer/evaluation/objective_m",
                 ])
-                .into(),
-        ])
+                .into()])
+                .collect::<Vec<_>>(),
+        )
         .into(),
         Horizontal::new([
             Spatial2DView::new("disc loading [N/m²]")
@@ -44,6 +55,9 @@ pub(super) fn blueprint() -> Blueprint {
                 .with_origin(FLOW_FIELDS)
                 .into(),
             Tabs::new([
+                Spatial2DView::new("objective history (every timeline)")
+                    .with_origin(HISTORY)
+                    .into(),
                 TextDocumentView::new("optimizer summary")
                     .with_origin("optimizer/summary")
                     .into(),

@@ -4,8 +4,8 @@
 use super::blueprint::blueprint;
 use super::flight::FlightLog;
 use super::{Destination, Message};
-use crate::model::rotor::BetRotor;
-use crate::study::Study;
+use crate::model::Aircraft;
+use crate::study::{FlightId, Study};
 use crate::viz::colormap::{DiscRaster, FieldScale};
 use rerun::log::ChunkBatcherConfig;
 use rerun::{RecordingStream, RecordingStreamBuilder};
@@ -33,8 +33,7 @@ pub(super) const FLOW_FIELDS: &str = "fields/flow";
 /// The logging side, on its own thread: owns the recording and turns messages into Rerun data.
 pub(super) struct Log {
     pub(super) rec: RecordingStream,
-    pub(super) rotor: BetRotor,
-    pub(super) hub_height: f64,
+    pub(super) aircraft: Aircraft,
     pub(super) names: Vec<String>,
     pub(super) flight: Option<FlightLog>,
     /// The disc-field pixel layout, made with the first field.
@@ -46,18 +45,24 @@ pub(super) struct Log {
     pub(super) timeline_end: [i64; 2],
     /// One markdown row per optimizer iteration, for the summary that shows on every timeline.
     pub(super) summary: Vec<String>,
+    /// H(X) per iteration, for the history that shows on every timeline.
+    pub(super) history: Vec<f64>,
     /// The first logging error, reported when the recording is closed.
     pub(super) error: Option<String>,
 }
 
 impl Log {
     /// Opens the recording on a destination already checked (a writable file, or a viewer's address).
-    pub(super) fn open(destination: &Destination, study: &Study) -> Result<Log, String> {
+    pub(super) fn open(
+        destination: &Destination,
+        study: &Study,
+        focus: FlightId,
+    ) -> Result<Log, String> {
         // Batches leave every 8 ms instead of 200 ms, so that encoding and writing overlap the run on the other
         // core instead of piling up for the close.
         let builder = RecordingStreamBuilder::new("gyrolab")
             .batcher_config(ChunkBatcherConfig::LOW_LATENCY)
-            .with_blueprint(blueprint());
+            .with_blueprint(blueprint(focus));
         let rec = match destination {
             Destination::File(path) => builder
                 .save(path)
@@ -70,8 +75,7 @@ impl Log {
         rec.set_log_time_enabled(false);
         let mut log = Log {
             rec,
-            rotor: study.aircraft.rotor.clone(),
-            hub_height: study.aircraft.rotor.spec.hub_height_m,
+            aircraft: study.aircraft.clone(),
             names: study.parameters.iter().map(|p| p.name.clone()).collect(),
             flight: None,
             raster: None,
@@ -79,6 +83,7 @@ impl Log {
             stage_start: [0; 2],
             timeline_end: [-1; 2],
             summary: Vec::new(),
+            history: Vec::new(),
             error: None,
         };
         log.log_scene(study);

@@ -64,9 +64,9 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Opens a recording of runs of `study`. A viewer that cannot be reached is an error the caller reports
-    /// (the run then goes on without one).
-    pub fn open(target: &Target, study: &Study) -> Result<Recorder, String> {
+    /// Opens a recording of runs of `study`, its close view on the flight `focus`. A viewer that cannot be
+    /// reached is an error the caller reports (the run then goes on without one).
+    pub fn open(target: &Target, study: &Study, focus: FlightId) -> Result<Recorder, String> {
         // Whether the destination works is found out here, before the run; setting the recording up (blueprint,
         // static scene) is left to the thread, off the run's path.
         let destination = match target {
@@ -82,7 +82,7 @@ impl Recorder {
         let worker = thread::Builder::new()
             .name("rerun-recorder".into())
             .spawn(move || {
-                let mut log = Log::open(&destination, &study)?;
+                let mut log = Log::open(&destination, &study, focus)?;
                 for message in inbox {
                     log.apply(message);
                 }

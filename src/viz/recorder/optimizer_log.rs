@@ -1,10 +1,15 @@
 //! The optimizer's history in the recording: evaluations and iterations on their timelines, a stage line for
-//! each fidelity of a multi-fidelity study, and a summary table that shows on every timeline.
+//! each fidelity of a multi-fidelity study, and a summary table and the objective's history that show on every
+//! timeline.
 
 use super::log::Log;
 use crate::optim;
 use crate::study::Fidelity;
-use rerun::{Scalars, TextDocument, TextLog};
+use crate::viz::palette;
+use rerun::{Color, LineStrips2D, Points2D, Scalars, TextDocument, TextLog};
+
+/// Entity root of the objective's history drawn statically.
+pub(super) const HISTORY: &str = "optimizer/history";
 
 impl Log {
     /// A stage of the optimization begins: its timelines go on from the last stage's, its best starts afresh
@@ -78,7 +83,51 @@ impl Log {
             "| {} | {:.4} | {} | {params} |",
             it.iteration, it.value, it.evaluations
         ));
+        self.history.push(it.value);
         self.log_summary(None);
+        self.log_history();
+    }
+
+    /// H(X) per iteration as a static line, so that it shows on whichever timeline the viewer is on: one unit per
+    /// iteration across, the objective's range spread over 0.6 of that width up, each point labelled.
+    fn log_history(&mut self) {
+        let lo = self.history.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = self
+            .history
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        let height = 0.6 * self.history.len().max(2) as f64;
+        let scale = if hi > lo { height / (hi - lo) } else { 0.0 };
+        let points: Vec<[f32; 2]> = self
+            .history
+            .iter()
+            .enumerate()
+            .map(|(k, h)| [k as f32, -((h - lo) * scale) as f32])
+            .collect();
+        let labels: Vec<String> = self
+            .history
+            .iter()
+            .enumerate()
+            .map(|(k, h)| format!("{k}: {h:.3} m"))
+            .collect();
+        let color = Color::from_rgb(palette::YELLOW[0], palette::YELLOW[1], palette::YELLOW[2]);
+        let results = [
+            self.rec.log_static(
+                format!("{HISTORY}/line"),
+                &LineStrips2D::new([points.clone()]).with_colors([color]),
+            ),
+            self.rec.log_static(
+                format!("{HISTORY}/points"),
+                &Points2D::new(points)
+                    .with_labels(labels)
+                    .with_colors([color])
+                    .with_radii([0.08]),
+            ),
+        ];
+        for r in results {
+            self.check(r);
+        }
     }
 
     /// The iterations as a markdown table, static so that it shows whichever timeline the viewer is on, with the

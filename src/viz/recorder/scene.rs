@@ -1,12 +1,14 @@
-//! What the recording shows besides the flights' series: the static scene (runway, target), the colour bars, the
-//! rotor-disc fields of the BET model and the flow's planes.
+//! What the recording shows besides the flights' series: the static scene (runway with its distance marks,
+//! target), the colour bars, the rotor-disc fields of the BET model and the flow's planes.
 
 use super::log::{DISC_INFLOW, DISC_LOADING, FIELD_PIXELS, FLOW_FIELDS, HEIGHT_EXAGGERATION, Log};
 use crate::flow::{Plane, PlaneField};
 use crate::sim::Sample;
 use crate::study::Study;
 use crate::viz::colormap::{DiscRaster, FLOW_SPEED};
-use rerun::{Color, Image, LineStrips2D, LineStrips3D, Points2D, Transform3D, ViewCoordinates};
+use rerun::{
+    Color, Image, LineStrips2D, LineStrips3D, Points2D, Points3D, Transform3D, ViewCoordinates,
+};
 
 fn plane_name(plane: Plane) -> &'static str {
     match plane {
@@ -27,6 +29,18 @@ impl Log {
             [-20.0, w, 0.0],
             [-20.0, -w, 0.0],
         ];
+        // A mark across the runway every 10 m, labelled every 50 m, to beyond X.
+        let reach = (x / 10.0).ceil() as usize + 10;
+        let marks: Vec<Vec<[f32; 3]>> = (0..=reach)
+            .map(|k| {
+                let (at, half) = (10.0 * k as f32, if k % 5 == 0 { w } else { 0.4 * w });
+                vec![[at, -half, 0.0], [at, half, 0.0]]
+            })
+            .collect();
+        let labels: Vec<([f32; 3], String)> = (0..=reach)
+            .step_by(5)
+            .map(|k| ([10.0 * k as f32, -w - 2.0, 0.0], format!("{} m", 10 * k)))
+            .collect();
         let results = [
             self.rec.log_static("scene", &ViewCoordinates::FLU()),
             self.rec.log_static(
@@ -37,6 +51,16 @@ impl Log {
                 "scene/target",
                 &LineStrips3D::new([[[x, -w, 0.0], [x, w, 0.0], [x, w, 15.0], [x, -w, 15.0]]])
                     .with_colors([Color::from_rgb(220, 60, 60)]),
+            ),
+            self.rec.log_static(
+                "scene/runway/marks",
+                &LineStrips3D::new(marks).with_colors([Color::from_rgb(170, 170, 170)]),
+            ),
+            self.rec.log_static(
+                "scene/runway/labels",
+                &Points3D::new(labels.iter().map(|(p, _)| *p))
+                    .with_labels(labels.iter().map(|(_, l)| l.clone()))
+                    .with_radii([0.2]),
             ),
             self.rec.log_static(
                 "trajectory/target",
@@ -51,7 +75,7 @@ impl Log {
 
     /// The rotor's blade-element loading and inflow over the disc, as colormapped images with their colour bars.
     pub(super) fn log_disc_fields(&mut self, s: &Sample) {
-        let map = self.rotor.disc_map(&s.condition, &s.rotor, 36, 20);
+        let map = self.aircraft.rotor.disc_map(&s.condition, &s.rotor, 36, 20);
         let raster = self
             .raster
             .take()
