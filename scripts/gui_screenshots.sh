@@ -2,7 +2,8 @@
 # Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
 # screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
 # start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
-# lanes), presenter mode (the window zoomed), and the jump takeoff's editor.
+# lanes), the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), and the jump
+# takeoff's editor. The Compute button is clicked where it is at 1440 x 900.
 #
 #   apt-get install xvfb xdotool imagemagick     # the X server, the keyboard, `import`
 #   cargo build --release
@@ -86,6 +87,10 @@ xdotool key ctrl+2 # the results, with the playback's time as their cursor
 shot workbench_results
 xdotool key ctrl+3 # Compare
 shot workbench_compare
+xdotool key ctrl+5 # the landscape of D1 x F1 with the optimizer's path: its Compute button, then 625 flights
+sleep 1
+xdotool mousemove 569 75 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+shot workbench_landscape "${LANDSCAPE_WAIT:-8}"
 xdotool key ctrl+4 # presenter mode: the playback zoomed ×1.3 (Ctrl +), the start in its own lane
 xdotool key ctrl+plus ctrl+plus ctrl+plus l
 shot workbench_presenter

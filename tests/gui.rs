@@ -398,6 +398,10 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
         evaluation.objective_m
     );
     h.get_by_label(&heading);
+    // The flight is kept with its flow over time, which the playback draws behind the aircraft.
+    let kept = h.state().results.flights.last().unwrap();
+    assert!(kept.flow.len() >= 2, "{} pictures", kept.flow.len());
+    assert!(kept.flow.windows(2).all(|w| w[1].0 > w[0].0));
     h.get_by_label("Compare").click();
     h.run_ok();
     assert!(h.query_all_by_label("simulation 1 (CFD)").count() >= 1);
@@ -780,6 +784,7 @@ fn no_two_lines_of_a_plot_share_colour_and_style() {
         name: name.into(),
         study: study.clone(),
         evaluation: evaluation.clone(),
+        flow: Vec::new(),
     };
     let (a, b) = (flight("A", &evaluation), flight("B", &second));
     let mut all: Vec<Figure> = figures(&simulation);

@@ -352,6 +352,9 @@ fn a_flight_in_the_flow_records_its_speed_planes() {
             "{entity}"
         );
         assert_eq!(timelines(&c, &entity), vec!["sim_time".to_string()]);
+        // The aircraft's outline drawn over each picture.
+        let outline = format!("fields/flow/{plane}/aircraft");
+        assert_eq!(c.rows.get(&outline), c.rows.get(&entity), "{outline}");
     }
     std::fs::remove_dir_all(dir).unwrap();
 }

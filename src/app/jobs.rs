@@ -2,7 +2,7 @@
 //! window reads each frame, so the window never waits for the physics; Stop raises the optimizer's cancel flag.
 
 use crate::error::panic_message;
-use crate::flow::PlaneField;
+use crate::flow::{Plane, PlaneField};
 use crate::optim::{Event, IterationRecord};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{
@@ -29,8 +29,8 @@ pub enum Finished {
 }
 
 enum Update {
-    /// The speed on the planes through the hub (a flight in the flow).
-    FlowPlanes(Vec<PlaneField>),
+    /// The speed on the planes through the hub at a flight time (a flight in the flow).
+    FlowPlanes(f64, Vec<PlaneField>),
     /// The position of the flight being flown [m].
     Distance(f64),
     /// A sample of the simulation being flown, for the playback to follow.
@@ -58,6 +58,8 @@ pub struct Progress {
     pub stage: Option<Stage>,
     /// The newest planes of the flow, for a flight flown in it.
     pub flow: Vec<PlaneField>,
+    /// The symmetry plane at each flight time the flow sent it, for the playback (a simulation in the flow).
+    pub flow_history: Vec<(f64, PlaneField)>,
     /// The simulation under way so far, a sample every `LIVE_SPACING_S` (the playback follows it).
     pub live: Option<Trajectory>,
 }
@@ -160,7 +162,14 @@ impl Job {
                     });
                     live.samples.push(*sample);
                 }
-                Ok(Update::FlowPlanes(planes)) => self.progress.flow = planes,
+                Ok(Update::FlowPlanes(t, planes)) => {
+                    if self.kind == Kind::Simulate
+                        && let Some(side) = planes.iter().find(|p| p.plane == Plane::Symmetry)
+                    {
+                        self.progress.flow_history.push((t, side.clone()));
+                    }
+                    self.progress.flow = planes;
+                }
                 Ok(Update::Stage {
                     fidelity,
                     index,
@@ -245,7 +254,9 @@ fn run(
                         send(Update::Sample(Box::new(**sample)));
                     }
                 }
-                RunEvent::FlowPlanes { planes, .. } => send(Update::FlowPlanes(planes.to_vec())),
+                RunEvent::FlowPlanes { t, planes, .. } => {
+                    send(Update::FlowPlanes(*t, planes.to_vec()))
+                }
                 &RunEvent::StageStarted {
                     fidelity,
                     index,

@@ -25,6 +25,8 @@ pub struct Flight {
     pub name: String,
     pub study: Arc<Study>,
     pub evaluation: Evaluation,
+    /// The flow's symmetry plane over the flight (a simulation in the flow), for the playback.
+    pub flow: Vec<(f64, PlaneField)>,
 }
 
 /// The latest finished run.
@@ -55,16 +57,19 @@ pub struct Results {
 }
 
 impl Results {
+    /// A simulation: `flow` is the flow's last planes, `history` its symmetry plane over the flight (both
+    /// empty for a BET flight).
     pub fn add_simulation(
         &mut self,
         study: Arc<Study>,
         evaluation: Evaluation,
         fidelity: Fidelity,
         flow: Vec<PlaneField>,
+        history: Vec<(f64, PlaneField)>,
     ) {
         self.runs += 1;
         let name = format!("simulation {} ({})", self.runs, fidelity.name());
-        self.keep(name, &study, evaluation.clone());
+        self.keep(name, &study, evaluation.clone(), history);
         let last = self.flights.len() - 1;
         self.compare = (last.saturating_sub(1), last);
         self.latest = Some(Latest::Simulation {
@@ -84,7 +89,7 @@ impl Results {
             let fidelity = stage.fidelity.name();
             if k + 1 < stages.len() {
                 let name = format!("optimized {n}, {fidelity} stage");
-                self.keep(name, &study, stage.optimized.clone());
+                self.keep(name, &study, stage.optimized.clone(), Vec::new());
             }
             let before = history.len();
             history.extend(stage.outcome.iterations.iter().map(|it| IterationRecord {
@@ -94,9 +99,14 @@ impl Results {
         }
         let fidelity = optimization.fidelity.name();
         let start = format!("start {n} ({fidelity})");
-        self.keep(start, &study, optimization.initial.clone());
+        self.keep(start, &study, optimization.initial.clone(), Vec::new());
         let optimized = format!("optimized {n} ({fidelity})");
-        self.keep(optimized, &study, optimization.optimized.clone());
+        self.keep(
+            optimized,
+            &study,
+            optimization.optimized.clone(),
+            Vec::new(),
+        );
         let last = self.flights.len() - 1;
         self.compare = (last - 1, last);
         self.latest = Some(Latest::Optimization {
@@ -137,7 +147,13 @@ impl Results {
         self.optimization_for(study).map(|(_, h)| h)
     }
 
-    fn keep(&mut self, name: String, study: &Arc<Study>, evaluation: Evaluation) {
+    fn keep(
+        &mut self,
+        name: String,
+        study: &Arc<Study>,
+        evaluation: Evaluation,
+        flow: Vec<(f64, PlaneField)>,
+    ) {
         if self.flights.len() == KEPT {
             self.flights.remove(0);
         }
@@ -145,6 +161,7 @@ impl Results {
             name,
             study: study.clone(),
             evaluation,
+            flow,
         });
     }
 

@@ -313,8 +313,9 @@ impl Workbench {
         match result {
             Ok(Finished::Simulation(e)) => {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
+                let (flow, history) = (job.progress.flow, job.progress.flow_history);
                 self.results
-                    .add_simulation(job.study, e, job.plan.last(), job.progress.flow);
+                    .add_simulation(job.study, e, job.plan.last(), flow, history);
                 self.playback.show_run(self.results.flights.len(), false);
                 self.memory.tab = Tab::Playback;
             }
@@ -401,6 +402,7 @@ impl Workbench {
                         study: &j.study,
                         trajectory,
                         objective_m: None,
+                        flow: &j.progress.flow_history,
                     })
                 });
                 self.playback.ui(ui, &self.results.flights, live);

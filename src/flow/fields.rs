@@ -20,6 +20,11 @@ pub struct PlaneField {
     pub width: usize,
     pub height: usize,
     pub speeds: Vec<f64>,
+    /// The cells' size [m].
+    pub cell_m: f64,
+    /// Where the point the plane was taken through lies on it, in cells from the top-left corner (right, down):
+    /// what a picture of the plane is drawn around.
+    pub through: [f64; 2],
 }
 
 /// The speed |u| on `plane` through the point `hub` [m]. Where the plane falls between two layers of cells,
@@ -60,6 +65,11 @@ pub fn speed_on(flow: &Flow, plane: Plane, hub: [f64; 3]) -> PlaneField {
         width,
         height,
         speeds: values,
+        cell_m: g.h,
+        through: [
+            (hub[0] - g.origin[0]) / g.h,
+            height as f64 - (hub[across] - g.origin[across]) / g.h,
+        ],
     }
 }
 

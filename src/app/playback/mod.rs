@@ -10,8 +10,10 @@ mod scene;
 pub use pose::Pose;
 
 use crate::app::results::Flight;
+use crate::flow::PlaneField;
 use crate::sim::Trajectory;
 use crate::study::Study;
+use crate::viz::colormap::FLOW_SPEED;
 use egui::{Key, Modifiers, Rect, Sense, UiBuilder, vec2};
 
 /// The playback speeds offered, times real time.
@@ -46,6 +48,8 @@ pub struct Shown<'a> {
     pub trajectory: &'a Trajectory,
     /// H at the target distance, for a flight that got there.
     pub objective_m: Option<f64>,
+    /// The flow's symmetry plane over the flight (flown in the flow), drawn behind the aircraft.
+    pub flow: &'a [(f64, PlaneField)],
 }
 
 impl<'a> Shown<'a> {
@@ -55,6 +59,7 @@ impl<'a> Shown<'a> {
             study: &flight.study,
             trajectory: &flight.evaluation.trajectory,
             objective_m: Some(flight.evaluation.objective_m),
+            flow: &flight.flow,
         }
     }
 }
@@ -72,6 +77,8 @@ pub struct Playback {
     pub layout: Layout,
     /// How much of the runway the view shows [m].
     pub width_m: f64,
+    /// The flow picture drawn last: its flight, its time, its texture.
+    flow_picture: Option<(String, f64, egui::TextureHandle)>,
 }
 
 impl Default for Playback {
@@ -85,6 +92,7 @@ impl Default for Playback {
             other: None,
             layout: Layout::Ghost,
             width_m: DEFAULT_WIDTH_M,
+            flow_picture: None,
         }
     }
 }
@@ -251,7 +259,7 @@ impl Playback {
     }
 
     /// The side view (one lane, or two), its overview strip and the instruments.
-    fn view(&self, ui: &mut egui::Ui, main: Shown, other: Option<Shown>) {
+    fn view(&mut self, ui: &mut egui::Ui, main: Shown, other: Option<Shown>) {
         let area = ui.available_rect_before_wrap();
         let (scene_rect, side) = area.split_left_right_at_x(area.right() - INSTRUMENTS_WIDTH);
         let (lanes_rect, overview_rect) =
@@ -317,7 +325,7 @@ impl Playback {
 impl Playback {
     /// One runway of the view with its flights, the camera on the last of them; none without a pose to follow.
     fn lane(
-        &self,
+        &mut self,
         painter: &egui::Painter,
         rect: Rect,
         flights: &[OnRunway],
@@ -327,7 +335,19 @@ impl Playback {
         let cam = scene::Camera::following(rect, &lead, self.width_m);
         let painter = painter.with_clip_rect(rect);
         painter.rect_filled(rect, 0.0, SKY);
+        let flow_t = flights
+            .last()
+            .and_then(|f| self.flow_behind(&painter, &cam, &f.flight, &lead));
         scene::runway(&painter, &cam, target);
+        if let Some(t) = flow_t {
+            painter.text(
+                rect.left_top() + vec2(8.0, 130.0),
+                egui::Align2::LEFT_TOP,
+                format!("behind: the flow's speed on the symmetry plane at t = {t:.1} s, 0-40 m/s (viridis)"),
+                egui::FontId::proportional(12.0),
+                egui::Color32::WHITE,
+            );
+        }
         for f in flights {
             scene::trail(&painter, &cam, f.flight.trajectory, self.t, f.reference);
             if let Some(h) = f
@@ -361,6 +381,54 @@ impl Playback {
             egui::Color32::WHITE,
         );
         Some(cam)
+    }
+}
+
+impl Playback {
+    /// The flow's speed on the symmetry plane at the playback's time (the last picture sent before it), drawn
+    /// to scale around the hub of the aircraft at `pose`, on the flow's 0-40 m/s viridis scale; returns the
+    /// picture's time.
+    fn flow_behind(
+        &mut self,
+        painter: &egui::Painter,
+        cam: &scene::Camera,
+        flight: &Shown,
+        pose: &Pose,
+    ) -> Option<f64> {
+        let (t, plane) = flight
+            .flow
+            .iter()
+            .rev()
+            .find(|(t, _)| *t <= self.t)
+            .or(flight.flow.first())?;
+        let fresh = !matches!(&self.flow_picture, Some((n, at, _)) if n == flight.name && at == t);
+        if fresh {
+            let pixels: Vec<egui::Color32> = plane
+                .speeds
+                .iter()
+                .map(|&v| {
+                    let [r, g, b] = FLOW_SPEED.color(v);
+                    egui::Color32::from_rgb(r, g, b)
+                })
+                .collect();
+            let image = egui::ColorImage::new([plane.width, plane.height], pixels);
+            let texture =
+                painter
+                    .ctx()
+                    .load_texture("playback flow", image, egui::TextureOptions::NEAREST);
+            self.flow_picture = Some((flight.name.to_string(), *t, texture));
+        }
+        let (_, _, texture) = self.flow_picture.as_ref()?;
+        let hub = cam.pos(
+            pose.x,
+            pose.z + flight.study.aircraft.rotor.spec.hub_height_m,
+        );
+        let cell = plane.cell_m as f32 * cam.px_per_m;
+        let min = hub - vec2(plane.through[0] as f32, plane.through[1] as f32) * cell;
+        let rect = Rect::from_min_size(min, vec2(plane.width as f32, plane.height as f32) * cell);
+        let uv = Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        painter.image(texture.id(), rect, uv, egui::Color32::from_white_alpha(170));
+        Some(*t)
     }
 }
 

@@ -275,16 +275,16 @@ pub fn forces(painter: &Painter, cam: &Camera, aircraft: &Aircraft, pose: &Pose)
 pub fn force_key(painter: &Painter, rect: Rect) {
     let mut p = rect.left_top() + vec2(8.0, 8.0);
     let font = FontId::proportional(12.0);
-    painter.text(
-        p,
-        Align2::LEFT_TOP,
+    for line in [
+        format!("forces: {ARROW_M_PER_KN:.0} m per kN"),
         format!(
-            "forces: {ARROW_M_PER_KN:.0} m per kN; rotor blades at Ω/{BLADE_SLOWDOWN:.0}, propeller at \
-             1/{PROPELLER_SLOWDOWN:.0}; θ₀ drawn ×{PITCH_EXAGGERATION:.0}"
+            "blades at Ω/{BLADE_SLOWDOWN:.0}, propeller at 1/{PROPELLER_SLOWDOWN:.0}, θ₀ ×{PITCH_EXAGGERATION:.0}"
         ),
-        font.clone(),
-        MARKS,
-    );
+    ] {
+        painter.text(p, Align2::LEFT_TOP, line, font.clone(), MARKS);
+        p.y += 16.0;
+    }
+    p.y -= 16.0;
     for (name, color) in [
         ("rotor thrust", ROTOR_THRUST.color),
         ("propeller thrust", PROPELLER_THRUST.color),
