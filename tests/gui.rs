@@ -60,6 +60,22 @@ fn wait_for_preview(h: &mut Harness<Workbench>) {
     });
 }
 
+/// A click where the pointer rests: moved there, pressed and released in frames of their own (a plot reads
+/// where its click was from the pointer's position).
+fn click_at(h: &mut Harness<Workbench>, at: Pos2) {
+    h.hover_at(at);
+    h.run_ok();
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        h.run_ok();
+    }
+}
+
 fn params(h: &Harness<Workbench>) -> Vec<f64> {
     h.state().doc.as_ref().unwrap().draft.params.clone()
 }
@@ -673,17 +689,7 @@ fn the_playback_plays_scrubs_and_is_the_plots_cursor() {
     // A click on the height plot moves the playback to the time under the pointer.
     let title = h.get_by_label("Height H(t)").rect();
     let at = Pos2::new(title.center().x + 120.0, title.bottom() + 80.0);
-    h.hover_at(at);
-    h.run_ok();
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-        h.run_ok();
-    }
+    click_at(&mut h, at);
     let t = h.state().playback.t;
     assert!(t != 5.0 && (0.0..=end).contains(&t), "clicked to {t}");
     assert_eq!(
@@ -846,17 +852,7 @@ fn the_landscape_fills_cancels_and_a_click_loads_its_point() {
     let before = params(&h);
     let label = h.get_by_label_contains("Click to take a point").rect();
     let at = Pos2::new(label.left() + 300.0, label.bottom() + 250.0);
-    h.hover_at(at);
-    h.run_ok();
-    for pressed in [true, false] {
-        h.event(egui::Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
-        h.run_ok();
-    }
+    click_at(&mut h, at);
     let after = params(&h);
     assert_ne!(after[..2], before[..2], "the click moved D1 and F1");
     assert_eq!(after[2], before[2], "F2 is held");

@@ -4,21 +4,25 @@ use super::flight::PANELS;
 use super::log::{DISC_INFLOW, DISC_LOADING, FLOW_FIELDS, HEIGHT_EXAGGERATION};
 use super::optimizer_log::HISTORY;
 use crate::study::FlightId;
+use rerun::blueprint::components::{LoopMode, PlayState};
 use rerun::blueprint::{
     Blueprint, Horizontal, Spatial2DView, Spatial3DView, Tabs, TextDocumentView, TextLogView,
-    TimeSeriesView, Vertical,
+    TimePanel, TimeSeriesView, Vertical,
 };
 
 /// The viewer's layout: the aircraft close up, the 3-D scene and the trajectory; a panel per unit (angles, rotor speed, forces,
 /// airspeed, height) and the objective; the rotor-disc fields, the flow fields (for the flow solver), the
 /// objective's history drawn on every timeline, and the optimizer's summary and log.
-pub(super) fn blueprint(focus: FlightId) -> Blueprint {
+///
+/// A recording to a file plays its flights in a loop when it is opened, so that a class watches the takeoff
+/// fly; a live viewer follows the run instead (its default).
+pub(super) fn blueprint(focus: FlightId, file: bool) -> Blueprint {
     let series = PANELS.iter().map(|(title, entities)| {
         TimeSeriesView::new(*title)
             .with_contents(entities.iter().map(|e| format!("{e}/**")))
             .into()
     });
-    Blueprint::new(Vertical::new([
+    let layout = Blueprint::new(Vertical::new([
         Horizontal::new([
             // Its origin the aircraft, its contents the aircraft alone: the camera starts close and follows it.
             Spatial3DView::new(format!("the aircraft ({focus}), close"))
@@ -68,5 +72,14 @@ pub(super) fn blueprint(focus: FlightId) -> Blueprint {
             .into(),
         ])
         .into(),
-    ]))
+    ]));
+    if !file {
+        return layout;
+    }
+    layout.with_time_panel(
+        TimePanel::new()
+            .with_timeline("sim_time")
+            .with_play_state(PlayState::Playing)
+            .with_loop_mode(LoopMode::All),
+    )
 }

@@ -62,7 +62,10 @@ impl Log {
         // core instead of piling up for the close.
         let builder = RecordingStreamBuilder::new("gyrolab")
             .batcher_config(ChunkBatcherConfig::LOW_LATENCY)
-            .with_blueprint(blueprint(focus));
+            .with_blueprint(blueprint(
+                focus,
+                matches!(destination, Destination::File(_)),
+            ));
         let rec = match destination {
             Destination::File(path) => builder
                 .save(path)
