@@ -33,6 +33,8 @@ struct Contents {
     blueprint: bool,
     /// The entities of the blueprint store: `view/ID` for each view.
     blueprint_entities: BTreeSet<String>,
+    /// The colour each time series is drawn in (its static `SeriesLines`).
+    series_colors: BTreeMap<String, u32>,
 }
 
 fn decode(path: &Path) -> Contents {
@@ -61,6 +63,14 @@ fn decode(path: &Path) -> Contents {
                     .trim_start_matches('/')
                     .to_string();
                 if chunk.is_static() {
+                    let colors = rerun::SeriesLines::descriptor_colors().component;
+                    if let Some(color) = chunk
+                        .iter_component::<rerun::components::Color>(colors)
+                        .flat_map(|batch| batch.iter().map(|c| c.0.0).collect::<Vec<_>>())
+                        .next()
+                    {
+                        c.series_colors.insert(entity.clone(), color);
+                    }
                     c.statics.insert(entity);
                 } else {
                     *c.rows.entry(entity.clone()).or_default() += chunk.num_rows();
@@ -74,6 +84,36 @@ fn decode(path: &Path) -> Contents {
         }
     }
     c
+}
+
+/// The recording's time-series panels (one per unit): no two series in one panel share a colour.
+fn assert_series_colors_differ(c: &Contents, flights: &[&str]) {
+    let panels: [&[&str]; 5] = [
+        &[
+            "controls/phi_r_deg",
+            "controls/theta0_deg",
+            "controls/theta_p_deg",
+        ],
+        &["rotor/rpm"],
+        &["rotor/thrust_n", "propeller/thrust_n"],
+        &["flight/airspeed_mps"],
+        &["flight/altitude_m"],
+    ];
+    for panel in panels {
+        let mut seen = BTreeMap::new();
+        for series in panel {
+            for flight in flights {
+                let entity = format!("{series}/{flight}");
+                let color = c
+                    .series_colors
+                    .get(&entity)
+                    .unwrap_or_else(|| panic!("{entity} has no colour"));
+                if let Some(other) = seen.insert(*color, entity.clone()) {
+                    panic!("{entity} and {other} share the colour {color:08x}");
+                }
+            }
+        }
+    }
 }
 
 fn timelines(c: &Contents, entity: &str) -> Vec<String> {
@@ -177,6 +217,7 @@ fn a_simulation_recording_matches_its_run() {
         .filter(|e| e.starts_with("view/") && e.matches('/').count() == 1)
         .count();
     assert_eq!(views, 15, "{:?}", c.blueprint_entities);
+    assert_series_colors_differ(&c, &["simulation"]);
     assert!(!c.rows.keys().any(|e| e.starts_with("optimizer")));
     assert!(
         !c.rows.keys().any(|e| e.starts_with("fields/flow")),
@@ -207,6 +248,7 @@ fn an_optimization_recording_matches_its_run() {
     assert!(c.blueprint);
     assert_eq!(c.rows.get("optimizer/objective_m"), Some(&iterations));
     assert_eq!(timelines(&c, "optimizer/objective_m"), ["iteration"]);
+    assert_series_colors_differ(&c, &["initial", "optimized"]);
     // The history also drawn statically, so that it shows on the timeline the viewer opens on.
     for entity in ["optimizer/history/line", "optimizer/history/points"] {
         assert!(c.statics.contains(entity), "{entity}");
