@@ -21,7 +21,8 @@ fn leftovers(dir: &Path) -> Vec<String> {
         .unwrap_or_default()
 }
 
-/// The contents of every regular file in `dir` (lock and manifest included), by name.
+/// The contents of every regular file in `dir` (the manifest included), by name; not the lock, nor the
+/// journal of finished flights (a run cut short keeps it, for `--resume`: `tests/resume.rs`).
 fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .unwrap()
@@ -33,7 +34,7 @@ fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
                 std::fs::read(e.path()).unwrap(),
             )
         })
-        .filter(|(n, _)| n != ".gyrolab.lock")
+        .filter(|(n, _)| n != ".gyrolab.lock" && n != "journal.gyrolab")
         .collect();
     files.sort();
     files

@@ -98,6 +98,10 @@ pub enum Command {
         /// multi: optimize with the BET model, then go on from its optimum with the flow solver.
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: FidelityPlan,
+        /// Go on with the run this folder's journal.gyrolab kept (cut short): its finished flights are not flown
+        /// again, and the result is the uninterrupted run's.
+        #[arg(long)]
+        resume: bool,
     },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     Sweep {

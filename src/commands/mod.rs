@@ -64,7 +64,11 @@ pub fn run(cli: Cli) -> Result<()> {
     let signals = Signals::install();
     match command {
         Command::Simulate { run, fidelity } => simulate::run(&run, fidelity, &signals),
-        Command::Optimize { run, fidelity } => optimize::run(&run, fidelity, &signals),
+        Command::Optimize {
+            run,
+            fidelity,
+            resume,
+        } => optimize::run(&run, fidelity, resume, &signals),
         Command::Sweep {
             preset,
             out,

@@ -7,18 +7,24 @@ use super::signals::Signals;
 use super::{report_unsafe, warn};
 use crate::error::Result;
 use crate::optim::Event;
-use crate::output::{optimization_files, write_optimization};
+use crate::output::{FileJournal, JOURNAL, optimization_files, write_optimization};
 use crate::study::Measure;
 use crate::study::{FidelityPlan, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
 
-pub fn run(args: &RunArgs, plan: FidelityPlan, signals: &Signals) -> Result<()> {
+pub fn run(args: &RunArgs, plan: FidelityPlan, resume: bool, signals: &Signals) -> Result<()> {
     let (study, mut writer) = args.study(plan.last())?;
     study.check_start()?;
     let files = optimization_files(plan.stages());
     let names: Vec<&str> = files.iter().map(String::as_str).collect();
     let (set, mut recording) =
         args.open_outputs(&study, "optimize", &names, FlightId::OPTIMIZED)?;
+    // Taken after the folder's lock: one run writes its journal.
+    let journal = FileJournal::open(&args.out, &study, plan, resume)?;
+    let recalled = journal.len();
+    if resume {
+        eprintln!("resuming: {recalled} finished flights in {JOURNAL}");
+    }
     let bar = progress_bar(
         0,
         "{spinner} {prefix}iteration {pos}/{len} [{bar:20}] {msg} ({elapsed})",
@@ -54,10 +60,11 @@ pub fn run(args: &RunArgs, plan: FidelityPlan, signals: &Signals) -> Result<()> 
             writer.event(e);
             record_event(e);
         };
-        study.optimize(plan, &mut sink, signals.cancel())
+        study.optimize_journaled(plan, &mut sink, signals.cancel(), Some(&journal))
     };
     bar.finish_and_clear();
     let r = Recording::close(recording, signals.check(run), &warn)?;
+    journal.finish()?;
     writer.finish()?;
     write_optimization(set.staging(), &study, &r)?;
     signals.check(set.publish())?;

@@ -3,6 +3,7 @@
 //! where a result was expected. The commands and the window's export both write through here.
 
 mod fields;
+mod journal;
 mod json;
 mod results;
 mod set;
@@ -11,6 +12,7 @@ mod trajectory;
 mod vti;
 
 pub use fields::{FieldWriter, write_rotor_fields};
+pub use journal::{FileJournal, JOURNAL};
 pub use json::{result_json, summary_json};
 pub use results::{SIMULATION_FILES, optimization_files, write_optimization, write_simulation};
 pub use set::{MANIFEST, ResultSet, fnv1a64};

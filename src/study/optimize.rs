@@ -4,6 +4,7 @@
 use super::events::{RunEvent, Sink};
 use super::fidelity::{Fidelity, FidelityPlan};
 use super::flight::{FlightId, Role};
+use super::journal::Journal;
 use super::robust::{RobustProblem, RobustReport};
 use super::{Cancel, Evaluation, Study};
 use crate::error::{Error, Result};
@@ -52,6 +53,18 @@ impl Study {
         sink: &mut dyn Sink,
         cancel: Cancel,
     ) -> Result<Optimization> {
+        self.optimize_journaled(plan, sink, cancel, None)
+    }
+
+    /// `optimize`, recalling from `journal` the flights an earlier run of the same study finished and keeping
+    /// there the flights this one finishes.
+    pub fn optimize_journaled(
+        &self,
+        plan: FidelityPlan,
+        sink: &mut dyn Sink,
+        cancel: Cancel,
+        journal: Option<&dyn Journal>,
+    ) -> Result<Optimization> {
         let stages = plan.stages();
         let mut done: Option<Optimization> = None;
         for (index, &fidelity) in stages.iter().enumerate() {
@@ -67,7 +80,10 @@ impl Study {
                 .as_ref()
                 .map_or_else(|| self.parameter_values(), |d| d.outcome.x.clone());
             let earlier = index + 1 < stages.len();
-            let mut stage = match self.optimize_from(&start, fidelity, earlier, sink, cancel) {
+            let journal = journal.map(|j| (j, index));
+            let mut stage = match self
+                .optimize_from(&start, fidelity, earlier, sink, cancel, journal)
+            {
                 Ok(stage) => stage,
                 // Stopped before this stage's start was flown: the result is the stage before.
                 Err(_) if done.is_some() && cancel.is_stopped() && !cancel.is_aborted() => break,
@@ -80,7 +96,7 @@ impl Study {
     }
 
     /// One stage: optimizes from `start` with flights at `fidelity`; `earlier` when a stage comes after it
-    /// (its flights are then named for its fidelity).
+    /// (its flights are then named for its fidelity); `journal` with this stage's index.
     fn optimize_from(
         &self,
         start: &[f64],
@@ -88,6 +104,7 @@ impl Study {
         earlier: bool,
         sink: &mut dyn Sink,
         cancel: Cancel,
+        journal: Option<(&dyn Journal, usize)>,
     ) -> Result<Optimization> {
         let started = Instant::now();
         // Flights in the flow solver take seconds: a stop ends them at their next step, and the optimizer
@@ -105,9 +122,21 @@ impl Study {
             ),
             None => (self.problem(), start.to_vec()),
         };
-        let objective = |x: &[f64]| match &robust {
-            Some(r) => r.value(x),
-            None => self.value(x, fidelity, stop).map_err(|e| e.to_string()),
+        let objective = |x: &[f64]| {
+            if let Some(kept) = journal.and_then(|(j, stage)| j.recall(stage, x)) {
+                return kept;
+            }
+            let value = match &robust {
+                Some(r) => r.value(x),
+                None => self.value(x, fidelity, stop).map_err(|e| e.to_string()),
+            };
+            // A flight a stop cut short is no value of its point.
+            if let Some((j, stage)) = journal
+                && !cancel.is_stopped()
+            {
+                j.record(stage, x, &value);
+            }
+            value
         };
         let mut outcome = optim::optimize(
             &objective,
