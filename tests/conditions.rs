@@ -353,15 +353,18 @@ fn turbulence_has_drydens_spectrum_and_is_deterministic() {
 #[test]
 fn trim_writes_every_speed_and_says_which_do_not_trim() {
     let dir = scratch("trim-slow");
-    let o = gyrolab(&[
-        "--headless",
-        "trim",
-        "presets/classic.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--speeds",
-        "5:45:1",
-    ]);
+    let trim = |speeds: &str| {
+        gyrolab(&[
+            "--headless",
+            "trim",
+            "presets/classic.toml",
+            "--out",
+            dir.to_str().unwrap(),
+            "--speeds",
+            speeds,
+        ])
+    };
+    let o = trim("5:45:1");
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(dir.join("trim.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
@@ -386,14 +389,6 @@ fn trim_writes_every_speed_and_says_which_do_not_trim() {
     let e = stderr(&o);
     assert!(e.contains("minimum level speed"), "{e}");
     // Too slow everywhere: a failed run.
-    let o = gyrolab(&[
-        "--headless",
-        "trim",
-        "presets/classic.toml",
-        "--out",
-        dir.to_str().unwrap(),
-        "--speeds",
-        "1:3:1",
-    ]);
+    let o = trim("1:3:1");
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
 }

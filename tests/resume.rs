@@ -142,6 +142,19 @@ fn a_torn_line_is_dropped_and_a_damaged_or_foreign_journal_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("journal.gyrolab:10"), "{}", stderr(&o));
 
+    // A whole last line that does not check is damaged too, not torn.
+    let mut spoiled: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    let last = spoiled.len() - 1;
+    spoiled[last] = spoiled[last].replacen("\"stage\":0", "\"stage\":1", 1);
+    std::fs::write(damaged.join(JOURNAL), spoiled.concat()).unwrap();
+    let o = optimize("classic.toml", &damaged, true);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!("journal.gyrolab:{}", last + 1)),
+        "{}",
+        stderr(&o)
+    );
+
     // Another study's journal.
     let foreign = dir.join("foreign");
     std::fs::create_dir_all(&foreign).unwrap();

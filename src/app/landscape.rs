@@ -6,9 +6,10 @@
 //! values headless.
 
 use super::action::Action;
+use super::document::Document;
 use super::plots::{self, LIMIT, palette};
 use crate::optim::IterationRecord;
-use crate::study::{Axis, Grid, Study, SweepPoint, coarse_to_fine, coarsest_stride};
+use crate::study::{Axis, Grid, Study, SweepPoint, coarse_to_fine};
 use crate::viz::colormap::FieldScale;
 use egui::{Color32, ColorImage, TextureHandle, TextureOptions};
 use egui_plot::{Line, PlotImage, PlotPoint, Points};
@@ -38,8 +39,8 @@ struct Run {
     shown: Vec<Option<(usize, usize)>>,
     /// Whether each point meets the linear constraints (known before any flight).
     feasible: Vec<bool>,
-    /// The coarsest stride of the order.
-    top_stride: usize,
+    /// The stride of the coarse-to-fine level that flies each point.
+    strides: Vec<usize>,
     done: usize,
     cancel: Arc<AtomicBool>,
     results: mpsc::Receiver<(usize, SweepPoint)>,
@@ -86,6 +87,10 @@ impl Landscape {
             return;
         };
         let order = coarse_to_fine(n, n);
+        let mut strides = vec![1; n * n];
+        for &(k, stride) in &order {
+            strides[k] = stride;
+        }
         let problem = study.problem();
         let feasible = (0..grid.len())
             .map(|k| problem.is_feasible(&grid.params(k)))
@@ -103,7 +108,7 @@ impl Landscape {
                     }
                     let flown: Vec<(usize, SweepPoint)> = batch
                         .par_iter()
-                        .map(|&k| (k, s.sweep_point(&g, k, &stop)))
+                        .map(|&(k, _)| (k, s.sweep_point(&g, k, &stop)))
                         .collect();
                     for point in flown {
                         if tx.send(point).is_err() {
@@ -120,7 +125,7 @@ impl Landscape {
             points: vec![None; n * n],
             shown: vec![None; n * n],
             feasible,
-            top_stride: coarsest_stride(n),
+            strides,
             done: 0,
             cancel,
             results,
@@ -156,16 +161,22 @@ impl Landscape {
         })
     }
 
-    /// The view: the parameter choice, the picture, its scale and what is marked on it. `draft` is the study
-    /// as edited, `history` the latest optimization's iterations of the same study. Returns the point clicked.
+    /// The view: the parameter choice, the picture, its scale and what is marked on it. `doc` holds the draft
+    /// (its study is made only when Compute is pressed), `history` the latest optimization's iterations of the
+    /// same study. Returns the point clicked.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
-        draft: Arc<Study>,
+        doc: &Document,
         history: Option<&[IterationRecord]>,
     ) -> Vec<Action> {
         let mut actions = Vec::new();
-        let names: Vec<String> = draft.parameters.iter().map(|p| p.name.clone()).collect();
+        let names: Vec<String> = doc
+            .loaded()
+            .parameters
+            .iter()
+            .map(|p| p.name.clone())
+            .collect();
         self.x = self.x.min(names.len().saturating_sub(1));
         self.y = self.y.min(names.len().saturating_sub(1));
         if let Some(run) = &mut self.run {
@@ -199,7 +210,7 @@ impl Landscape {
                 )
                 .clicked()
             {
-                self.start(draft.clone(), ui.ctx());
+                self.start(Arc::new(doc.study()), ui.ctx());
             }
             if let Some((done, total)) = self.progress() {
                 ui.label(format!("{done} of {total} flights"));
@@ -262,7 +273,7 @@ impl Landscape {
                         );
                     }
                 }
-                let draft_at = at(&draft.parameter_values());
+                let draft_at = at(&doc.draft.params);
                 plot.points(
                     Points::new("draft", vec![draft_at])
                         .radius(5.0)
@@ -275,7 +286,7 @@ impl Landscape {
                     .flatten()
             });
         if let Some(p) = response.inner {
-            let mut params = draft.parameter_values();
+            let mut params = doc.draft.params.clone();
             let snap = |v: f64, a: &Axis| ((v.clamp(a.lo, a.hi)) * 100.0).round() / 100.0;
             params[ix] = snap(p.x, ax);
             params[iy] = snap(p.y, ay);
@@ -292,7 +303,7 @@ impl Run {
         let (nx, ny) = (self.grid.axes[0].count, self.grid.axes[1].count);
         while let Ok((k, point)) = self.results.try_recv() {
             let (i0, j0) = (k / ny, k % ny);
-            let stride = stride_of(i0, j0, self.top_stride);
+            let stride = self.strides[k];
             for i in i0..(i0 + stride).min(nx) {
                 for j in j0..(j0 + stride).min(ny) {
                     let cell = &mut self.shown[i * ny + j];
@@ -368,13 +379,4 @@ impl Run {
         }
         image
     }
-}
-
-/// The stride of the coarse-to-fine level that first visits the point (i, j).
-fn stride_of(i: usize, j: usize, top: usize) -> usize {
-    let mut stride = top;
-    while stride > 1 && !(i.is_multiple_of(stride) && j.is_multiple_of(stride)) {
-        stride /= 2;
-    }
-    stride
 }

@@ -410,7 +410,7 @@ impl Workbench {
             Tab::Landscape => match &self.doc {
                 Some(doc) => {
                     let history = self.results.history_for(doc.loaded());
-                    actions.extend(self.landscape.ui(ui, Arc::new(doc.study()), history));
+                    actions.extend(self.landscape.ui(ui, doc, history));
                 }
                 None => {
                     ui.label("Open a preset (Ctrl+O), or drop one on the window.");

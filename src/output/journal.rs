@@ -4,8 +4,8 @@
 //! Append-only text, a line per flight, each line `CHECKSUM JSON` (the checksum FNV-1a 64 of the JSON, in hex);
 //! the first line names what the flights are of: the program's version and a checksum of the study as loaded
 //! (aircraft, procedure, boxes, limits, conditions, flow grid, optimizer settings) with the fidelity plan. A line
-//! written when the run was killed is torn: the last line, without its newline or its checksum's match; it is
-//! dropped (and cut from the file), never read. Any other bad line is an error naming it.
+//! the run was killed while writing is torn: the last line, without its newline; it is dropped (and cut from the
+//! file), never read. Any other line that does not check is an error naming it.
 
 use super::set::fnv1a64;
 use crate::error::{Error, Result};
@@ -62,38 +62,31 @@ fn bits(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
 }
 
-fn hex(values: &[f64]) -> Vec<String> {
-    values
-        .iter()
-        .map(|v| format!("{:016x}", v.to_bits()))
-        .collect()
+/// A number as the hex of its bits (read back exactly), and back.
+fn hex(v: f64) -> String {
+    format!("{:016x}", v.to_bits())
 }
 
-fn unhex(values: &Json) -> Option<Vec<f64>> {
-    values
-        .as_array()?
-        .iter()
-        .map(|v| {
-            u64::from_str_radix(v.as_str()?, 16)
-                .ok()
-                .map(f64::from_bits)
-        })
-        .collect()
+fn unhex(v: &Json) -> Option<f64> {
+    u64::from_str_radix(v.as_str()?, 16)
+        .ok()
+        .map(f64::from_bits)
+}
+
+fn unhex_all(values: &Json) -> Option<Vec<f64>> {
+    values.as_array()?.iter().map(unhex).collect()
 }
 
 /// A flight's stage, point and value from a line's JSON.
 fn entry(json: &Json) -> Option<(Key, Flown)> {
     let stage = json.get("stage")?.as_u64()? as usize;
-    let x = unhex(json.get("x")?)?;
+    let x = unhex_all(json.get("x")?)?;
     let value = match json.get("error").and_then(Json::as_str) {
         Some(e) => Err(e.to_string()),
-        None => {
-            let objective = unhex(&json!([json.get("objective")?]))?[0];
-            Ok(Value {
-                objective,
-                margins: unhex(json.get("margins")?)?,
-            })
-        }
+        None => Ok(Value {
+            objective: unhex(json.get("objective")?)?,
+            margins: unhex_all(json.get("margins")?)?,
+        }),
     };
     Some(((stage, bits(&x)), value))
 }
@@ -167,8 +160,8 @@ impl FileJournal {
                         entry(&j).ok_or_else(|| bad("not a flight of the journal"))?;
                     kept.insert(key, value);
                 }
-                // Killed while writing it: dropped.
-                (k, _) if last && k > 0 => break,
+                // Killed while writing it (no newline yet): dropped.
+                (k, _) if last && !whole && k > 0 => break,
                 _ => return Err(bad("a damaged line (its checksum does not match)")),
             }
             good += raw.len();
@@ -200,11 +193,12 @@ impl Journal for FileJournal {
     }
 
     fn record(&self, stage: usize, x: &[f64], value: &std::result::Result<Value, String>) {
-        let mut body = json!({ "stage": stage, "x": hex(x) });
+        let all = |v: &[f64]| v.iter().copied().map(hex).collect::<Vec<_>>();
+        let mut body = json!({ "stage": stage, "x": all(x) });
         match value {
             Ok(v) => {
-                body["objective"] = json!(hex(&[v.objective])[0]);
-                body["margins"] = json!(hex(&v.margins));
+                body["objective"] = json!(hex(v.objective));
+                body["margins"] = json!(all(&v.margins));
             }
             Err(e) => body["error"] = json!(e),
         }

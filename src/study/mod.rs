@@ -23,7 +23,7 @@ pub use journal::Journal;
 pub use optimize::Optimization;
 pub use robust::{Case, Measure, Robust, RobustReport};
 pub use safety::{Margin, Safety, SafetyLimits};
-pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine, coarsest_stride};
+pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};
 
 use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};

@@ -141,11 +141,15 @@ impl Study {
     }
 }
 
-/// The points of an `nx` × `ny` grid (the first axis slowest) in coarse-to-fine order: every 2^L-th point of
-/// both axes first, then the points halfway between, and so on to every point, each once; so a picture drawn
-/// from the points so far covers the grid from the start and sharpens as it fills.
-pub fn coarse_to_fine(nx: usize, ny: usize) -> Vec<usize> {
-    let mut stride = coarsest_stride(nx.max(ny));
+/// The points of an `nx` × `ny` grid (the first axis slowest) in coarse-to-fine order, each with the stride of
+/// the level that visits it: every 2^L-th point of both axes first, then the points halfway between, and so on
+/// to every point, each once; so a picture drawn from the points so far covers the grid from the start (a
+/// point standing for the stride × stride block it starts) and sharpens as it fills.
+pub fn coarse_to_fine(nx: usize, ny: usize) -> Vec<(usize, usize)> {
+    let mut stride = 1;
+    while stride * 2 < nx.max(ny) {
+        stride *= 2;
+    }
     let mut order = Vec::with_capacity(nx * ny);
     let mut seen = vec![false; nx * ny];
     loop {
@@ -154,7 +158,7 @@ pub fn coarse_to_fine(nx: usize, ny: usize) -> Vec<usize> {
                 let k = i * ny + j;
                 if !seen[k] {
                     seen[k] = true;
-                    order.push(k);
+                    order.push((k, stride));
                 }
             }
         }
@@ -165,15 +169,6 @@ pub fn coarse_to_fine(nx: usize, ny: usize) -> Vec<usize> {
     }
 }
 
-/// The first stride of `coarse_to_fine` along `n` points: the largest power of two below `n`.
-pub fn coarsest_stride(n: usize) -> usize {
-    let mut stride = 1;
-    while stride * 2 < n {
-        stride *= 2;
-    }
-    stride
-}
-
 #[cfg(test)]
 mod tests {
     use super::coarse_to_fine;
@@ -182,14 +177,22 @@ mod tests {
     fn coarse_to_fine_visits_every_point_once_coarse_first() {
         for (nx, ny) in [(1, 1), (2, 3), (25, 25), (7, 40)] {
             let order = coarse_to_fine(nx, ny);
-            let mut sorted = order.clone();
+            let mut sorted: Vec<usize> = order.iter().map(|&(k, _)| k).collect();
             sorted.sort_unstable();
             assert_eq!(sorted, (0..nx * ny).collect::<Vec<_>>());
         }
-        // 25 × 25: the first 16 points are every 8th along both axes (0, 8, 16, 24), the corners among them.
+        // 25 × 25: the first 16 points are every 8th along both axes (0, 8, 16, 24), the corners among them;
+        // each point's stride is the coarsest level it lies on (16 the first).
         let order = coarse_to_fine(25, 25);
-        let first: Vec<(usize, usize)> = order[..16].iter().map(|k| (k / 25, k % 25)).collect();
+        let first: Vec<(usize, usize)> =
+            order[..16].iter().map(|(k, _)| (k / 25, k % 25)).collect();
         assert!(first.iter().all(|(i, j)| i % 8 == 0 && j % 8 == 0));
         assert!(first.contains(&(24, 24)));
+        for &(k, stride) in &order {
+            let (i, j) = (k / 25, k % 25);
+            assert!(i.is_multiple_of(stride) && j.is_multiple_of(stride));
+            let coarser = 2 * stride;
+            assert!(stride == 16 || !(i.is_multiple_of(coarser) && j.is_multiple_of(coarser)));
+        }
     }
 }

@@ -121,7 +121,8 @@ impl Playback {
     /// follows.
     pub fn ui(&mut self, ui: &mut egui::Ui, flights: &[Flight], live: Option<Shown>) {
         let last = flights.len().checked_sub(1);
-        self.main = self.main.map(|i| i.min(last.unwrap_or(0))).or(last);
+        // Indices into the flights kept (a flight dropped from the front leaves none past their end).
+        self.main = self.main.filter(|&i| i < flights.len()).or(last);
         self.other = self.other.filter(|&i| i < flights.len());
         let (main, other) = match live {
             Some(l) => (Some(l), None),
