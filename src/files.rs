@@ -12,6 +12,17 @@ pub const MAX_PRESET_BYTES: u64 = 1 << 20;
 /// Largest polar file read [bytes].
 pub const MAX_POLAR_BYTES: u64 = 4 << 20;
 
+/// The last `limit` bytes of the file at `path` as text (a log's end, for a message).
+pub fn read_tail(path: &Path, limit: u64) -> std::io::Result<String> {
+    use std::io::{Seek, SeekFrom};
+    let mut file = std::fs::File::open(path)?;
+    let len = file.metadata()?.len();
+    file.seek(SeekFrom::Start(len.saturating_sub(limit)))?;
+    let mut bytes = Vec::new();
+    file.take(limit).read_to_end(&mut bytes)?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
 /// Reads the text of input file `path` (`what` names it in messages): a regular file of at most `limit` bytes,
 /// in UTF-8 (an invalid byte is named with its line).
 pub fn read_input(path: &Path, what: &str, limit: u64) -> Result<String> {

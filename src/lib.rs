@@ -5,7 +5,7 @@
 //! ```text
 //!   commands (the command line)      app (the window)
 //!          \                          /
-//!        output (result files)    viz (Rerun, colormaps)     preset (reading TOML)
+//!   output (result files)   slurm (flights on a cluster)   viz (Rerun, colormaps)   preset (reading TOML)
 //!                     \               |                     /
 //!                      study (a study: fly, optimize, sweep, trim; its run events)
 //!                        |                  \
@@ -25,6 +25,7 @@
 //! - a study (a preset made runnable) and what it does: [`study`]; reading presets: [`preset`], whose ranges are
 //!   declared next to each spec ([`bounds`]);
 //! - the files a run writes: [`output`] (through [`files`]); the Rerun recording: [`viz`];
+//! - where a batch of flights is flown: [`study::Executor`], on this machine or on a Slurm cluster ([`slurm`]);
 //! - the command line: [`commands`]; the window: [`app`].
 
 // No input may make the program panic: an `unwrap` or `expect` outside the tests has to be argued away.
@@ -32,6 +33,7 @@
 
 pub mod app;
 pub mod bounds;
+pub mod checksum;
 pub mod commands;
 pub mod control;
 pub mod error;
@@ -42,6 +44,7 @@ pub mod optim;
 pub mod output;
 pub mod preset;
 pub mod sim;
+pub mod slurm;
 pub mod study;
 pub mod vbm;
 pub mod viz;

@@ -837,7 +837,14 @@ fn the_landscape_fills_cancels_and_a_click_loads_its_point() {
         count: 9,
     };
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let swept = study.sweep(&[axis(0), axis(1)], &|| {}, &stop).unwrap();
+    let swept = study
+        .sweep(
+            &[axis(0), axis(1)],
+            &gyrolab::study::Local,
+            &mut || {},
+            &stop,
+        )
+        .unwrap();
     let shown = h.state().landscape.values();
     for (k, (p, v)) in swept.iter().zip(&shown).enumerate() {
         let v = v.as_ref().expect("every point is done");

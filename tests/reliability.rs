@@ -48,7 +48,7 @@ fn assert_consistent(dir: &Path) {
         let bytes = std::fs::read(dir.join(f["path"].as_str().unwrap())).unwrap();
         assert_eq!(bytes.len() as u64, f["bytes"].as_u64().unwrap(), "{f}");
         assert_eq!(
-            format!("{:016x}", gyrolab::output::fnv1a64(&bytes)),
+            format!("{:016x}", gyrolab::checksum::fnv1a64(&bytes)),
             f["fnv1a64"].as_str().unwrap(),
             "{f}"
         );

@@ -3,7 +3,7 @@
 //! floor keeping the jump takeoff safe where the unconstrained optimum is not.
 
 use gyrolab::study::RunEvent;
-use gyrolab::study::{Axis, FidelityPlan, Optimization};
+use gyrolab::study::{Axis, FidelityPlan, Local, Optimization};
 use gyrolab::study::{Case, Fidelity, Measure, Robust, Study};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
@@ -100,7 +100,9 @@ fn best_of_sweep_around(study: &Study, x: &[f64]) -> (f64, [String; 2]) {
             }
         })
         .collect();
-    let points = s.sweep(&axes, &|| {}, &AtomicBool::new(false)).unwrap();
+    let points = s
+        .sweep(&axes, &Local, &mut || {}, &AtomicBool::new(false))
+        .unwrap();
     let best = points
         .into_iter()
         .filter(|p| p.feasible)

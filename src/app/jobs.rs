@@ -6,7 +6,7 @@ use crate::flow::{Plane, PlaneField};
 use crate::optim::{Event, IterationRecord};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{
-    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Optimization, RunEvent, Study,
+    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Optimization, RunEvent, Study, TaskState,
 };
 use crate::viz::{Recording, Target};
 use std::panic::AssertUnwindSafe;
@@ -41,6 +41,8 @@ enum Update {
         count: usize,
     },
     Evaluated,
+    /// How the flights of the batch under way stand.
+    Tasks(Vec<TaskState>),
     Iteration(IterationRecord),
     Notice(String),
     Done(Result<Finished, String>),
@@ -62,6 +64,8 @@ pub struct Progress {
     pub flow_history: Vec<(f64, PlaneField)>,
     /// The simulation under way so far, a sample every `LIVE_SPACING_S` (the playback follows it).
     pub live: Option<Trajectory>,
+    /// How each flight of the optimizer's batch under way stands (queued on a cluster, running, done).
+    pub tasks: Vec<TaskState>,
 }
 
 /// The live flight keeps a sample this far apart at most, so its memory is bounded by the flight's time limit
@@ -185,6 +189,7 @@ impl Job {
                     })
                 }
                 Ok(Update::Evaluated) => self.progress.evaluations += 1,
+                Ok(Update::Tasks(states)) => self.progress.tasks = states,
                 Ok(Update::Iteration(mut it)) => {
                     it.iteration += self
                         .progress
@@ -267,6 +272,7 @@ fn run(
                     count,
                 }),
                 RunEvent::Optimizer(Event::Evaluation(_)) => send(Update::Evaluated),
+                RunEvent::Tasks { states } => send(Update::Tasks(states.to_vec())),
                 RunEvent::Optimizer(Event::Iteration(it)) => send(Update::Iteration((*it).clone())),
                 _ => {}
             }
@@ -285,9 +291,14 @@ fn run(
                     )
                     .map(Finished::Simulation)
             }
+            // The study's [cluster] table says where the optimizer's batches fly.
             Kind::Optimize => study
                 .check_start()
-                .and_then(|()| study.optimize(plan, &mut sink, Cancel::stop_only(cancel)))
+                .and_then(|()| crate::slurm::executor_for(study))
+                .and_then(|executor| {
+                    let cancel = Cancel::stop_only(cancel);
+                    study.optimize_on(plan, &mut sink, cancel, None, executor.as_ref())
+                })
                 .map(|o| Finished::Optimization(Box::new(o))),
         }
     };

@@ -2,7 +2,8 @@
 
 use super::action::Action;
 use super::jobs::{Job, Kind};
-use super::plots;
+use super::plots::{self, palette};
+use crate::study::TaskState;
 
 pub struct RunBar<'a> {
     pub job: Option<&'a Job>,
@@ -40,6 +41,7 @@ impl RunBar<'_> {
             }
             if let Some(job) = self.job {
                 progress(ui, job);
+                tasks(ui, &job.progress.tasks);
             }
             ui.label(self.status);
             if let Some(cpu) = self.frame_cpu {
@@ -97,3 +99,40 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
             )),
     );
 }
+
+/// The batch under way, a square per flight coloured by how it stands, while some are not done (a cluster's
+/// queue shows here).
+fn tasks(ui: &mut egui::Ui, states: &[TaskState]) {
+    if states.iter().all(|s| *s == TaskState::Done) {
+        return;
+    }
+    let count = |state| states.iter().filter(|s| **s == state).count();
+    let side = 9.0;
+    let shown = states.len().min(MAX_SQUARES);
+    let (rect, response) = ui.allocate_exact_size(
+        egui::vec2(shown as f32 * (side + 2.0), side),
+        egui::Sense::hover(),
+    );
+    for (k, state) in states.iter().take(shown).enumerate() {
+        let min = rect.min + egui::vec2(k as f32 * (side + 2.0), 0.0);
+        let colour = match state {
+            TaskState::Queued => palette::GREY,
+            TaskState::Running => palette::BLUE,
+            TaskState::Retrying => palette::ORANGE,
+            TaskState::Done => palette::BLUISH_GREEN,
+        };
+        ui.painter()
+            .rect_filled(egui::Rect::from_min_size(min, egui::vec2(side, side)), 1.0, colour);
+    }
+    response.on_hover_text(format!(
+        "this batch's {} flights: {} queued, {} running, {} sent again, {} done",
+        states.len(),
+        count(TaskState::Queued),
+        count(TaskState::Running),
+        count(TaskState::Retrying),
+        count(TaskState::Done)
+    ));
+}
+
+/// Most flights of a batch drawn as squares.
+const MAX_SQUARES: usize = 64;

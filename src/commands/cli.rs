@@ -1,7 +1,7 @@
 //! The command line's grammar (clap): the options of the DESIGN.md contract.
 
 use super::args::{parse_assignment, parse_axis, parse_condition, parse_range};
-use crate::study::{Axis, Fidelity, FidelityPlan};
+use crate::study::{Ask, Axis, ExecutorKind, Fidelity, FidelityPlan};
 use crate::viz::Target;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -53,6 +53,19 @@ pub struct ConditionArgs {
 }
 
 /// What `simulate` and `optimize` take.
+/// Where the batches of flights of an optimization or a sweep are flown.
+#[derive(Args, Clone, Default)]
+pub struct ExecutorArgs {
+    /// local: this machine's cores (the default, or the preset's [cluster] executor); slurm: a job array per
+    /// batch of flights.
+    #[arg(long, value_enum)]
+    pub executor: Option<ExecutorKind>,
+    /// Override a key of the preset's [cluster] table: partition, time_limit_min, cpus_per_flight, shared_dir,
+    /// retries, program (--cluster partition=short).
+    #[arg(long = "cluster", value_name = "KEY=VALUE", value_parser = parse_condition, allow_hyphen_values = true)]
+    pub cluster: Vec<(String, String)>,
+}
+
 #[derive(Args)]
 pub struct RunArgs {
     pub preset: PathBuf,
@@ -89,6 +102,11 @@ pub enum Command {
         run: RunArgs,
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
+        /// Fly the procedure as one design point, as a sweep (objective: to the target) or the optimizer (value:
+        /// on to the safety horizon where the study enforces its limits) flies it, into DIR/point.json alone:
+        /// what a cluster's task runs. A flight that fails is a point too (its error in the file).
+        #[arg(long, value_enum, conflicts_with_all = ["fields", "rrd", "viewer"])]
+        point: Option<Ask>,
     },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.
@@ -102,6 +120,8 @@ pub enum Command {
         /// again, and the result is the uninterrupted run's.
         #[arg(long)]
         resume: bool,
+        #[command(flatten)]
+        executor: ExecutorArgs,
     },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     Sweep {
@@ -116,6 +136,8 @@ pub enum Command {
         set: Vec<(String, f64)>,
         #[command(flatten)]
         conditions: ConditionArgs,
+        #[command(flatten)]
+        executor: ExecutorArgs,
     },
     /// Steady level autorotating flight over a speed range: DIR/trim.csv.
     Trim {

@@ -6,6 +6,7 @@
 mod args;
 mod cli;
 mod optimize;
+mod point;
 mod progress;
 mod rotor;
 mod signals;
@@ -24,9 +25,9 @@ use crate::files::check_output_file;
 use crate::model::Aircraft;
 use crate::output::{FieldWriter, ResultSet};
 use crate::preset::{Preset, load_any, load_study};
-use crate::study::{Conditions, Evaluation, Fidelity, FlightId, Study, check_times};
+use crate::study::{Conditions, Evaluation, Executor, Fidelity, FlightId, Study, check_times};
 use crate::viz::{Recording, Target};
-use cli::{Command, ConditionArgs, Record, RunArgs};
+use cli::{Command, ConditionArgs, ExecutorArgs, Record, RunArgs};
 use signals::Signals;
 use std::path::{Path, PathBuf};
 
@@ -63,19 +64,38 @@ pub fn run(cli: Cli) -> Result<()> {
     }
     let signals = Signals::install();
     match command {
-        Command::Simulate { run, fidelity } => simulate::run(&run, fidelity, &signals),
+        Command::Simulate {
+            run,
+            fidelity,
+            point: None,
+        } => simulate::run(&run, fidelity, &signals),
+        Command::Simulate {
+            run,
+            fidelity,
+            point: Some(ask),
+        } => point::run(&run, fidelity, ask, &signals),
         Command::Optimize {
             run,
             fidelity,
             resume,
-        } => optimize::run(&run, fidelity, resume, &signals),
+            executor,
+        } => optimize::run(&run, fidelity, resume, &executor, &signals),
         Command::Sweep {
             preset,
             out,
             param,
             set,
             conditions,
-        } => sweep::run(&preset, &out, &param, &set, &conditions.condition, &signals),
+            executor,
+        } => sweep::run(
+            &preset,
+            &out,
+            &param,
+            &set,
+            &conditions.condition,
+            &executor,
+            &signals,
+        ),
         Command::Trim {
             preset,
             out,
@@ -218,6 +238,15 @@ fn study_with_overrides(
     study.set_parameters(overrides)?;
     study.set_conditions(conditions)?;
     Ok(study)
+}
+
+/// The executor the study's `[cluster]` table with the options' overrides chooses (made ready: Slurm answers).
+fn executor_for(study: &mut Study, args: &ExecutorArgs) -> Result<Box<dyn Executor>> {
+    study.set_cluster(&args.cluster)?;
+    if let Some(kind) = args.executor {
+        study.cluster.executor = kind;
+    }
+    crate::slurm::executor_for(study)
 }
 
 /// The safety limits a flight breaks, one line each: the objective only

@@ -1,10 +1,10 @@
 //! `optimize`: maximizes H(X) from the preset's start procedure with each fidelity of the plan; the
 //! trajectories, then result.json (and the recording), with a progress bar on the terminal.
 
-use super::cli::RunArgs;
+use super::cli::{ExecutorArgs, RunArgs};
 use super::progress::progress_bar;
 use super::signals::Signals;
-use super::{report_unsafe, warn};
+use super::{executor_for, report_unsafe, warn};
 use crate::error::Result;
 use crate::optim::Event;
 use crate::output::{FileJournal, JOURNAL, optimization_files, write_optimization};
@@ -12,9 +12,16 @@ use crate::study::Measure;
 use crate::study::{FidelityPlan, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
 
-pub fn run(args: &RunArgs, plan: FidelityPlan, resume: bool, signals: &Signals) -> Result<()> {
-    let (study, mut writer) = args.study(plan.last())?;
+pub fn run(
+    args: &RunArgs,
+    plan: FidelityPlan,
+    resume: bool,
+    executor: &ExecutorArgs,
+    signals: &Signals,
+) -> Result<()> {
+    let (mut study, mut writer) = args.study(plan.last())?;
     study.check_start()?;
+    let executor = executor_for(&mut study, executor)?;
     let files = optimization_files(plan.stages());
     let names: Vec<&str> = files.iter().map(String::as_str).collect();
     let (set, mut recording) =
@@ -60,7 +67,13 @@ pub fn run(args: &RunArgs, plan: FidelityPlan, resume: bool, signals: &Signals) 
             writer.event(e);
             record_event(e);
         };
-        study.optimize_journaled(plan, &mut sink, signals.cancel(), Some(&journal))
+        study.optimize_on(
+            plan,
+            &mut sink,
+            signals.cancel(),
+            Some(&journal),
+            executor.as_ref(),
+        )
     };
     bar.finish_and_clear();
     let r = Recording::close(recording, signals.check(run), &warn)?;

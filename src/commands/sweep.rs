@@ -1,9 +1,10 @@
 //! `sweep`: H(X) over a grid of one or two parameters, in parallel; sweep.csv.
 
 use super::args::MAX_SWEEP_POINTS;
+use super::cli::ExecutorArgs;
 use super::progress::progress_bar;
 use super::signals::Signals;
-use super::study_with_overrides;
+use super::{executor_for, study_with_overrides};
 use crate::error::{Error, Result};
 use crate::files::write_atomic;
 use crate::output::{ResultSet, sweep_csv};
@@ -16,6 +17,7 @@ pub fn run(
     axes: &[Axis],
     overrides: &[(String, f64)],
     conditions: &[(String, String)],
+    executor: &ExecutorArgs,
     signals: &Signals,
 ) -> Result<()> {
     if axes.is_empty() || axes.len() > 2 {
@@ -36,13 +38,19 @@ pub fn run(
                 "--param: the sweep has more than {MAX_SWEEP_POINTS} points (the product of the counts)"
             ))
         })?;
-    let study = study_with_overrides(preset, overrides, conditions)?;
+    let mut study = study_with_overrides(preset, overrides, conditions)?;
+    let executor = executor_for(&mut study, executor)?;
     let set = ResultSet::open(out, "sweep", &["sweep.csv"])?;
     let bar = progress_bar(
         total as u64,
         "{spinner} [{bar:30}] {pos}/{len} flights ({eta} left)",
     );
-    let points = study.sweep(axes, &|| bar.inc(1), signals.cancel().abort);
+    let points = study.sweep(
+        axes,
+        executor.as_ref(),
+        &mut || bar.inc(1),
+        signals.cancel().abort,
+    );
     bar.finish_and_clear();
     let points = signals.check(points)?;
     let swept: Vec<&str> = axes.iter().map(|a| a.name.as_str()).collect();

@@ -21,7 +21,10 @@ pub mod noise;
 mod qp;
 mod space;
 
-pub use bfgs::optimize;
+pub use bfgs::{optimize, optimize_batches};
+
+/// Evaluates a batch of points at once, each value in its point's slot.
+pub type Batch<'a> = dyn Fn(&[Vec<f64>]) -> Vec<Result<Value, String>> + 'a;
 
 use serde::Serialize;
 

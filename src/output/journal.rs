@@ -7,10 +7,10 @@
 //! the run was killed while writing is torn: the last line, without its newline; it is dropped (and cut from the
 //! file), never read. Any other line that does not check is an error naming it.
 
-use super::set::fnv1a64;
+use crate::checksum::fnv1a64;
 use crate::error::{Error, Result};
 use crate::optim::Value;
-use crate::study::{FidelityPlan, Journal, Study};
+use crate::study::{Cluster, FidelityPlan, Journal, Study};
 use serde_json::{Value as Json, json};
 use std::collections::HashMap;
 use std::fs::{File, OpenOptions};
@@ -34,8 +34,14 @@ pub struct FileJournal {
     error: Mutex<Option<String>>,
 }
 
-/// What a journal's flights are of.
+/// What a journal's flights are of: the study whatever executor flies it (they fly alike) and however its
+/// conditions were set.
 fn header(study: &Study, plan: FidelityPlan) -> Json {
+    let study = Study {
+        cluster: Cluster::default(),
+        condition_overrides: Vec::new(),
+        ..study.clone()
+    };
     json!({
         "journal": "gyrolab optimization flights",
         "version": env!("CARGO_PKG_VERSION"),

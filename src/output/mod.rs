@@ -5,6 +5,7 @@
 mod fields;
 mod journal;
 mod json;
+mod point;
 mod results;
 mod set;
 mod tables;
@@ -14,8 +15,9 @@ mod vti;
 pub use fields::{FieldWriter, write_rotor_fields};
 pub use journal::{FileJournal, JOURNAL};
 pub use json::{result_json, summary_json};
+pub use point::{POINT_FILE, Point, read_point, write_point};
 pub use results::{SIMULATION_FILES, optimization_files, write_optimization, write_simulation};
-pub use set::{MANIFEST, ResultSet, fnv1a64};
+pub use set::{MANIFEST, ResultSet};
 pub use tables::{sweep_csv, trim_csv};
 pub use trajectory::{TRAJECTORY_COLUMNS, trajectory_csv};
 pub use vti::write_vti;

@@ -7,6 +7,7 @@
 //! was cut short. A run that fails or is stopped removes its staging folder; one that was killed leaves it,
 //! and the next run into the folder removes it.
 
+use crate::checksum::fnv1a64_hex;
 use crate::error::{Error, Result};
 use crate::files::{kind, prepare_dir, rename_onto, replaceable, write_json};
 use serde_json::{Value, json};
@@ -241,14 +242,7 @@ fn list_files(path: &Path, root: &Path, out: &mut Vec<Value>) -> Result<()> {
     out.push(json!({
         "path": relative.to_string_lossy(),
         "bytes": bytes.len(),
-        "fnv1a64": format!("{:016x}", fnv1a64(&bytes)),
+        "fnv1a64": fnv1a64_hex(&bytes),
     }));
     Ok(())
-}
-
-/// The 64-bit FNV-1a hash: a checksum that tells a set's files from another run's, not a cryptographic one.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }

@@ -13,7 +13,9 @@ use crate::model::runway::Runway;
 use crate::model::wind::Wind;
 use crate::sim::{FlightSetup, MAX_STEPS};
 use crate::study::robust::MAX_CASES;
-use crate::study::{Case, Conditions, Measure, Parameter, Robust, Safety, Study, check_times};
+use crate::study::{
+    Case, Cluster, Conditions, Measure, Parameter, Robust, Safety, Study, check_times,
+};
 use crate::vbm::{CoupledFlow, FlowSettings};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -45,6 +47,8 @@ struct StudyFile {
     safety: Safety,
     #[serde(default)]
     robust: Option<RobustFile>,
+    #[serde(default)]
+    cluster: Cluster,
 }
 
 /// The preset's `[robust]` table: the measure and the cases, each a name and keys of `[conditions]`.
@@ -162,6 +166,7 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
     };
     text.check("conditions", &file.conditions)?;
     text.check("safety", &file.safety)?;
+    text.check("cluster", &file.cluster)?;
     let (optimizer, cfd_max_iterations) = file.optimizer.settings(&text)?;
     text.check("flow", &file.flow)?;
     let box_grid = CoupledFlow::grid(
@@ -197,6 +202,8 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
         conditions: file.conditions,
         safety: file.safety,
         robust: None,
+        condition_overrides: Vec::new(),
+        cluster: file.cluster,
     };
     study.robust = file.robust.map(|r| robust(&text, &study, r)).transpose()?;
     study.apply_conditions();

@@ -2,6 +2,7 @@
 //! the sinks (the terminal's progress bar, the Rerun recorder, the GUI), none of which reaches back.
 
 use super::evaluate::Evaluation;
+use super::executor::TaskState;
 use super::fidelity::Fidelity;
 use super::flight::FlightId;
 use super::optimize::Optimization;
@@ -45,6 +46,8 @@ pub enum RunEvent<'a> {
     },
     /// An optimizer evaluation or iteration (the flights it evaluates are not streamed: there are hundreds).
     Optimizer(optim::Event<'a>),
+    /// How the flights of the batch under way stand (queued on a cluster, running, done), each in its slot.
+    Tasks { states: &'a [TaskState] },
     /// A stage of the optimization and its two flights are done.
     OptimizationFinished { optimization: &'a Optimization },
 }

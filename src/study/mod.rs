@@ -2,9 +2,11 @@
 //! ([`evaluate`]), optimizations ([`optimize`]), sweeps ([`sweep`]) and trims ([`trim`]), told as they run to the
 //! sinks of [`events`]. A study is read from its preset by [`crate::preset`].
 
+pub mod cluster;
 pub mod conditions;
 mod evaluate;
 mod events;
+mod executor;
 mod fidelity;
 mod flight;
 mod journal;
@@ -14,9 +16,11 @@ pub mod safety;
 mod sweep;
 pub mod trim;
 
+pub use cluster::{Cluster, ExecutorKind};
 pub use conditions::Conditions;
 pub use evaluate::Evaluation;
 pub use events::{RunEvent, Sink};
+pub use executor::{Ask, Executor, Flight, FlightValue, Local, Progress, TaskState, fly_here};
 pub use fidelity::{Fidelity, FidelityPlan};
 pub use flight::{FlightId, Role};
 pub use journal::Journal;
@@ -107,6 +111,11 @@ pub struct Study {
     /// The condition set a robust procedure is optimized over (preset `[robust]`); none: the study's own
     /// conditions alone.
     pub robust: Option<Robust>,
+    /// The `--condition` overrides applied over the preset's conditions, in order: with `path`, how another
+    /// process (a cluster's task) makes this study again.
+    pub condition_overrides: Vec<(String, String)>,
+    /// Where its batches of flights are flown (preset `[cluster]`).
+    pub cluster: Cluster,
 }
 
 /// How far along the runway a turbulence field reaches: the longest flight at 80 m/s, at most 50 km [m].
@@ -146,7 +155,42 @@ impl Study {
                 )));
             }
         }
+        self.condition_overrides.extend_from_slice(overrides);
         self.apply_conditions();
+        Ok(())
+    }
+
+    /// What makes a flight of this study what it is (the aircraft, the takeoff, the setup, the flow, the day,
+    /// the safety limits; not the start values, the optimizer or the robust set), as a checksum: a flight flown
+    /// elsewhere is known to be of this study when it tells the same.
+    pub fn flight_checksum(&self) -> String {
+        let flight = (
+            &self.aircraft,
+            &self.takeoff,
+            &self.prop_pitch,
+            &self.setup,
+            &self.flow,
+            &self.conditions,
+            &self.safety,
+        );
+        crate::checksum::fnv1a64_hex(format!("{flight:?}").as_bytes())
+    }
+
+    /// Applies `KEY=VALUE` overrides to the `[cluster]` table (the `--cluster` option).
+    pub fn set_cluster(&mut self, overrides: &[(String, String)]) -> Result<()> {
+        for (key, value) in overrides {
+            self.cluster
+                .set(key, value)
+                .map_err(|e| Error::input(format!("--cluster {key}={value}: {e}")))?;
+        }
+        for b in crate::bounds::Bounded::bounds(&self.cluster) {
+            if !b.holds() {
+                return Err(Error::input(format!(
+                    "--cluster {}: {} is outside the allowed range [{}, {}] {}",
+                    b.key, b.value, b.min, b.max, b.unit
+                )));
+            }
+        }
         Ok(())
     }
 

@@ -2,6 +2,7 @@
 //! paper's constraints, with each fidelity of a plan in turn.
 
 use super::events::{RunEvent, Sink};
+use super::executor::{Ask, Executor, Flight, FlightValue, Local, Progress};
 use super::fidelity::{Fidelity, FidelityPlan};
 use super::flight::{FlightId, Role};
 use super::journal::Journal;
@@ -9,6 +10,7 @@ use super::robust::{RobustProblem, RobustReport};
 use super::{Cancel, Evaluation, Study};
 use crate::error::{Error, Result};
 use crate::optim::{self, OptimError, Outcome};
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// A finished optimization at one fidelity: the optimizer's outcome and the full flights, at that fidelity, of
@@ -53,17 +55,18 @@ impl Study {
         sink: &mut dyn Sink,
         cancel: Cancel,
     ) -> Result<Optimization> {
-        self.optimize_journaled(plan, sink, cancel, None)
+        self.optimize_on(plan, sink, cancel, None, &Local)
     }
 
-    /// `optimize`, recalling from `journal` the flights an earlier run of the same study finished and keeping
-    /// there the flights this one finishes.
-    pub fn optimize_journaled(
+    /// `optimize` with its batches of flights flown by `executor`, recalling from `journal` the flights an
+    /// earlier run of the same study finished and keeping there the flights this one finishes.
+    pub fn optimize_on(
         &self,
         plan: FidelityPlan,
         sink: &mut dyn Sink,
         cancel: Cancel,
         journal: Option<&dyn Journal>,
+        executor: &dyn Executor,
     ) -> Result<Optimization> {
         let stages = plan.stages();
         let mut done: Option<Optimization> = None;
@@ -82,7 +85,7 @@ impl Study {
             let earlier = index + 1 < stages.len();
             let journal = journal.map(|j| (j, index));
             let mut stage = match self
-                .optimize_from(&start, fidelity, earlier, sink, cancel, journal)
+                .optimize_from(&start, fidelity, earlier, sink, cancel, journal, executor)
             {
                 Ok(stage) => stage,
                 // Stopped before this stage's start was flown: the result is the stage before.
@@ -97,6 +100,7 @@ impl Study {
 
     /// One stage: optimizes from `start` with flights at `fidelity`; `earlier` when a stage comes after it
     /// (its flights are then named for its fidelity); `journal` with this stage's index.
+    #[allow(clippy::too_many_arguments)]
     fn optimize_from(
         &self,
         start: &[f64],
@@ -105,48 +109,107 @@ impl Study {
         sink: &mut dyn Sink,
         cancel: Cancel,
         journal: Option<(&dyn Journal, usize)>,
+        executor: &dyn Executor,
     ) -> Result<Optimization> {
         let started = Instant::now();
-        // Flights in the flow solver take seconds: a stop ends them at their next step, and the optimizer
-        // drops the batch they were in.
-        let stop = (fidelity == Fidelity::Cfd).then_some(cancel.stop);
+        // A stop ends the flights under way at their next step (in the flow solver they take minutes, on a
+        // cluster they may wait in its queue), and the optimizer drops the batch they were in.
+        let stop = Some(cancel.stop);
         let robust = match &self.robust {
-            Some(r) => Some(RobustProblem::new(self, r, fidelity, stop)?),
+            Some(r) => Some(RobustProblem::new(self, r, fidelity, stop, executor)?),
             None => None,
         };
         let (problem, x0) = match &robust {
             Some(r) => (
                 r.problem(self.problem()),
-                r.start(start)
+                r.start(start)?
                     .map_err(|e| Error::run(format!("the start procedure does not fly: {e}")))?,
             ),
             None => (self.problem(), start.to_vec()),
         };
-        let objective = |x: &[f64]| {
-            if let Some(kept) = journal.and_then(|(j, stage)| j.recall(stage, x)) {
-                return kept;
-            }
-            let value = match &robust {
-                Some(r) => r.value(x),
-                None => self.value(x, fidelity, stop).map_err(|e| e.to_string()),
-            };
+        let sink = RefCell::new(sink);
+        // The executor's own failure ends the run: later batches fly nothing.
+        let failure: RefCell<Option<Error>> = RefCell::new(None);
+        let batch = |xs: &[Vec<f64>]| -> Vec<FlightValue> {
+            let recalled: Vec<Option<FlightValue>> = xs
+                .iter()
+                .map(|x| journal.and_then(|(j, stage)| j.recall(stage, x)))
+                .collect();
+            let todo: Vec<usize> = (0..xs.len()).filter(|&i| recalled[i].is_none()).collect();
+            let points: Vec<Vec<f64>> = todo.iter().map(|&i| xs[i].clone()).collect();
             // A flight a stop cut short is no value of its point.
-            if let Some((j, stage)) = journal
-                && !cancel.is_stopped()
-            {
-                j.record(stage, x, &value);
-            }
-            value
+            let keep = |x: &[f64], value: &FlightValue| {
+                if let Some((j, stage)) = journal
+                    && !cancel.is_stopped()
+                {
+                    j.record(stage, x, value);
+                }
+            };
+            let flown = match &*failure.borrow() {
+                Some(e) => Err(Error::run(e.to_string())),
+                None if points.is_empty() => Ok(Vec::new()),
+                None => {
+                    let mut progress = |p: Progress| match p {
+                        Progress::States(states) => {
+                            sink.borrow_mut().event(&RunEvent::Tasks { states })
+                        }
+                        // Each flight into the journal as it lands, so a killed run keeps it.
+                        Progress::Finished { slot, value } if robust.is_none() => {
+                            keep(&points[slot], value)
+                        }
+                        Progress::Finished { .. } => {}
+                    };
+                    match &robust {
+                        Some(r) => r.values(&points, &mut progress),
+                        None => {
+                            let flights: Vec<Flight> = points
+                                .iter()
+                                .map(|params| Flight {
+                                    study: self,
+                                    params,
+                                })
+                                .collect();
+                            executor.fly(&flights, fidelity, Ask::Value, stop, &mut progress)
+                        }
+                    }
+                }
+            };
+            let flown = match flown {
+                Ok(values) => {
+                    if robust.is_some() {
+                        for (x, v) in points.iter().zip(&values) {
+                            keep(x, v);
+                        }
+                    }
+                    values
+                }
+                Err(e) => {
+                    let message = e.to_string();
+                    failure.borrow_mut().get_or_insert(e);
+                    vec![Err(message); points.len()]
+                }
+            };
+            let mut flown = flown.into_iter();
+            recalled
+                .into_iter()
+                .map(|r| {
+                    r.unwrap_or_else(|| flown.next().unwrap_or_else(|| Err("not flown".into())))
+                })
+                .collect()
         };
-        let mut outcome = optim::optimize(
-            &objective,
+        let optimized = optim::optimize_batches(
+            &batch,
             &problem,
             &x0,
             &self.optimizer_settings(fidelity),
-            &mut |e| sink.event(&RunEvent::Optimizer(e)),
+            &mut |e| sink.borrow_mut().event(&RunEvent::Optimizer(e)),
             cancel.stop,
-        )
-        .map_err(|e| match e {
+        );
+        if let Some(e) = failure.into_inner() {
+            return Err(e);
+        }
+        let sink = sink.into_inner();
+        let mut outcome = optimized.map_err(|e| match e {
             OptimError::StartFailed(_) if cancel.is_stopped() => {
                 Error::run("the optimization was stopped before its start point was flown")
             }

@@ -5,14 +5,14 @@
 //! The worst case min_k H_k is not smooth where two cases swap, so it is optimized in its epigraph form: maximize
 //! a height h that every case must reach, H_k(x) - h ≥ 0 being state constraints beside the safety limits'. The
 //! optimizer differences h like a parameter; those evaluations fly nothing, the flights of each procedure being
-//! kept. The cases of one evaluation fly in parallel.
+//! kept. The cases of every procedure of a batch fly as one batch of the executor's.
 
 use super::Study;
+use super::executor::{Ask, Executor, Flight, FlightValue, Progress};
 use super::fidelity::Fidelity;
 use super::safety::holds;
 use crate::error::Result;
 use crate::optim::{Outcome, Problem, StateConstraint, Value};
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -93,12 +93,16 @@ pub struct RobustProblem<'a> {
     cases: Vec<Study>,
     fidelity: Fidelity,
     stop: Option<&'a AtomicBool>,
+    executor: &'a dyn Executor,
     /// Each procedure's values per case, by the bits of its parameters.
     flown: Mutex<Flown>,
 }
 
+/// A procedure's value in each case, or why one of its flights failed.
+type CaseValues = std::result::Result<Vec<Value>, String>;
+
 /// What the flights of the cases gave, by the bits of a procedure's parameters.
-type Flown = HashMap<Vec<u64>, std::result::Result<Vec<Value>, String>>;
+type Flown = HashMap<Vec<u64>, CaseValues>;
 
 impl<'a> RobustProblem<'a> {
     pub fn new(
@@ -106,6 +110,7 @@ impl<'a> RobustProblem<'a> {
         robust: &Robust,
         fidelity: Fidelity,
         stop: Option<&'a AtomicBool>,
+        executor: &'a dyn Executor,
     ) -> Result<RobustProblem<'a>> {
         let cases = robust
             .cases
@@ -123,6 +128,7 @@ impl<'a> RobustProblem<'a> {
             cases,
             fidelity,
             stop,
+            executor,
             flown: Mutex::new(HashMap::new()),
         })
     }
@@ -159,32 +165,46 @@ impl<'a> RobustProblem<'a> {
     }
 
     /// The optimizer's start from the procedure `params`: with the worst case's height where it has one.
-    pub fn start(&self, params: &[f64]) -> std::result::Result<Vec<f64>, String> {
+    pub fn start(&self, params: &[f64]) -> Result<std::result::Result<Vec<f64>, String>> {
         let mut x = params.to_vec();
         if self.measure == Measure::Worst {
-            let heights: Vec<f64> = self.fly(params)?.iter().map(|v| v.objective).collect();
+            let heights: Vec<f64> = match self.fly(params)? {
+                Ok(values) => values.iter().map(|v| v.objective).collect(),
+                Err(e) => return Ok(Err(e)),
+            };
             x.push(Measure::Worst.of(&heights));
         }
-        Ok(x)
+        Ok(Ok(x))
     }
 
-    /// The measure and the state constraints' margins at `x` (the procedure, then the worst case's height
-    /// where there is one).
-    pub fn value(&self, x: &[f64]) -> std::result::Result<Value, String> {
-        let params = self.params(x);
-        let values = self.fly(params)?;
-        let heights: Vec<f64> = values.iter().map(|v| v.objective).collect();
-        let (objective, mut margins) = match self.measure {
-            Measure::Worst => {
-                let h = x[params.len()];
-                (h, heights.iter().map(|hk| hk - h).collect::<Vec<f64>>())
-            }
-            Measure::Mean => (Measure::Mean.of(&heights), Vec::new()),
-        };
-        for v in &values {
-            margins.extend(&v.margins);
-        }
-        Ok(Value { objective, margins })
+    /// The measure and the state constraints' margins at each `x` (the procedure, then the worst case's height
+    /// where there is one), the cases of every procedure not flown before flown as one batch.
+    pub fn values(
+        &self,
+        xs: &[Vec<f64>],
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Vec<FlightValue>> {
+        let procedures: Vec<&[f64]> = xs.iter().map(|x| self.params(x)).collect();
+        let cases = self.fly_all(&procedures, progress)?;
+        Ok(xs
+            .iter()
+            .zip(cases)
+            .map(|(x, values)| {
+                let values = values?;
+                let heights: Vec<f64> = values.iter().map(|v| v.objective).collect();
+                let (objective, mut margins) = match self.measure {
+                    Measure::Worst => {
+                        let h = x[x.len() - 1];
+                        (h, heights.iter().map(|hk| hk - h).collect::<Vec<f64>>())
+                    }
+                    Measure::Mean => (Measure::Mean.of(&heights), Vec::new()),
+                };
+                for v in &values {
+                    margins.extend(&v.margins);
+                }
+                Ok(Value { objective, margins })
+            })
+            .collect())
     }
 
     /// The procedure's part of `x`.
@@ -195,23 +215,56 @@ impl<'a> RobustProblem<'a> {
         }
     }
 
-    /// The procedure flown in every case (in parallel), or its values from before.
-    fn fly(&self, params: &[f64]) -> std::result::Result<Vec<Value>, String> {
-        let key: Vec<u64> = params.iter().map(|v| v.to_bits()).collect();
-        if let Some(v) = self.lock().get(&key) {
-            return v.clone();
+    /// One procedure flown in every case, or its values from before.
+    fn fly(&self, params: &[f64]) -> Result<CaseValues> {
+        let mut all = self.fly_all(&[params], &mut |_| {})?;
+        Ok(all.remove(0))
+    }
+
+    /// Each procedure flown in every case (all of them one batch), or its values from before.
+    fn fly_all(
+        &self,
+        procedures: &[&[f64]],
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Vec<CaseValues>> {
+        let key = |p: &[f64]| -> Vec<u64> { p.iter().map(|v| v.to_bits()).collect() };
+        let mut todo: Vec<&[f64]> = Vec::new();
+        {
+            let flown = self.lock();
+            for p in procedures {
+                if !flown.contains_key(&key(p)) && !todo.iter().any(|q| key(q) == key(p)) {
+                    todo.push(p);
+                }
+            }
         }
-        let flown: std::result::Result<Vec<Value>, String> = self
-            .cases
-            .par_iter()
-            .zip(&self.names)
-            .map(|(s, name)| {
-                s.value(params, self.fidelity, self.stop)
-                    .map_err(|e| format!("{name}: {e}"))
-            })
+        let flights: Vec<Flight> = todo
+            .iter()
+            .flat_map(|p| self.cases.iter().map(|study| Flight { study, params: p }))
             .collect();
-        self.lock().insert(key, flown.clone());
-        flown
+        let values = self
+            .executor
+            .fly(&flights, self.fidelity, Ask::Value, self.stop, progress)?;
+        {
+            let mut flown = self.lock();
+            for (p, values) in todo.iter().zip(values.chunks(self.cases.len())) {
+                let case_values: CaseValues = values
+                    .iter()
+                    .zip(&self.names)
+                    .map(|(v, name)| v.clone().map_err(|e| format!("{name}: {e}")))
+                    .collect();
+                flown.insert(key(p), case_values);
+            }
+        }
+        let flown = self.lock();
+        Ok(procedures
+            .iter()
+            .map(|p| {
+                flown
+                    .get(&key(p))
+                    .cloned()
+                    .unwrap_or_else(|| Err("not flown".into()))
+            })
+            .collect())
     }
 
     /// Flights flown so far (each procedure once in each case).
@@ -249,7 +302,7 @@ impl<'a> RobustProblem<'a> {
         let limits = &self.cases[0].safety_limits();
         let enforced = limits.safety.enforce;
         let results = |params: &[f64]| -> std::result::Result<Vec<CaseResult>, String> {
-            let values = self.fly(params)?;
+            let values = self.fly(params).map_err(|e| e.to_string())??;
             Ok(values
                 .iter()
                 .zip(&self.names)

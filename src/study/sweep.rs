@@ -1,9 +1,9 @@
-//! Sweeps: H(X) over a grid of one or two design parameters, the others held, flights in parallel.
+//! Sweeps: H(X) over a grid of one or two design parameters, the others held, the flights one batch.
 
 use super::Study;
+use super::executor::{Ask, Executor, Flight, FlightValue, Progress, fly_here};
 use super::fidelity::Fidelity;
 use crate::error::{Error, Result};
-use rayon::prelude::*;
 use std::sync::atomic::AtomicBool;
 
 /// One swept parameter: `count` values evenly spaced from `lo` to `hi` (made one at a time, never stored).
@@ -107,36 +107,61 @@ impl Study {
         })
     }
 
-    /// Point `k` of `grid` flown with the BET model (to X only); raising `stop` ends its flight with an error.
+    /// Point `k` of `grid` flown here with the BET model (to X only); raising `stop` ends its flight with an
+    /// error.
     pub fn sweep_point(&self, grid: &Grid, k: usize, stop: &AtomicBool) -> SweepPoint {
         let params = grid.params(k);
-        let objective = self
-            .objective(&params, Fidelity::Bet, Some(stop))
-            .map_err(|e| e.to_string());
+        let flight = Flight {
+            study: self,
+            params: &params,
+        };
+        let value = fly_here(&flight, Fidelity::Bet, Ask::Objective, Some(stop));
+        self.swept(params, value)
+    }
+
+    fn swept(&self, params: Vec<f64>, value: FlightValue) -> SweepPoint {
         SweepPoint {
             feasible: self.problem().is_feasible(&params),
             params,
-            objective,
+            objective: value.map(|v| v.objective),
         }
     }
 
     /// H(X) over the grid of `axes` (the first axis varies slowest), the other parameters at their start values;
-    /// flights run in parallel, `on_point` is called as each one finishes; raising `stop` ends the flights
-    /// still to fly with an error.
+    /// the flights are one batch of `executor`'s, `on_point` is called as each one finishes; raising `stop`
+    /// ends the flights still to fly with an error.
     pub fn sweep(
         &self,
         axes: &[Axis],
-        on_point: &(dyn Fn() + Sync),
+        executor: &dyn Executor,
+        on_point: &mut dyn FnMut(),
         stop: &AtomicBool,
     ) -> Result<Vec<SweepPoint>> {
         let grid = self.sweep_grid(axes)?;
-        Ok((0..grid.len())
-            .into_par_iter()
-            .map(|k| {
-                let point = self.sweep_point(&grid, k, stop);
-                on_point();
-                point
+        let params: Vec<Vec<f64>> = (0..grid.len()).map(|k| grid.params(k)).collect();
+        let flights: Vec<Flight> = params
+            .iter()
+            .map(|params| Flight {
+                study: self,
+                params,
             })
+            .collect();
+        let mut progress = |p: Progress| {
+            if let Progress::Finished { .. } = p {
+                on_point();
+            }
+        };
+        let values = executor.fly(
+            &flights,
+            Fidelity::Bet,
+            Ask::Objective,
+            Some(stop),
+            &mut progress,
+        )?;
+        Ok(params
+            .into_iter()
+            .zip(values)
+            .map(|(params, value)| self.swept(params, value))
             .collect())
     }
 }

@@ -4,7 +4,7 @@
 
 use super::{Iterate, Phase, Search};
 use crate::optim::noise::{self, NoiseEstimate};
-use crate::optim::{FdStep, Purpose, StopReason, Value};
+use crate::optim::{FdStep, Purpose, StopReason};
 
 /// Values on the ECnoise stencil: the start point and eight more (Moré & Wild use 7 to 9).
 const NOISE_STENCIL: usize = 9;
@@ -15,11 +15,7 @@ const MAX_PROBE: f64 = 0.1;
 /// Tries of the noise and curvature probes.
 const PROBE_TRIES: usize = 4;
 
-impl<F, V> Search<'_, F>
-where
-    F: Fn(&[f64]) -> Result<V, String> + Sync,
-    V: Into<Value>,
-{
+impl Search<'_> {
     /// Central differences at the final iterate where the other side is feasible too, so that the reported
     /// gradient and multipliers carry an O(h²) error instead of the one-sided O(h). Best effort: a point that
     /// fails keeps its one-sided value, and nothing is done past the evaluation budget.

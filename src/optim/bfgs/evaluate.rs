@@ -1,15 +1,10 @@
-//! Evaluating points: the objective and the state constraints' margins of scaled points, in parallel into
+//! Evaluating points: the objective and the state constraints' margins of scaled points, a batch at a time into
 //! ordered slots, each told to the observer; the budget and the cancellation checked between batches.
 use super::{Phase, Search};
 use crate::optim::{EvaluationRecord, Event, Purpose, StopReason, Value};
-use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 
-impl<F, V> Search<'_, F>
-where
-    F: Fn(&[f64]) -> Result<V, String> + Sync,
-    V: Into<Value>,
-{
+impl Search<'_> {
     /// Evaluates scaled points in parallel into ordered slots; values are points in the minimized sense
     /// ([`merit`]).
     pub(super) fn evaluate_now(
@@ -17,13 +12,13 @@ where
         points: &[Vec<f64>],
         purpose: Purpose,
     ) -> Vec<Result<Vec<f64>, String>> {
-        let objective = self.objective;
         let m = self.scales.len();
         let xs: Vec<Vec<f64>> = points.iter().map(|z| self.space.to_x(z)).collect();
-        let values: Vec<Result<Value, String>> = xs
-            .par_iter()
-            .map(|x| checked(objective(x).map(Into::into), m))
-            .collect();
+        let mut values = (self.objective)(&xs);
+        // A batch that answers for fewer points than it was given fails the rest.
+        values.resize_with(xs.len(), || Err("the batch returned no value".into()));
+        let values: Vec<Result<Value, String>> =
+            values.into_iter().map(|v| checked(v, m)).collect();
         let mut out = Vec::with_capacity(points.len());
         for ((z, x), value) in points.iter().zip(xs).zip(values) {
             out.push(value.as_ref().map(|v| self.point(v)).map_err(Clone::clone));

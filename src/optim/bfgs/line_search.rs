@@ -2,18 +2,14 @@
 //! the state constraints' curvature refused.
 
 use super::{Iterate, Phase, Search};
+use crate::optim::Purpose;
 use crate::optim::merit;
-use crate::optim::{Purpose, Value};
 use nalgebra::{DMatrix, DVector};
 
 /// Sufficient-decrease constant of the Armijo test.
 const ARMIJO: f64 = 1e-4;
 
-impl<F, V> Search<'_, F>
-where
-    F: Fn(&[f64]) -> Result<V, String> + Sync,
-    V: Into<Value>,
-{
+impl Search<'_> {
     /// Trial steps 1, 1/2, 1/4, … along d, `line_search_batch` at a time; the best one that passes the Armijo
     /// test on the merit is taken. `None` when the budget is spent without one. Where the whole step was
     /// refused because the state constraints curve away from their linearization (the Maratos effect), the

@@ -8,6 +8,7 @@ mod differences;
 mod evaluate;
 mod line_search;
 
+use super::Batch;
 use super::merit::{self, Linearized};
 use super::space::Space;
 use super::{
@@ -15,6 +16,7 @@ use super::{
     Settings, StateMargin, StopReason, Value,
 };
 use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
 use std::convert::Infallible;
 use std::sync::atomic::AtomicBool;
 
@@ -53,8 +55,8 @@ impl Iterate {
 /// Why a search phase stopped early.
 type Phase<T> = Result<T, StopReason>;
 
-struct Search<'a, F> {
-    objective: &'a F,
+struct Search<'a> {
+    objective: &'a Batch<'a>,
     space: Space,
     sign: f64,
     /// Each state constraint's margin scale.
@@ -72,8 +74,9 @@ struct Search<'a, F> {
     history: Vec<IterationRecord>,
 }
 
-/// Optimizes `objective` from `x0` (which must be feasible). Evaluations run on rayon's pool; `observer` hears of
-/// every evaluation and iteration; setting `cancel` stops the run at the next batch and returns what it found.
+/// Optimizes `objective` from `x0` (which must be feasible), its batches of points evaluated in parallel on
+/// rayon's pool; `observer` hears of every evaluation and iteration; setting `cancel` stops the run at the next
+/// batch and returns what it found.
 pub fn optimize<F, V>(
     objective: &F,
     problem: &Problem,
@@ -86,6 +89,24 @@ where
     F: Fn(&[f64]) -> Result<V, String> + Sync,
     V: Into<Value>,
 {
+    let batch = |xs: &[Vec<f64>]| -> Vec<Result<Value, String>> {
+        xs.par_iter()
+            .map(|x| objective(x).map(Into::into))
+            .collect()
+    };
+    optimize_batches(&batch, problem, x0, settings, observer, cancel)
+}
+
+/// `optimize` with the caller evaluating each batch of points: where they are flown (this process's threads,
+/// the tasks of a cluster job) is its business, as long as each value lands in its point's slot.
+pub fn optimize_batches(
+    objective: &Batch,
+    problem: &Problem,
+    x0: &[f64],
+    settings: &Settings,
+    observer: &mut dyn FnMut(Event),
+    cancel: &AtomicBool,
+) -> Result<Outcome, OptimError> {
     let space = Space::new(problem)?;
     if x0.len() != space.dim() || x0.iter().any(|v| !v.is_finite()) {
         return Err(OptimError::Invalid(format!(
@@ -156,11 +177,7 @@ where
     Ok(search.outcome(it, stop, names))
 }
 
-impl<F, V> Search<'_, F>
-where
-    F: Fn(&[f64]) -> Result<V, String> + Sync,
-    V: Into<Value>,
-{
+impl Search<'_> {
     /// The state constraints' linearization at `p` with gradients `grads`, at the current penalty.
     fn linearized<'p>(&self, p: &'p [f64], grads: &'p [Vec<f64>]) -> Linearized<'p> {
         Linearized::at(p, grads, self.price)

@@ -134,8 +134,9 @@ impl Sink for Recorder {
                 Message::OptimizationFinished(Box::new(optimization.outcome.clone()))
             }
             RunEvent::FlowPlanes { t, planes, .. } => Message::FlowPlanes(t, planes.to_vec()),
-            // The planes of the flow are recorded; its whole field is for files (`--fields`).
-            RunEvent::FlowSnapshot { .. } => return,
+            // The planes of the flow are recorded; its whole field is for files (`--fields`), and how a batch's
+            // flights stand is for the progress shown.
+            RunEvent::FlowSnapshot { .. } | RunEvent::Tasks { .. } => return,
         };
         // The thread only stops when the recorder is closed; a disconnected queue means it panicked, which close
         // reports.
