@@ -40,3 +40,24 @@ impl Bound {
 pub trait Bounded {
     fn bounds(&self) -> Vec<Bound>;
 }
+
+/// A number given as text (a `--condition` or `--cluster` value): finite, or a message that quotes it.
+pub fn parse_finite(value: &str) -> Result<f64, String> {
+    value
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("`{value}` is not a finite number"))
+}
+
+/// The first value of `spec` outside its range, as the message for the command-line option that set it.
+pub fn check_option(option: &str, spec: &impl Bounded) -> Result<(), String> {
+    match spec.bounds().into_iter().find(|b| !b.holds()) {
+        Some(b) => Err(format!(
+            "{option} {}: {} is outside the allowed range [{}, {}] {}",
+            b.key, b.value, b.min, b.max, b.unit
+        )),
+        None => Ok(()),
+    }
+}

@@ -201,6 +201,50 @@ fn a_flow_grid_too_coarse_is_bad_input_with_its_line() {
 }
 
 #[test]
+fn a_bad_cluster_table_or_option_is_bad_input() {
+    let dir = scratch("cluster");
+    let study = write_study(&dir, &aircraft_text(), |s| {
+        format!("{s}\n[cluster]\nexecutor = \"slurm\"\nretries = 40\n")
+    });
+    let text = std::fs::read_to_string(&study).unwrap();
+    let line = text.lines().position(|l| l.starts_with("retries")).unwrap() + 1;
+    assert_bad_input(
+        &simulate(&study, &dir.join("out"), &[]),
+        &["study.toml", &format!(":{line}:"), "cluster.retries"],
+    );
+    let study = write_study(&dir, &aircraft_text(), |s| s);
+    let s = study.to_str().unwrap();
+    let out = dir.join("o");
+    let out = out.to_str().unwrap();
+    for (option, needles) in [
+        (
+            "cpus_per_flight=1.5",
+            ["--cluster cpus_per_flight=1.5", "not a whole number"],
+        ),
+        (
+            "time_limit_min=0",
+            ["--cluster time_limit_min", "outside the allowed range"],
+        ),
+        ("queue=short", ["--cluster queue=short", "no key `queue`"]),
+        (
+            "executor=pbs",
+            ["--cluster executor=pbs", "expected local or slurm"],
+        ),
+    ] {
+        let o = gyrolab(&[
+            "--headless",
+            "optimize",
+            s,
+            "--out",
+            out,
+            "--cluster",
+            option,
+        ]);
+        assert_bad_input(&o, &needles);
+    }
+}
+
+#[test]
 fn negative_mass_and_nan_are_out_of_range() {
     let dir = scratch("range");
     let study = write_study(

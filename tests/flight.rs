@@ -270,3 +270,55 @@ fn the_faster_flap_solve_keeps_h_within_a_millimetre() {
         assert!((h - earlier).abs() < 1e-3, "{name}: {h} against {earlier}");
     }
 }
+
+/// The local executor flies a batch into ordered slots, each the value the study gives that point alone, and
+/// tells each flight once as it lands; a flight that fails is its slot's error, not the batch's.
+#[test]
+fn the_local_executor_puts_each_flight_in_its_slot() {
+    use gyrolab::study::{Ask, Executor, Flight, Local, Progress, TaskState};
+    let s = study("classic");
+    let mut points: Vec<Vec<f64>> = (0..6)
+        .map(|k| {
+            let mut p = s.parameter_values();
+            p[0] = 3.0 + 0.5 * k as f64;
+            p
+        })
+        .collect();
+    // The last flight is of a study whose flights end after 2 s, short of X: it fails.
+    points.push(s.parameter_values());
+    let mut short = s.clone();
+    short.setup.max_time_s = 2.0;
+    let of = |k: usize| if k + 1 < points.len() { &s } else { &short };
+    let flights: Vec<Flight> = points
+        .iter()
+        .enumerate()
+        .map(|(k, params)| Flight {
+            study: of(k),
+            params,
+        })
+        .collect();
+    let mut told = vec![0; points.len()];
+    let mut states = Vec::new();
+    let values = Local
+        .fly(
+            &flights,
+            Fidelity::Bet,
+            Ask::Value,
+            None,
+            &mut |p| match p {
+                Progress::Finished { slot, .. } => told[slot] += 1,
+                Progress::States(s) => states = s.to_vec(),
+            },
+        )
+        .expect("the batch flies");
+    assert_eq!(values.len(), points.len());
+    for (k, (p, v)) in points.iter().zip(&values).enumerate() {
+        let alone = of(k)
+            .value(p, Fidelity::Bet, None)
+            .map_err(|e| e.to_string());
+        assert_eq!(v, &alone, "the slot of {p:?}");
+    }
+    assert!(values.last().unwrap().is_err(), "{:?}", values.last());
+    assert!(told.iter().all(|&n| n == 1), "{told:?}");
+    assert!(states.iter().all(|s| *s == TaskState::Done), "{states:?}");
+}

@@ -892,3 +892,70 @@ fn the_landscape_fills_cancels_and_a_click_loads_its_point() {
     );
     assert!(done < total / 4, "{done} of {total}");
 }
+
+/// An optimization cut short in the window (its journal kept, as when the window is killed mid-run) is offered
+/// on reopening the study; Resume ends with the uninterrupted run's optimum, and the journal goes once the run
+/// has ended.
+#[test]
+fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
+    let dir = scratch("resume");
+    let preset = presets().join("classic.toml");
+    // The uninterrupted run, headless: its journal holds every flight.
+    let whole = dir.join("whole");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gyrolab"))
+        .args(["--headless", "optimize"])
+        .arg(&preset)
+        .arg("--out")
+        .arg(&whole)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(whole.join("result.json")).unwrap()).unwrap();
+    let journal = std::fs::read_to_string(whole.join("journal.gyrolab")).unwrap();
+    // The window's journal as a run killed after 40 flights leaves it.
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.journals = Some(dir.join("runs"));
+    app.open(&preset);
+    let kept = app.journal_dir().expect("a journal folder for the study");
+    std::fs::create_dir_all(&kept).unwrap();
+    let cut: String = journal.lines().take(41).map(|l| format!("{l}\n")).collect();
+    std::fs::write(kept.join("journal.gyrolab"), cut).unwrap();
+    // Reopened, the study offers the run.
+    app.open(&preset);
+    assert_eq!(app.interrupted, Some(40));
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    h.run_ok();
+    h.get_by_label_contains("cut short after 40 flights");
+    h.get_by_label("Resume").click();
+    h.step();
+    wait_for(&mut h, "the resumed optimization", |w| !w.is_running());
+    let Some(Latest::Optimization {
+        optimization: o, ..
+    }) = &h.state().results.latest
+    else {
+        panic!("no optimization result: {:?}", h.state().error);
+    };
+    let optimum: Vec<f64> = result["optimized"]["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(o.optimized.params, optimum, "the uninterrupted run's optimum");
+    assert_eq!(
+        o.optimized.objective_m,
+        result["optimized"]["objective_m"].as_f64().unwrap()
+    );
+    assert_eq!(
+        o.evaluations_total() as u64,
+        result["evaluations_total"].as_u64().unwrap()
+    );
+    assert!(h.state().interrupted.is_none());
+    assert!(
+        !kept.join("journal.gyrolab").exists(),
+        "a run that ended in the window leaves no journal"
+    );
+}

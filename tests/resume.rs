@@ -26,22 +26,9 @@ fn optimize(preset: &str, out: &Path, resume: bool) -> std::process::Output {
     gyrolab(&args)
 }
 
-/// result.json without its wall times (a measurement, not a result).
+/// result.json without its wall times.
 fn result(out: &Path) -> Value {
-    fn strip(v: &mut Value) {
-        match v {
-            Value::Object(m) => {
-                m.remove("wall_time_s");
-                m.values_mut().for_each(strip);
-            }
-            Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    let mut v: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
-    strip(&mut v);
-    v
+    common::result_without_wall_times(out)
 }
 
 fn journal_lines(out: &Path) -> usize {

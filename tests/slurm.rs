@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{aircraft_text, gyrolab, gyrolab_command, scratch, stderr, write_study};
+use common::{aircraft_text, gyrolab, gyrolab_command, scratch, stderr, write_script, write_study};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -47,22 +47,9 @@ fn run(args: &[String]) -> std::process::Output {
     gyrolab(&args)
 }
 
-/// result.json without its wall times (a measurement, not a result).
+/// result.json without its wall times.
 fn result(out: &Path) -> Value {
-    fn strip(v: &mut Value) {
-        match v {
-            Value::Object(m) => {
-                m.remove("wall_time_s");
-                m.values_mut().for_each(strip);
-            }
-            Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    let mut v: Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
-    strip(&mut v);
-    v
+    common::result_without_wall_times(out)
 }
 
 /// The jobs of gyrolab's still in the queue.
@@ -127,21 +114,14 @@ fn a_sweep_on_the_cluster_is_the_local_one_and_a_lost_task_is_sent_again() {
     // written: the script is killed with it); every run is counted.
     let calls = dir.join("calls");
     let wrapper = dir.join("flaky-gyrolab.sh");
-    std::fs::write(
+    write_script(
         &wrapper,
-        format!(
+        &format!(
             "#!/bin/bash\necho run >> {calls:?}\nif mkdir {once:?} 2>/dev/null; then kill -9 $PPID; exit 9; fi\nexec {bin:?} \"$@\"\n",
-            calls = calls,
             once = dir.join("failed-once"),
             bin = common::bin(),
         ),
-    )
-    .unwrap();
-    Command::new("chmod")
-        .arg("+x")
-        .arg(&wrapper)
-        .status()
-        .unwrap();
+    );
     let base = |out: &str| -> Vec<String> {
         vec![
             "--headless".into(),
@@ -179,19 +159,13 @@ fn a_task_that_keeps_failing_is_a_failed_point() {
     let study = short_study(&dir);
     // Every task of D1 = 2 is killed (its arguments say which it is); one retry.
     let wrapper = dir.join("failing-gyrolab.sh");
-    std::fs::write(
+    write_script(
         &wrapper,
-        format!(
+        &format!(
             "#!/bin/bash\ncase \" $* \" in *' --set=D1=2 '*) echo 'lost' >&2; kill -9 $PPID; exit 9;; esac\nexec {bin:?} \"$@\"\n",
             bin = common::bin(),
         ),
-    )
-    .unwrap();
-    Command::new("chmod")
-        .arg("+x")
-        .arg(&wrapper)
-        .status()
-        .unwrap();
+    );
     let mut args: Vec<String> = [
         "--headless",
         "sweep",

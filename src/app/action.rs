@@ -25,6 +25,11 @@ pub enum Action {
     RecordTo(PathBuf),
     Pick(Dialog),
     Run(Kind),
+    /// Goes on with the optimization of this study that was cut short (the window closed mid-run): its
+    /// journal's flights are recalled, not flown.
+    Resume,
+    /// Forgets that cut-short optimization.
+    DiscardInterrupted,
     Stop,
     Undo,
     Redo,

@@ -6,10 +6,13 @@ use crate::flow::{Plane, PlaneField};
 use crate::optim::{Event, IterationRecord};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{
-    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Optimization, RunEvent, Study, TaskState,
+    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Journal, Optimization, RunEvent, Study,
+    TaskState,
 };
+use crate::output::{FileJournal, JOURNAL};
 use crate::viz::{Recording, Target};
 use std::panic::AssertUnwindSafe;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
@@ -98,11 +101,14 @@ pub struct Job {
 
 impl Job {
     /// Starts `kind` on `study`, streaming to `record` as well when it is set. `ctx` is woken when there is news.
+    /// Starts a run; an optimization keeps its flights in `journal` (a folder, `resume` to go on with the
+    /// flights already there) until it ends.
     pub fn start(
         kind: Kind,
         study: Arc<Study>,
         plan: FidelityPlan,
         record: Option<Target>,
+        journal: Option<RunJournal>,
         ctx: &egui::Context,
     ) -> Job {
         let (tx, updates) = mpsc::channel();
@@ -115,7 +121,12 @@ impl Job {
                 ctx.request_repaint();
             };
             let done = std::panic::catch_unwind(AssertUnwindSafe(|| {
-                run(kind, &run_study, plan, record.as_ref(), &run_cancel, &send)
+                let how = How {
+                    plan,
+                    record: record.as_ref(),
+                    journal: journal.as_ref(),
+                };
+                run(kind, &run_study, how, &run_cancel, &send)
             }));
             send(Update::Done(match done {
                 Ok(result) => result.map_err(|e| e.to_string()),
@@ -233,14 +244,29 @@ impl Job {
     }
 }
 
+/// Where an optimization keeps its flights while it runs: a folder for its journal, and whether to go on with
+/// the flights one there holds.
+#[derive(Debug, Clone)]
+pub struct RunJournal {
+    pub dir: PathBuf,
+    pub resume: bool,
+}
+
+/// How a run is made: its plan, its recording, its journal.
+struct How<'a> {
+    plan: FidelityPlan,
+    record: Option<&'a Target>,
+    journal: Option<&'a RunJournal>,
+}
+
 fn run(
     kind: Kind,
     study: &Study,
-    plan: FidelityPlan,
-    record: Option<&Target>,
+    how: How,
     cancel: &AtomicBool,
     send: &dyn Fn(Update),
 ) -> crate::Result<Finished> {
+    let (plan, record) = (how.plan, how.record);
     let warn = |m: String| send(Update::Notice(m));
     let focus = match kind {
         Kind::Simulate => FlightId::SIMULATION,
@@ -297,10 +323,38 @@ fn run(
                 .and_then(|()| crate::slurm::executor_for(study))
                 .and_then(|executor| {
                     let cancel = Cancel::stop_only(cancel);
-                    study.optimize_on(plan, &mut sink, cancel, None, executor.as_ref())
+                    let journal = match how.journal {
+                        Some(j) => Some(open_journal(j, study, plan)?),
+                        None => None,
+                    };
+                    let kept = journal.as_ref().map(|j| j as &dyn Journal);
+                    let run = study.optimize_on(plan, &mut sink, cancel, kept, executor.as_ref());
+                    // A run that ended while the window lived needs no resuming: its journal goes.
+                    if let (Some(journal), Some(j)) = (journal, how.journal) {
+                        journal.finish()?;
+                        let _ = std::fs::remove_file(j.dir.join(JOURNAL));
+                    }
+                    run
                 })
                 .map(|o| Finished::Optimization(Box::new(o))),
         }
     };
     Recording::close(recording, result, &warn)
 }
+
+/// The journal of a run in the window, its folder made.
+fn open_journal(j: &RunJournal, study: &Study, plan: FidelityPlan) -> crate::Result<FileJournal> {
+    std::fs::create_dir_all(&j.dir).map_err(|e| {
+        crate::Error::run(format!("cannot keep the run's journal in {}: {e}", j.dir.display()))
+    })?;
+    FileJournal::open(&j.dir, study, plan, j.resume)
+}
+
+/// The flights a journal in `dir` holds (a run cut short), if there is one.
+pub fn interrupted_flights(dir: &Path) -> Option<usize> {
+    let text = crate::files::read_input(&dir.join(JOURNAL), "journal", JOURNAL_LIMIT).ok()?;
+    Some(text.lines().count().saturating_sub(1))
+}
+
+/// The largest journal the window looks into [bytes] (a line is some hundred bytes; a run some thousand).
+const JOURNAL_LIMIT: u64 = 64 << 20;

@@ -67,6 +67,15 @@ pub struct Memory {
     pub zoom: Option<f32>,
 }
 
+/// Where the window keeps what must outlive it but is no setting: `$XDG_STATE_HOME/gyrolab`, else
+/// `~/.local/state/gyrolab`.
+fn state_dir() -> Option<PathBuf> {
+    let non_empty = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    non_empty("XDG_STATE_HOME")
+        .or_else(|| non_empty("HOME").map(|h| h.join(".local/state")))
+        .map(|d| d.join("gyrolab"))
+}
+
 /// Whether a window can be opened (winit's own test: an X11 or Wayland display is named).
 pub fn display_available() -> bool {
     let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());
@@ -95,6 +104,7 @@ pub fn run(preset: Option<PathBuf>) -> Result<(), String> {
                 .and_then(|s| eframe::get_value(s, eframe::APP_KEY))
                 .unwrap_or_default();
             let mut app = Workbench::new(memory, Path::new("presets"));
+            app.journals = state_dir().map(|d| d.join("runs"));
             app.open_first(preset);
             Ok(Box::new(app))
         }),

@@ -13,6 +13,8 @@ pub struct RunBar<'a> {
     pub error: Option<&'a str>,
     /// CPU time of the last frame [s].
     pub frame_cpu: Option<f32>,
+    /// The flights of the open study's optimization that was cut short, when one was.
+    pub interrupted: Option<usize>,
 }
 
 impl RunBar<'_> {
@@ -52,6 +54,24 @@ impl RunBar<'_> {
                 });
             }
         });
+        if let Some(flights) = self.interrupted {
+            ui.horizontal(|ui| {
+                ui.label(format!(
+                    "An optimization of this study was cut short after {flights} flights (the window closed \
+                     while it ran)."
+                ));
+                if ui
+                    .button("Resume")
+                    .on_hover_text("go on from its flights: none is flown again")
+                    .clicked()
+                {
+                    actions.push(Action::Resume);
+                }
+                if ui.button("Discard").clicked() {
+                    actions.push(Action::DiscardInterrupted);
+                }
+            });
+        }
         if let Some(e) = self.error {
             ui.horizontal(|ui| {
                 ui.colored_label(plots::LIMIT, format!("Error: {e}"));
@@ -121,8 +141,11 @@ fn tasks(ui: &mut egui::Ui, states: &[TaskState]) {
             TaskState::Retrying => palette::ORANGE,
             TaskState::Done => palette::BLUISH_GREEN,
         };
-        ui.painter()
-            .rect_filled(egui::Rect::from_min_size(min, egui::vec2(side, side)), 1.0, colour);
+        ui.painter().rect_filled(
+            egui::Rect::from_min_size(min, egui::vec2(side, side)),
+            1.0,
+            colour,
+        );
     }
     response.on_hover_text(format!(
         "this batch's {} flights: {} queued, {} running, {} sent again, {} done",

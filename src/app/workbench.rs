@@ -5,7 +5,7 @@ use super::action::{Action, Dialog};
 use super::dialogs::Dialogs;
 use super::document::{self, Document};
 use super::editor::Editor;
-use super::jobs::{Finished, Job, Kind};
+use super::jobs::{Finished, Job, Kind, RunJournal, interrupted_flights};
 use super::landscape::Landscape;
 use super::menu::MenuBar;
 use super::playback::{Playback, Shown};
@@ -17,6 +17,8 @@ use super::shortcuts;
 use super::study_panel::StudyPanel;
 use super::widgets::shown;
 use super::{Memory, Rerun, Tab};
+use crate::checksum::fnv1a64_hex;
+use crate::output::JOURNAL;
 use crate::viz::Target;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -49,6 +51,11 @@ pub struct Workbench {
     pub frame_cpu: Option<f32>,
     /// Whether the remembered zoom has been set.
     zoom_restored: bool,
+    /// The folder under which each study's optimization keeps its journal while it runs (a folder per
+    /// preset); none: optimizations keep none and cannot be resumed.
+    pub journals: Option<PathBuf>,
+    /// The flights of an optimization of the open study that was cut short (the window closed mid-run).
+    pub interrupted: Option<usize>,
 }
 
 impl Workbench {
@@ -72,7 +79,24 @@ impl Workbench {
             title: String::new(),
             frame_cpu: None,
             zoom_restored: false,
+            journals: None,
+            interrupted: None,
         }
+    }
+
+    /// The folder of the open study's journal: one per preset file.
+    pub fn journal_dir(&self) -> Option<PathBuf> {
+        let (root, doc) = (self.journals.as_ref()?, self.doc.as_ref()?);
+        let path = doc.path.canonicalize().unwrap_or(doc.path.clone());
+        let key = fnv1a64_hex(path.to_string_lossy().as_bytes());
+        Some(root.join(key))
+    }
+
+    /// Looks for an optimization of the open study cut short.
+    fn find_interrupted(&mut self) {
+        self.interrupted = self
+            .journal_dir()
+            .and_then(|dir| interrupted_flights(&dir));
     }
 
     /// Opens a preset; a bad one leaves everything as it was and shows why.
@@ -83,6 +107,7 @@ impl Workbench {
                 self.error = None;
                 self.remember(path);
                 self.doc = Some(doc);
+                self.find_interrupted();
             }
             Err(e) => self.error = Some(e.to_string()),
         }
@@ -133,9 +158,27 @@ impl Workbench {
 
     /// Starts Simulate or Optimize on the draft.
     pub fn start(&mut self, kind: Kind, ctx: &egui::Context) {
+        self.launch(kind, false, ctx);
+    }
+
+    /// Goes on with the open study's optimization that was cut short.
+    pub fn resume(&mut self, ctx: &egui::Context) {
+        self.launch(Kind::Optimize, true, ctx);
+    }
+
+    /// Starts a run; `resume`: an optimization goes on from the flights its journal holds.
+    fn launch(&mut self, kind: Kind, resume: bool, ctx: &egui::Context) {
+        let journal = match kind {
+            Kind::Optimize => self.journal_dir().map(|dir| RunJournal { dir, resume }),
+            Kind::Simulate => None,
+        };
         let Some(doc) = &mut self.doc else { return };
         if self.job.is_some() {
             return;
+        }
+        if kind == Kind::Optimize {
+            // Started afresh or resumed, the cut-short run is this one now.
+            self.interrupted = None;
         }
         doc.checkpoint();
         let record = match &self.memory.rerun {
@@ -149,7 +192,8 @@ impl Workbench {
             Kind::Simulate => format!("simulating ({})…", plan.last().name()),
             Kind::Optimize => format!("optimizing ({})…", plan.name()),
         };
-        self.job = Some(Job::start(kind, Arc::new(doc.study()), plan, record, ctx));
+        let study = Arc::new(doc.study());
+        self.job = Some(Job::start(kind, study, plan, record, journal, ctx));
     }
 
     pub fn stop(&mut self) {
@@ -209,6 +253,7 @@ impl Workbench {
             status: &self.status,
             error: self.error.as_deref(),
             frame_cpu: self.frame_cpu,
+            interrupted: self.interrupted.filter(|_| self.job.is_none()),
         };
         egui::Panel::bottom("run bar").show(ui, |ui| actions.extend(run_bar.ui(ui)));
         let (panel, doc, memory) = (&self.study_panel, self.doc.as_mut(), &mut self.memory);
@@ -235,6 +280,13 @@ impl Workbench {
             Action::RecordTo(path) => self.memory.rerun = Rerun::File(path),
             Action::Pick(dialog) => self.pick(dialog, ctx),
             Action::Run(kind) => self.start(kind, ctx),
+            Action::Resume => self.resume(ctx),
+            Action::DiscardInterrupted => {
+                if let Some(dir) = self.journal_dir() {
+                    let _ = std::fs::remove_file(dir.join(JOURNAL));
+                }
+                self.interrupted = None;
+            }
             Action::Stop => self.stop(),
             Action::Undo => self.undo(),
             Action::Redo => self.redo(),

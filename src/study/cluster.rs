@@ -1,7 +1,7 @@
 //! A study's `[cluster]` table: whether its batches of flights are flown on this machine or sent to a Slurm
 //! cluster, and how (the executor itself is `crate::slurm`).
 
-use crate::bounds::{Bound, Bounded};
+use crate::bounds::{Bound, Bounded, parse_finite};
 use serde::Deserialize;
 use std::path::PathBuf;
 
@@ -82,14 +82,7 @@ pub const CLUSTER_KEYS: [&str; 7] = [
 impl Cluster {
     /// Sets one key from its text (a `--cluster KEY=VALUE` option); the ranges are checked by `bounds`.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
-        let number = || {
-            value
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{value}` is not a finite number"))
-        };
+        let number = || parse_finite(value);
         let whole = || {
             value
                 .trim()

@@ -2,7 +2,7 @@
 //! turbulence) and the runway (slope, surface), as the preset's `[conditions]` table and `--condition KEY=VALUE`
 //! set them, and the models they make.
 
-use crate::bounds::{Bound, Bounded};
+use crate::bounds::{Bound, Bounded, parse_finite};
 use crate::model::atmosphere::{Air, Atmosphere};
 use crate::model::runway::{Runway, Surface};
 use crate::model::wind::{Gust, OPEN_TERRAIN_ROUGHNESS_M, Turbulence, Wind};
@@ -174,14 +174,7 @@ impl Conditions {
     /// Sets `key` (one of `KEYS`) from the text `value`: the `--condition KEY=VALUE` option. A gust or
     /// turbulence key creates the gust or turbulence if there is none.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
-        let number = || {
-            value
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{value}` is not a finite number"))
-        };
+        let number = || parse_finite(value);
         let gust = || {
             self.gust.unwrap_or(GustSpec {
                 headwind_mps: 0.0,

@@ -29,6 +29,7 @@ pub use robust::{Case, Measure, Robust, RobustReport};
 pub use safety::{Margin, Safety, SafetyLimits};
 pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};
 
+use crate::bounds::check_option;
 use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
@@ -147,14 +148,7 @@ impl Study {
                 .set(key, value)
                 .map_err(|e| Error::input(format!("--condition {key}={value}: {e}")))?;
         }
-        for b in crate::bounds::Bounded::bounds(&self.conditions) {
-            if !b.holds() {
-                return Err(Error::input(format!(
-                    "--condition {}: {} is outside the allowed range [{}, {}] {}",
-                    b.key, b.value, b.min, b.max, b.unit
-                )));
-            }
-        }
+        check_option("--condition", &self.conditions).map_err(Error::input)?;
         self.condition_overrides.extend_from_slice(overrides);
         self.apply_conditions();
         Ok(())
@@ -183,14 +177,7 @@ impl Study {
                 .set(key, value)
                 .map_err(|e| Error::input(format!("--cluster {key}={value}: {e}")))?;
         }
-        for b in crate::bounds::Bounded::bounds(&self.cluster) {
-            if !b.holds() {
-                return Err(Error::input(format!(
-                    "--cluster {}: {} is outside the allowed range [{}, {}] {}",
-                    b.key, b.value, b.min, b.max, b.unit
-                )));
-            }
-        }
+        check_option("--cluster", &self.cluster).map_err(Error::input)?;
         Ok(())
     }
 

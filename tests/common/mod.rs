@@ -134,3 +134,27 @@ pub fn gyrolab_command(args: &[&str]) -> Command {
     cmd.current_dir(repo()).args(args);
     cmd
 }
+
+/// DIR/result.json without its wall times (a measurement, not a result).
+pub fn result_without_wall_times(out: &Path) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.remove("wall_time_s");
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let mut v =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    strip(&mut v);
+    v
+}
+
+/// Writes an executable shell script.
+pub fn write_script(path: &Path, text: &str) {
+    std::fs::write(path, text).unwrap();
+    Command::new("chmod").arg("+x").arg(path).status().unwrap();
+}
