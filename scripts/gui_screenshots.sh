@@ -2,8 +2,10 @@
 # Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
 # screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
 # start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
-# lanes), the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), and the jump
-# takeoff's editor. The Compute button is clicked where it is at 1440 x 900.
+# lanes), the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
+# takeoff's editor, the offer to resume an optimization cut short, and (with a Slurm cluster up,
+# scripts/slurm_local.sh start) an optimization's batch waiting in the cluster's queue. The Compute button is
+# clicked where it is at 1440 x 900.
 #
 #   apt-get install xvfb xdotool imagemagick     # the X server, the keyboard, `import`
 #   cargo build --release
@@ -27,12 +29,14 @@ N=90
 while [ -e /tmp/.X11-unix/X$N ] || [ -e /tmp/.X$N-lock ]; do N=$((N + 1)); done
 export DISPLAY=:$N
 STATE=$(mktemp -d)
-export XDG_DATA_HOME=$STATE
+export XDG_DATA_HOME=$STATE XDG_STATE_HOME=$STATE
 Xvfb "$DISPLAY" -screen 0 "${SIZE}x24" -nolisten tcp > "$STATE/xvfb.log" 2>&1 &
 XVFB=$!
 APP=
+CLUSTER_PRESET=
 cleanup() {
     [ -n "$APP" ] && kill "$APP" 2> /dev/null || true
+    [ -n "$CLUSTER_PRESET" ] && rm -f "$CLUSTER_PRESET"
     kill "$XVFB" 2> /dev/null || true
     rm -rf "$STATE"
 }
@@ -96,3 +100,35 @@ xdotool key ctrl+plus ctrl+plus ctrl+plus l
 shot workbench_presenter
 xdotool key ctrl+0
 close_window
+
+# An optimization cut short (the window killed mid-run): its journal, as the headless run keeps it, cut after 40
+# flights, where the window keeps the study's (a folder named for the FNV-1a of the preset's path).
+PRESET=$(realpath presets/classic.toml)
+KEY=$(python3 -c 'import sys
+h = 0xcbf29ce484222325
+for b in sys.argv[1].encode():
+    h = ((h ^ b) * 0x100000001b3) % 2**64
+print(f"{h:016x}")' "$PRESET")
+"$BIN" --headless optimize "$PRESET" --out "$STATE/whole" 2> /dev/null
+mkdir -p "$STATE/gyrolab/runs/$KEY"
+head -41 "$STATE/whole/journal.gyrolab" > "$STATE/gyrolab/runs/$KEY/journal.gyrolab"
+open_window "$PRESET"
+xdotool key ctrl+1
+shot workbench_resume
+close_window
+
+# On the cluster: a job that takes every core keeps the optimizer's batch in the queue a while.
+if squeue > /dev/null 2>&1; then
+    # The study beside the bundled ones (removed on exit), so the window names it as a user's would be.
+    CLUSTER_PRESET=presets/classic_on_slurm.toml
+    cp presets/classic.toml "$CLUSTER_PRESET"
+    printf '\n[cluster]\nexecutor = "slurm"\nshared_dir = "%s"\n' "$STATE/shared" >> "$CLUSTER_PRESET"
+    BLOCKER=$(sbatch --parsable --exclusive --output=/dev/null --job-name=blocker --wrap "sleep 6")
+    open_window "$CLUSTER_PRESET"
+    xdotool key ctrl+1 F6
+    shot workbench_cluster 14
+    scancel "$BLOCKER" || true
+    xdotool key Escape
+    sleep 3
+    close_window
+fi

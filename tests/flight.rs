@@ -322,3 +322,14 @@ fn the_local_executor_puts_each_flight_in_its_slot() {
     assert!(told.iter().all(|&n| n == 1), "{told:?}");
     assert!(states.iter().all(|s| *s == TaskState::Done), "{states:?}");
 }
+
+/// A study read by another path (relative, absolute: the window and a cluster's task) is the same study to the
+/// checks that compare flights flown elsewhere.
+#[test]
+fn a_study_read_by_another_path_has_the_same_flight_checksum() {
+    let relative = study("classic");
+    let absolute =
+        gyrolab::load_study(&std::fs::canonicalize("presets/classic.toml").unwrap()).unwrap();
+    assert_ne!(relative.path, absolute.path);
+    assert_eq!(relative.flight_checksum(), absolute.flight_checksum());
+}

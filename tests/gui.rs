@@ -938,13 +938,16 @@ fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
     else {
         panic!("no optimization result: {:?}", h.state().error);
     };
-    let optimum: Vec<f64> = result["optimized"]["params"]
-        .as_array()
-        .unwrap()
+    let study = gyrolab::load_study(&preset).unwrap();
+    let optimum: Vec<f64> = study
+        .parameters
         .iter()
-        .map(|v| v.as_f64().unwrap())
+        .map(|p| result["optimized"]["params"][&p.name].as_f64().unwrap())
         .collect();
-    assert_eq!(o.optimized.params, optimum, "the uninterrupted run's optimum");
+    assert_eq!(
+        o.optimized.params, optimum,
+        "the uninterrupted run's optimum"
+    );
     assert_eq!(
         o.optimized.objective_m,
         result["optimized"]["objective_m"].as_f64().unwrap()
@@ -954,6 +957,13 @@ fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
         result["evaluations_total"].as_u64().unwrap()
     );
     assert!(h.state().interrupted.is_none());
+    assert!(
+        h.state()
+            .status
+            .contains("resumed: 40 finished flights recalled"),
+        "{}",
+        h.state().status
+    );
     assert!(
         !kept.join("journal.gyrolab").exists(),
         "a run that ended in the window leaves no journal"

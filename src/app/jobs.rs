@@ -4,12 +4,12 @@
 use crate::error::panic_message;
 use crate::flow::{Plane, PlaneField};
 use crate::optim::{Event, IterationRecord};
+use crate::output::{FileJournal, JOURNAL};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{
     Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Journal, Optimization, RunEvent, Study,
     TaskState,
 };
-use crate::output::{FileJournal, JOURNAL};
 use crate::viz::{Recording, Target};
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
@@ -327,6 +327,9 @@ fn run(
                         Some(j) => Some(open_journal(j, study, plan)?),
                         None => None,
                     };
+                    if let Some(n) = journal.as_ref().map(FileJournal::len).filter(|&n| n > 0) {
+                        warn(format!("resumed: {n} finished flights recalled, not flown"));
+                    }
                     let kept = journal.as_ref().map(|j| j as &dyn Journal);
                     let run = study.optimize_on(plan, &mut sink, cancel, kept, executor.as_ref());
                     // A run that ended while the window lived needs no resuming: its journal goes.
@@ -345,7 +348,10 @@ fn run(
 /// The journal of a run in the window, its folder made.
 fn open_journal(j: &RunJournal, study: &Study, plan: FidelityPlan) -> crate::Result<FileJournal> {
     std::fs::create_dir_all(&j.dir).map_err(|e| {
-        crate::Error::run(format!("cannot keep the run's journal in {}: {e}", j.dir.display()))
+        crate::Error::run(format!(
+            "cannot keep the run's journal in {}: {e}",
+            j.dir.display()
+        ))
     })?;
     FileJournal::open(&j.dir, study, plan, j.resume)
 }

@@ -70,7 +70,11 @@ pub struct Memory {
 /// Where the window keeps what must outlive it but is no setting: `$XDG_STATE_HOME/gyrolab`, else
 /// `~/.local/state/gyrolab`.
 fn state_dir() -> Option<PathBuf> {
-    let non_empty = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    let non_empty = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
     non_empty("XDG_STATE_HOME")
         .or_else(|| non_empty("HOME").map(|h| h.join(".local/state")))
         .map(|d| d.join("gyrolab"))

@@ -94,9 +94,7 @@ impl Workbench {
 
     /// Looks for an optimization of the open study cut short.
     fn find_interrupted(&mut self) {
-        self.interrupted = self
-            .journal_dir()
-            .and_then(|dir| interrupted_flights(&dir));
+        self.interrupted = self.journal_dir().and_then(|dir| interrupted_flights(&dir));
     }
 
     /// Opens a preset; a bad one leaves everything as it was and shows why.

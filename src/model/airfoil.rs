@@ -18,7 +18,7 @@ const INV_TABLE_STEP: f64 = 720.0 / PI;
 const TABLE_LEN: usize = 1441;
 
 /// One polar as XFOIL writes it: points at a fixed Reynolds and Mach number.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Polar {
     pub reynolds: f64,
     pub mach: f64,
@@ -27,6 +27,20 @@ pub struct Polar {
     /// The file it was read from and the line of its Reynolds number (for messages about it).
     pub source: std::path::PathBuf,
     pub reynolds_line: usize,
+}
+
+/// The file's name, not its folder: the same polar read by another path is the same polar (a study's
+/// checksums, made from its `Debug`, must not tell them apart).
+impl std::fmt::Debug for Polar {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Polar")
+            .field("reynolds", &self.reynolds)
+            .field("mach", &self.mach)
+            .field("points", &self.points)
+            .field("source", &self.source.file_name())
+            .field("reynolds_line", &self.reynolds_line)
+            .finish()
+    }
 }
 
 /// The physical range of a polar's values: angles of attack [deg], lift and drag coefficients.

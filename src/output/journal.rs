@@ -34,10 +34,11 @@ pub struct FileJournal {
     error: Mutex<Option<String>>,
 }
 
-/// What a journal's flights are of: the study whatever executor flies it (they fly alike) and however its
-/// conditions were set.
+/// What a journal's flights are of: the study whatever executor flies it (they fly alike), however its
+/// conditions were set and by whichever path its preset was read.
 fn header(study: &Study, plan: FidelityPlan) -> Json {
     let study = Study {
+        path: PathBuf::new(),
         cluster: Cluster::default(),
         condition_overrides: Vec::new(),
         ..study.clone()
