@@ -259,3 +259,53 @@ fn a_stopped_run_leaves_no_job_in_the_queue() {
     );
     assert!(!dir.join("out/result.json").exists());
 }
+
+#[test]
+fn a_task_that_flies_another_study_ends_the_run_and_a_whole_batch_leaves_no_files() {
+    if !cluster_on("a_task_that_flies_another_study_ends_the_run_and_a_whole_batch_leaves_no_files")
+    {
+        return;
+    }
+    let _turn = CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = scratch("slurm-foreign");
+    let study = short_study(&dir);
+    let sweep = |out: &str, extra: &[String]| {
+        let mut args: Vec<String> = [
+            "--headless",
+            "sweep",
+            study.to_str().unwrap(),
+            "--out",
+            dir.join(out).to_str().unwrap(),
+            "--param",
+            "D1=2:4:3",
+        ]
+        .map(String::from)
+        .to_vec();
+        args.extend(slurm_args(&dir.join("shared")));
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    // A whole batch: its folder and the run's are gone.
+    let o = sweep("good", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let left: Vec<_> = std::fs::read_dir(dir.join("shared")).unwrap().collect();
+    assert!(left.is_empty(), "files left in the shared folder: {left:?}");
+    // Nodes that fly another day (a headwind the study does not have) are caught by the study's checksum.
+    let wrapper = dir.join("windy-gyrolab.sh");
+    write_script(
+        &wrapper,
+        &format!(
+            "#!/bin/bash\nexec {bin:?} \"$@\" --condition headwind_mps=3\n",
+            bin = common::bin()
+        ),
+    );
+    let o = sweep(
+        "foreign",
+        &["--cluster".into(), format!("program={}", wrapper.display())],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("flew another study than this run's"), "{e}");
+    assert!(!dir.join("foreign/sweep.csv").exists());
+    assert!(gyrolab_jobs().is_empty(), "{:?}", gyrolab_jobs());
+}
