@@ -69,6 +69,26 @@ pub struct Progress {
     pub live: Option<Trajectory>,
     /// How each flight of the optimizer's batch under way stands (queued on a cluster, running, done).
     pub tasks: Vec<TaskState>,
+    /// When the batch under way began (none between batches).
+    batch_since: Option<Instant>,
+}
+
+/// A batch is drawn once it has been under way this long: a local BET batch (milliseconds) never is, so the run
+/// bar does not flicker.
+pub const BATCH_SHOWN_AFTER: Duration = Duration::from_millis(500);
+
+impl Progress {
+    /// Whether a batch is under way.
+    pub fn in_batch(&self) -> bool {
+        self.batch_since.is_some()
+    }
+
+    /// The batch under way, once it has lasted long enough to be worth drawing.
+    pub fn slow_batch(&self) -> Option<&[TaskState]> {
+        self.batch_since
+            .filter(|t| t.elapsed() >= BATCH_SHOWN_AFTER)
+            .map(|_| self.tasks.as_slice())
+    }
 }
 
 /// The live flight keeps a sample this far apart at most, so its memory is bounded by the flight's time limit
@@ -200,7 +220,12 @@ impl Job {
                     })
                 }
                 Ok(Update::Evaluated) => self.progress.evaluations += 1,
-                Ok(Update::Tasks(states)) => self.progress.tasks = states,
+                Ok(Update::Tasks(states)) => {
+                    let open = states.iter().any(|s| *s != TaskState::Done);
+                    let p = &mut self.progress;
+                    p.batch_since = open.then(|| p.batch_since.unwrap_or_else(Instant::now));
+                    p.tasks = states;
+                }
                 Ok(Update::Iteration(mut it)) => {
                     it.iteration += self
                         .progress

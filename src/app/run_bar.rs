@@ -1,7 +1,7 @@
 //! The run bar: Simulate, Optimize, Stop, the progress of the run under way, the status and the last error.
 
 use super::action::Action;
-use super::jobs::{Job, Kind};
+use super::jobs::{BATCH_SHOWN_AFTER, Job, Kind};
 use super::plots::{self, palette};
 use crate::study::TaskState;
 
@@ -43,7 +43,14 @@ impl RunBar<'_> {
             }
             if let Some(job) = self.job {
                 progress(ui, job);
-                tasks(ui, &job.progress.tasks);
+                match job.progress.slow_batch() {
+                    Some(states) => tasks(ui, states),
+                    // Drawn when it has lasted, even if nothing is heard of it meanwhile.
+                    None if job.progress.in_batch() => {
+                        ui.ctx().request_repaint_after(BATCH_SHOWN_AFTER)
+                    }
+                    None => {}
+                }
             }
             ui.label(self.status);
             if let Some(cpu) = self.frame_cpu {
@@ -120,12 +127,8 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
     );
 }
 
-/// The batch under way, a square per flight coloured by how it stands, while some are not done (a cluster's
-/// queue shows here).
+/// The batch under way, a square per flight coloured by how it stands (a cluster's queue shows here).
 fn tasks(ui: &mut egui::Ui, states: &[TaskState]) {
-    if states.iter().all(|s| *s == TaskState::Done) {
-        return;
-    }
     let count = |state| states.iter().filter(|s| **s == state).count();
     let side = 9.0;
     let shown = states.len().min(MAX_SQUARES);

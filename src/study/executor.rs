@@ -1,5 +1,5 @@
 //! Where a batch of flights is flown: on this process's threads ([`Local`], the default) or elsewhere (a
-//! cluster's job array, `crate::cluster`). Every executor puts each flight's value in its slot, so a run's
+//! cluster's job array, `crate::slurm`). Every executor puts each flight's value in its slot, so a run's
 //! result does not depend on where its flights flew.
 
 use super::Study;
@@ -15,6 +15,16 @@ use std::sync::mpsc;
 pub struct Flight<'a> {
     pub study: &'a Study,
     pub params: &'a [f64],
+}
+
+impl<'a> Flight<'a> {
+    /// A flight of `study` for each of `points`.
+    pub fn each(study: &'a Study, points: &'a [Vec<f64>]) -> Vec<Flight<'a>> {
+        points
+            .iter()
+            .map(|params| Flight { study, params })
+            .collect()
+    }
 }
 
 /// What a flight of a batch is flown for.

@@ -161,16 +161,13 @@ impl Study {
                     };
                     match &robust {
                         Some(r) => r.values(&points, &mut progress),
-                        None => {
-                            let flights: Vec<Flight> = points
-                                .iter()
-                                .map(|params| Flight {
-                                    study: self,
-                                    params,
-                                })
-                                .collect();
-                            executor.fly(&flights, fidelity, Ask::Value, stop, &mut progress)
-                        }
+                        None => executor.fly(
+                            &Flight::each(self, &points),
+                            fidelity,
+                            Ask::Value,
+                            stop,
+                            &mut progress,
+                        ),
                     }
                 }
             };

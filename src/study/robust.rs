@@ -241,9 +241,13 @@ impl<'a> RobustProblem<'a> {
             .iter()
             .flat_map(|p| self.cases.iter().map(|study| Flight { study, params: p }))
             .collect();
-        let values = self
-            .executor
-            .fly(&flights, self.fidelity, Ask::Value, self.stop, progress)?;
+        // Every procedure flown before (the worst-case height's differences): nothing to send.
+        let values = if flights.is_empty() {
+            Vec::new()
+        } else {
+            self.executor
+                .fly(&flights, self.fidelity, Ask::Value, self.stop, progress)?
+        };
         {
             let mut flown = self.lock();
             for (p, values) in todo.iter().zip(values.chunks(self.cases.len())) {

@@ -139,13 +139,7 @@ impl Study {
     ) -> Result<Vec<SweepPoint>> {
         let grid = self.sweep_grid(axes)?;
         let params: Vec<Vec<f64>> = (0..grid.len()).map(|k| grid.params(k)).collect();
-        let flights: Vec<Flight> = params
-            .iter()
-            .map(|params| Flight {
-                study: self,
-                params,
-            })
-            .collect();
+        let flights = Flight::each(self, &params);
         let mut progress = |p: Progress| {
             if let Progress::Finished { .. } = p {
                 on_point();
