@@ -119,9 +119,18 @@ fn study_settings(
             );
         ui.selectable_value(fidelity, FidelityPlan::Multi, FidelityPlan::Multi.name())
             .on_hover_text(
-                "Optimize with BET to its optimum, then go on from there with CFD \
-                 (Simulate flies CFD)",
+                "Optimize with BET to its optimum, then in the flow through BET corrected to match it: \
+                 a dozen CFD flights (Simulate flies CFD)",
             );
+        ui.selectable_value(
+            fidelity,
+            FidelityPlan::BetThenCfd,
+            FidelityPlan::BetThenCfd.name(),
+        )
+        .on_hover_text(
+            "Optimize with BET to its optimum, then go on from there with every flight in CFD \
+             (forty to seventy flights; Simulate flies CFD)",
+        );
     });
     ui.collapsing("Conditions of the day", |ui| {
         super::conditions_panel::ui(ui, &mut doc.draft.conditions)

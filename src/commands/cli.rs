@@ -113,7 +113,8 @@ pub enum Command {
     Optimize {
         #[command(flatten)]
         run: RunArgs,
-        /// multi: optimize with the BET model, then go on from its optimum with the flow solver.
+        /// multi: optimize with the BET model, then in the flow through the BET model corrected to match it (a
+        /// dozen flights in the flow); bet-then-cfd: the BET model, then every flight in the flow.
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: FidelityPlan,
         /// Go on with the run this folder's journal.gyrolab kept (cut short): its finished flights are not flown

@@ -9,7 +9,72 @@
 //!   SLSQP): above every multiplier a minimizer of φ is a constrained minimizer, and no higher than needed, so
 //!   that steps along a curved constraint are not priced out.
 
+use super::{Problem, Sense, Value};
 use nalgebra::DVector;
+
+/// Values as the iteration takes them: points p = (the minimized objective, each scaled violation), and back.
+#[derive(Debug, Clone)]
+pub struct Points {
+    /// 1 to minimize, -1 to maximize.
+    pub sign: f64,
+    /// Each state constraint's margin scale.
+    pub scales: Vec<f64>,
+}
+
+impl Points {
+    pub fn new(problem: &Problem) -> Points {
+        Points {
+            sign: match problem.sense {
+                Sense::Minimize => 1.0,
+                Sense::Maximize => -1.0,
+            },
+            scales: problem.state.iter().map(|c| c.scale).collect(),
+        }
+    }
+
+    /// The point of a value.
+    pub fn of(&self, v: &Value) -> Vec<f64> {
+        std::iter::once(self.sign * v.objective)
+            .chain(v.margins.iter().zip(&self.scales).map(|(m, s)| -m / s))
+            .collect()
+    }
+
+    /// The margins in the caller's units of a point.
+    pub fn margins(&self, p: &[f64]) -> Vec<f64> {
+        p[1..]
+            .iter()
+            .zip(&self.scales)
+            .map(|(c, s)| -c * s)
+            .collect()
+    }
+
+    /// The value of a point, in the caller's sense and units.
+    pub fn value(&self, p: &[f64]) -> Value {
+        Value {
+            objective: self.sign * p[0],
+            margins: self.margins(p),
+        }
+    }
+
+    /// An evaluation as the iteration takes it: a finite objective and one finite margin per state constraint.
+    pub fn checked(&self, value: Result<Value, String>) -> Result<Value, String> {
+        let v = value?;
+        if !v.objective.is_finite() {
+            return Err(format!("the objective is {}", v.objective));
+        }
+        if v.margins.len() != self.scales.len() {
+            return Err(format!(
+                "{} margins for {} state constraints",
+                v.margins.len(),
+                self.scales.len()
+            ));
+        }
+        if let Some(m) = v.margins.iter().find(|m| !m.is_finite()) {
+            return Err(format!("a state constraint's margin is {m}"));
+        }
+        Ok(v)
+    }
+}
 
 /// What the step's subproblem knows of the state constraints at the iterate: their violations, gradients
 /// (scaled coordinates) and the slacks' price.
@@ -67,7 +132,7 @@ pub fn predicted_change(p: &[f64], grads: &[Vec<f64>], d: &DVector<f64>, weights
 
 /// How far above its multiplier a weight is held: at the multiplier itself the merit is flat along the way
 /// back from an infeasible point, and the line search stalls there.
-const WEIGHT_OVER_MULTIPLIER: f64 = 2.0;
+pub const WEIGHT_OVER_MULTIPLIER: f64 = 2.0;
 
 /// Powell's update of the merit's weights from the step's multipliers.
 pub fn follow(weights: &mut [f64], multipliers: &[f64]) {

@@ -14,14 +14,18 @@
 //!   objective against the violation by an exact ℓ1 penalty ([`merit`]): sequential quadratic programming.
 //! - Every decision depends on values only, and batches are evaluated into ordered slots, so the result is
 //!   bit-for-bit the same whatever the number of threads.
+//! - Where a cheap model of the objective is at hand, [`optimize_corrected`] spends one expensive evaluation per
+//!   iteration on it: the cheap model, corrected to match, optimized in a trust region by the iteration above.
 
 mod bfgs;
+mod corrected;
 mod merit;
 pub mod noise;
 mod qp;
 mod space;
 
 pub use bfgs::{optimize, optimize_batches};
+pub use corrected::{Management, Models, optimize_corrected};
 
 /// Evaluates a batch of points at once, each value in its point's slot.
 pub type Batch<'a> = dyn Fn(&[Vec<f64>]) -> Vec<Result<Value, String>> + 'a;
@@ -195,6 +199,11 @@ pub enum StopReason {
     LineSearch,
     /// A finite-difference point failed on both sides of the iterate.
     GradientFailed,
+    /// The corrected model's next step, or its trust region, is shorter than a quarter of its difference step:
+    /// a change it cannot tell from noise ([`optimize_corrected`]).
+    TrustRegion,
+    /// The cheap model fails at the centre, where the expensive one flew ([`optimize_corrected`]).
+    ModelFailed,
     MaxIterations,
     MaxEvaluations,
     Cancelled,
@@ -211,6 +220,10 @@ impl StopReason {
             StopReason::GradientFailed => {
                 "a finite-difference evaluation failed on both sides of the iterate"
             }
+            StopReason::TrustRegion => {
+                "the corrected model has no step longer than its differences resolve"
+            }
+            StopReason::ModelFailed => "the cheap model fails where the expensive one flew",
             StopReason::MaxIterations => "iteration limit reached",
             StopReason::MaxEvaluations => "evaluation limit reached",
             StopReason::Cancelled => "cancelled",
@@ -226,6 +239,8 @@ pub enum Purpose {
     Noise,
     Gradient,
     LineSearch,
+    /// A trust region's trial step ([`optimize_corrected`]).
+    Trial,
 }
 
 /// One objective evaluation, in the caller's sense and units.

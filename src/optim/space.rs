@@ -203,3 +203,10 @@ impl Space {
             .collect()
     }
 }
+
+/// z moved by h along coordinate i.
+pub fn shifted(z: &[f64], i: usize, h: f64) -> Vec<f64> {
+    let mut p = z.to_vec();
+    p[i] += h;
+    p
+}

@@ -47,7 +47,7 @@ fn header(study: &Study, plan: FidelityPlan) -> Json {
         "journal": "gyrolab optimization flights",
         "version": env!("CARGO_PKG_VERSION"),
         "study": format!("{:016x}", fnv1a64(format!("{study:?}").as_bytes())),
-        "plan": plan.name(),
+        "plan": plan.key(),
     })
 }
 

@@ -2,7 +2,7 @@
 //! contract, plus what a user needs to judge the result).
 
 use crate::optim::StateMargin;
-use crate::study::{Evaluation, Fidelity, FidelityPlan, Margin, Optimization, Study};
+use crate::study::{Evaluation, Fidelity, Margin, Optimization, Study};
 use serde_json::{Map, Value, json};
 
 /// The summary.json object of a simulated procedure.
@@ -95,12 +95,7 @@ pub fn result_json(study: &Study, r: &Optimization) -> Value {
         .as_object()
         .cloned()
         .unwrap_or_default();
-    let plan = if stages.len() > 1 {
-        FidelityPlan::Multi.key()
-    } else {
-        r.fidelity.key()
-    };
-    fields.insert("plan".into(), json!(plan));
+    fields.insert("plan".into(), json!(r.plan().key()));
     fields.insert("evaluations_total".into(), json!(r.evaluations_total()));
     fields.insert(
         "wall_time_s".into(),
@@ -152,6 +147,8 @@ fn stage_json(study: &Study, r: &Optimization) -> Value {
         "scenario": study.takeoff,
         "target_distance_m": study.setup.target_distance_m,
         "fidelity": r.fidelity.key(),
+        // The fidelity whose model, corrected to match these flights, was optimized in their place.
+        "surrogate": r.surrogate.map(Fidelity::key),
         "conditions": conditions_json(study),
         "initial": end(&r.initial, None),
         "optimized": end(&r.optimized, Some(&o.state)),

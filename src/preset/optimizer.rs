@@ -2,7 +2,7 @@
 
 use super::text::PresetText;
 use crate::error::Result;
-use crate::optim::{FdStep, Settings};
+use crate::optim::{FdStep, Management, Settings};
 use serde::Deserialize;
 
 /// The preset's optional `[optimizer]` table; every key defaults to `Settings::default()`.
@@ -13,6 +13,8 @@ pub(super) struct OptimizerFile {
     /// The iteration cap when the flights are flown in the flow solver (each one costs seconds, not
     /// milliseconds).
     cfd_max_iterations: Option<usize>,
+    /// Most procedures flown in the flow by a multi-fidelity optimization's corrected-BET stage.
+    multi_max_evaluations: Option<usize>,
     max_evaluations: Option<usize>,
     gradient_tolerance: Option<f64>,
     objective_tolerance: Option<f64>,
@@ -33,8 +35,8 @@ enum FdStepFile {
 const CFD_MAX_ITERATIONS: usize = 4;
 
 impl OptimizerFile {
-    /// The settings, and the iteration cap with the flow solver.
-    pub(super) fn settings(&self, text: &PresetText) -> Result<(Settings, usize)> {
+    /// The settings, the iteration cap with the flow solver, and the multi-fidelity stage's budget in the flow.
+    pub(super) fn settings(&self, text: &PresetText) -> Result<(Settings, usize, Management)> {
         let d = Settings::default();
         let count = |key: &str, v: Option<usize>, default: usize, hi: usize| -> Result<usize> {
             let v = v.unwrap_or(default);
@@ -47,6 +49,15 @@ impl OptimizerFile {
             CFD_MAX_ITERATIONS,
             10_000,
         )?;
+        let multi = Management {
+            max_evaluations: count(
+                "multi_max_evaluations",
+                self.multi_max_evaluations,
+                Management::default().max_evaluations,
+                10_000,
+            )?,
+            ..Management::default()
+        };
         let tolerance = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
             let v = v.unwrap_or(default);
             text.check_range(&format!("optimizer.{key}"), v, 0.0, 1.0, "")?;
@@ -103,6 +114,6 @@ impl OptimizerFile {
             )?,
             fd_step,
         };
-        Ok((settings, cfd_max_iterations))
+        Ok((settings, cfd_max_iterations, multi))
     }
 }

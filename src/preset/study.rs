@@ -167,7 +167,7 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
     text.check("conditions", &file.conditions)?;
     text.check("safety", &file.safety)?;
     text.check("cluster", &file.cluster)?;
-    let (optimizer, cfd_max_iterations) = file.optimizer.settings(&text)?;
+    let (optimizer, cfd_max_iterations, multi) = file.optimizer.settings(&text)?;
     text.check("flow", &file.flow)?;
     let box_grid = CoupledFlow::grid(
         &aircraft,
@@ -197,6 +197,7 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
         setup,
         optimizer,
         cfd_max_iterations,
+        multi,
         flow: file.flow,
         field_times_s,
         conditions: file.conditions,
@@ -206,6 +207,18 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
         cluster: file.cluster,
     };
     study.robust = file.robust.map(|r| robust(&text, &study, r)).transpose()?;
+    let least = study.multi_least_evaluations();
+    if multi.max_evaluations < least {
+        return Err(text.error(
+            "optimizer.multi_max_evaluations",
+            format!(
+                "{}: the flow's values and slopes at the BET optimum take {} procedures and a step one more: at \
+                 least {least}",
+                multi.max_evaluations,
+                least - 1
+            ),
+        ));
+    }
     study.apply_conditions();
     Ok(study)
 }

@@ -23,7 +23,7 @@ pub enum Fidelity {
 }
 
 impl Fidelity {
-    /// Its names: on the command line and in the files, and in the window. A plan's names are made of these.
+    /// Its names: on the command line and in the files, and in the window.
     fn names(self) -> (&'static str, &'static str) {
         match self {
             Fidelity::Bet => ("bet", "BET"),
@@ -54,15 +54,19 @@ impl Fidelity {
     serde::Serialize,
     serde::Deserialize,
 )]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum FidelityPlan {
     /// The BET model only.
     #[default]
     Bet,
     /// The flow solver only, from the preset's start procedure.
     Cfd,
-    /// Multi-fidelity: the BET model to its optimum, then the flow solver from there.
+    /// Multi-fidelity: the BET model to its optimum, then the flow through the BET model corrected to match it,
+    /// in a trust region (a dozen flights in the flow).
     Multi,
+    /// The BET model to its optimum, then the quasi-Newton iteration with every flight in the flow (the plan
+    /// before `multi`, kept for comparison).
+    BetThenCfd,
 }
 
 impl FidelityPlan {
@@ -70,7 +74,15 @@ impl FidelityPlan {
         match self {
             FidelityPlan::Bet => &[Fidelity::Bet],
             FidelityPlan::Cfd => &[Fidelity::Cfd],
-            FidelityPlan::Multi => &[Fidelity::Bet, Fidelity::Cfd],
+            FidelityPlan::Multi | FidelityPlan::BetThenCfd => &[Fidelity::Bet, Fidelity::Cfd],
+        }
+    }
+
+    /// The fidelity whose model, corrected to match, stands in for the flights of stage `index`.
+    pub fn surrogate(self, index: usize) -> Option<Fidelity> {
+        match (self, index) {
+            (FidelityPlan::Multi, 1) => Some(Fidelity::Bet),
+            _ => None,
         }
     }
 
@@ -79,17 +91,23 @@ impl FidelityPlan {
         self.stages().last().copied().unwrap_or_default()
     }
 
-    /// How the command line and the files name it: a one-stage plan by its fidelity.
+    /// How the command line and the files name it.
     pub fn key(self) -> &'static str {
-        match self.stages() {
-            [one] => one.key(),
-            _ => "multi",
+        match self {
+            FidelityPlan::Bet => Fidelity::Bet.key(),
+            FidelityPlan::Cfd => Fidelity::Cfd.key(),
+            FidelityPlan::Multi => "multi",
+            FidelityPlan::BetThenCfd => "bet-then-cfd",
         }
     }
 
-    /// How the window names it: "BET", "CFD", "BET then CFD".
-    pub fn name(self) -> String {
-        let names: Vec<&str> = self.stages().iter().map(|f| f.name()).collect();
-        names.join(" then ")
+    /// How the window names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            FidelityPlan::Bet => Fidelity::Bet.name(),
+            FidelityPlan::Cfd => Fidelity::Cfd.name(),
+            FidelityPlan::Multi => "multi-fidelity",
+            FidelityPlan::BetThenCfd => "BET then CFD",
+        }
     }
 }

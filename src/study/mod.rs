@@ -33,7 +33,7 @@ use crate::bounds::check_option;
 use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
-use crate::optim::{LinearConstraint, OptimError, Problem, Sense, Settings};
+use crate::optim::{LinearConstraint, Management, OptimError, Problem, Sense, Settings};
 use crate::sim::FlightSetup;
 use crate::vbm::FlowSettings;
 use std::path::PathBuf;
@@ -99,6 +99,8 @@ pub struct Study {
     pub optimizer: Settings,
     /// The optimizer's iteration cap with flights in the flow solver.
     pub cfd_max_iterations: usize,
+    /// How the multi-fidelity plan's corrected-BET stage spends its flights in the flow.
+    pub multi: Management,
     /// The flow solver's grid and settings (preset `[flow]`), for flights with the CFD fidelity.
     pub flow: FlowSettings,
     /// Flight times at which a flight in the flow solver hands out its whole flow (`RunEvent::FlowSnapshot`),
@@ -242,6 +244,17 @@ impl Study {
             state: self.safety_limits().state_constraints(),
             sense: Sense::Maximize,
         }
+    }
+
+    /// The fewest flights in the flow the multi-fidelity plan's corrected stage can work with: the BET optimum and
+    /// a difference along each parameter (the worst case's height, over a condition set, among them), then one
+    /// step.
+    pub fn multi_least_evaluations(&self) -> usize {
+        let worst = self
+            .robust
+            .as_ref()
+            .is_some_and(|r| r.measure == robust::Measure::Worst);
+        self.parameters.len() + usize::from(worst) + 2
     }
 
     /// The start values must satisfy the bounds and constraints before an optimization; the error names the

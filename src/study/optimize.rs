@@ -22,6 +22,8 @@ pub struct Optimization {
     pub initial: Evaluation,
     pub optimized: Evaluation,
     pub wall_time_s: f64,
+    /// The fidelity whose model, corrected to match this one's flights, the stage optimized in their place.
+    pub surrogate: Option<Fidelity>,
     /// In a multi-fidelity study, the optimization this one continued from (its optimum was this one's start).
     pub previous: Option<Box<Optimization>>,
     /// Over a condition set: the measure and each case at the start and the optimum (the outcome's value is
@@ -35,6 +37,16 @@ impl Optimization {
         let mut stages = self.previous.as_ref().map_or(Vec::new(), |p| p.stages());
         stages.push(self);
         stages
+    }
+
+    /// The plan it ran with.
+    pub fn plan(&self) -> FidelityPlan {
+        match (self.surrogate, self.previous.is_some(), self.fidelity) {
+            (Some(_), ..) => FidelityPlan::Multi,
+            (None, true, _) => FidelityPlan::BetThenCfd,
+            (None, false, Fidelity::Bet) => FidelityPlan::Bet,
+            (None, false, Fidelity::Cfd) => FidelityPlan::Cfd,
+        }
     }
 
     /// Simulations over all the stages.
@@ -84,9 +96,12 @@ impl Study {
                 .map_or_else(|| self.parameter_values(), |d| d.outcome.x.clone());
             let earlier = index + 1 < stages.len();
             let journal = journal.map(|j| (j, index));
-            let mut stage = match self
-                .optimize_from(&start, fidelity, earlier, sink, cancel, journal, executor)
-            {
+            let how = StageOf {
+                fidelity,
+                surrogate: plan.surrogate(index),
+                earlier,
+            };
+            let mut stage = match self.optimize_from(&start, how, sink, cancel, journal, executor) {
                 Ok(stage) => stage,
                 // Stopped before this stage's start was flown: the result is the stage before.
                 Err(_) if done.is_some() && cancel.is_stopped() && !cancel.is_aborted() => break,
@@ -98,19 +113,21 @@ impl Study {
         done.ok_or_else(|| Error::run("the plan has no stage"))
     }
 
-    /// One stage: optimizes from `start` with flights at `fidelity`; `earlier` when a stage comes after it
-    /// (its flights are then named for its fidelity); `journal` with this stage's index.
-    #[allow(clippy::too_many_arguments)]
+    /// One stage: optimizes from `start` as `how` says; `journal` with this stage's index.
     fn optimize_from(
         &self,
         start: &[f64],
-        fidelity: Fidelity,
-        earlier: bool,
+        how: StageOf,
         sink: &mut dyn Sink,
         cancel: Cancel,
         journal: Option<(&dyn Journal, usize)>,
         executor: &dyn Executor,
     ) -> Result<Optimization> {
+        let StageOf {
+            fidelity,
+            surrogate,
+            earlier,
+        } = how;
         let started = Instant::now();
         // A stop ends the flights under way at their next step (in the flow solver they take minutes, on a
         // cluster they may wait in its queue), and the optimizer drops the batch they were in.
@@ -194,14 +211,51 @@ impl Study {
                 })
                 .collect()
         };
-        let optimized = optim::optimize_batches(
-            &batch,
-            &problem,
-            &x0,
-            &self.optimizer_settings(fidelity),
-            &mut |e| sink.borrow_mut().event(&RunEvent::Optimizer(e)),
-            cancel.stop,
-        );
+        let mut observer = |e: optim::Event| sink.borrow_mut().event(&RunEvent::Optimizer(e));
+        let optimized = match surrogate {
+            Some(cheap) => {
+                // The surrogate's flights take milliseconds: here, never on a cluster, nor in the journal.
+                let local = Local;
+                let robust = match &self.robust {
+                    Some(r) => Some(RobustProblem::new(self, r, cheap, stop, &local)?),
+                    None => None,
+                };
+                let coarse = |xs: &[Vec<f64>]| -> Vec<FlightValue> {
+                    let flown = match &robust {
+                        Some(r) => r.values(xs, &mut |_| {}),
+                        None => local.fly(
+                            &Flight::each(self, xs),
+                            cheap,
+                            Ask::Value,
+                            stop,
+                            &mut |_| {},
+                        ),
+                    };
+                    flown.unwrap_or_else(|e| vec![Err(e.to_string()); xs.len()])
+                };
+                let models = optim::Models {
+                    fine: &batch,
+                    coarse: &coarse,
+                };
+                optim::optimize_corrected(
+                    models,
+                    &problem,
+                    &x0,
+                    &self.optimizer_settings(cheap),
+                    &self.multi,
+                    &mut observer,
+                    cancel.stop,
+                )
+            }
+            None => optim::optimize_batches(
+                &batch,
+                &problem,
+                &x0,
+                &self.optimizer_settings(fidelity),
+                &mut observer,
+                cancel.stop,
+            ),
+        };
         if let Some(e) = failure.into_inner() {
             return Err(e);
         }
@@ -246,6 +300,7 @@ impl Study {
             initial,
             optimized,
             wall_time_s: started.elapsed().as_secs_f64(),
+            surrogate,
             previous: None,
             robust: report,
         };
@@ -254,4 +309,13 @@ impl Study {
         });
         Ok(optimization)
     }
+}
+
+/// How a stage optimizes: its flights' fidelity, the cheaper fidelity that stands in for them corrected (if
+/// any), and whether a stage comes after it (its flights are then named for its fidelity).
+#[derive(Debug, Clone, Copy)]
+struct StageOf {
+    fidelity: Fidelity,
+    surrogate: Option<Fidelity>,
+    earlier: bool,
 }

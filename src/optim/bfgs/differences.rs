@@ -4,6 +4,7 @@
 
 use super::{Iterate, Phase, Search};
 use crate::optim::noise::{self, NoiseEstimate};
+use crate::optim::space::shifted;
 use crate::optim::{FdStep, Purpose, StopReason};
 
 /// Values on the ECnoise stencil: the start point and eight more (Moré & Wild use 7 to 9).
@@ -208,11 +209,4 @@ impl Search<'_> {
         let flipped: Vec<f64> = p.iter().map(|v| -v).collect();
         self.space.is_feasible(&end(&flipped)).then_some(flipped)
     }
-}
-
-/// z with coordinate i moved by h.
-fn shifted(z: &[f64], i: usize, h: f64) -> Vec<f64> {
-    let mut p = z.to_vec();
-    p[i] += h;
-    p
 }

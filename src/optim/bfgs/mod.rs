@@ -9,10 +9,10 @@ mod evaluate;
 mod line_search;
 
 use super::Batch;
-use super::merit::{self, Linearized};
+use super::merit::{self, Linearized, Points};
 use super::space::Space;
 use super::{
-    ActiveConstraint, Event, FdStep, IterationRecord, OptimError, Outcome, Problem, Purpose, Sense,
+    ActiveConstraint, Event, FdStep, IterationRecord, OptimError, Outcome, Problem, Purpose,
     Settings, StateMargin, StopReason, Value,
 };
 use nalgebra::{DMatrix, DVector};
@@ -58,9 +58,7 @@ type Phase<T> = Result<T, StopReason>;
 struct Search<'a> {
     objective: &'a Batch<'a>,
     space: Space,
-    sign: f64,
-    /// Each state constraint's margin scale.
-    scales: Vec<f64>,
+    points: Points,
     /// The elastic slacks' price in the step's subproblem, and the merit's weights ([`merit`]).
     price: f64,
     weights: Vec<f64>,
@@ -132,11 +130,7 @@ pub fn optimize_batches(
     let mut search = Search {
         objective,
         space,
-        sign: match problem.sense {
-            Sense::Minimize => 1.0,
-            Sense::Maximize => -1.0,
-        },
-        scales: problem.state.iter().map(|c| c.scale).collect(),
+        points: Points::new(problem),
         price: FIRST_PRICE,
         weights: vec![0.0; problem.state.len()],
         full_step: None,
@@ -307,10 +301,10 @@ impl Search<'_> {
         let record = IterationRecord {
             iteration: self.iteration,
             x: self.space.to_x(&it.z),
-            value: self.sign * it.f(),
+            value: self.points.sign * it.f(),
             evaluations: self.evaluations,
             projected_gradient: pg,
-            margins: self.margins(&it.p),
+            margins: self.points.margins(&it.p),
         };
         (self.observer)(Event::Iteration(&record));
         self.history.push(record);
@@ -319,7 +313,7 @@ impl Search<'_> {
 
     fn outcome(self, it: Iterate, stop: StopReason, names: Vec<String>) -> Outcome {
         let width = self.space.width();
-        let margins = self.margins(&it.p);
+        let margins = self.points.margins(&it.p);
         let (gradient, active, multipliers) = match &it.grads {
             Some(g) => {
                 // The multipliers of the constraints that hold with equality: a state constraint that is
@@ -342,12 +336,12 @@ impl Search<'_> {
                 let gradient = g[0]
                     .iter()
                     .zip(width)
-                    .map(|(g, w)| self.sign * g / w)
+                    .map(|(g, w)| self.points.sign * g / w)
                     .collect();
                 // Per unit of scaled violation to per unit of margin.
                 let multipliers = projection.multipliers[self.space.rows()..]
                     .iter()
-                    .zip(&self.scales)
+                    .zip(&self.points.scales)
                     .map(|(l, s)| l / s)
                     .collect();
                 (Some(gradient), active, multipliers)
@@ -366,7 +360,7 @@ impl Search<'_> {
             .collect();
         Outcome {
             x: self.space.to_x(&it.z),
-            value: self.sign * it.f(),
+            value: self.points.sign * it.f(),
             gradient,
             active,
             state,
