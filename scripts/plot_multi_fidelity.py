@@ -4,7 +4,7 @@ the flights and the objective over both stages (docs/figures/multi_fidelity_*.pn
 the symmetry plane at the paper's times, initial and optimized side by side, as the paper's Figures 11-13
 (classic) and 20-22 (jump) (docs/figures/flow_snapshots_*.png).
 
-Runs `optimize --fidelity multi --fields` with the release binary (some 20 minutes per takeoff on 2 cores), or
+Runs `optimize --fidelity multi --fields` with the release binary (6 to 12 minutes per takeoff on 2 cores), or
 reads the output folders given. Needs matplotlib and numpy.
 Usage: python3 scripts/plot_multi_fidelity.py [CLASSIC_OUT JUMP_OUT]   (from the repository root)
 """

@@ -438,20 +438,20 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
 }
 
 #[test]
-fn a_multi_fidelity_optimization_goes_on_in_the_flow_solver_from_the_bet_optimum() {
-    let dir = scratch("multi");
+fn a_bet_then_cfd_optimization_goes_on_in_the_flow_solver_from_the_bet_optimum() {
+    let dir = scratch("bet-then-cfd");
     // One iteration in the flow solver, with a fixed difference step: some 15 flights.
     let study = coarse_flow_study(
         &dir,
         "[optimizer]\ncfd_max_iterations = 1\nfd_step = 0.01\n",
     );
     let out = dir.join("out");
-    let o = optimize(&study, &out, &["--fidelity", "multi"], "2");
+    let o = optimize(&study, &out, &["--fidelity", "bet-then-cfd"], "2");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let r = read_json(&out.join("result.json"));
     assert_eq!(
         (&r["plan"], &r["fidelity"]),
-        (&"multi".into(), &"cfd".into())
+        (&"bet-then-cfd".into(), &"cfd".into())
     );
     let stages = r["stages"].as_array().unwrap();
     assert_eq!(stages.len(), 2);

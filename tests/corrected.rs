@@ -225,6 +225,45 @@ fn a_state_limit_is_held_where_the_fine_model_places_it() {
     assert!(o.state[0].multiplier > 0.0, "{:?}", o.state);
 }
 
+/// A limit the start cannot see: the margin is flat up to x0 = 0.3, then falls off a cliff (as a rotor's speed
+/// holds, then decays once the procedure asks too much of it).
+fn cliff(xs: &[Vec<f64>]) -> Vec<Result<Value, String>> {
+    xs.iter()
+        .map(|x| {
+            Ok(Value {
+                objective: fine(x),
+                margins: vec![0.001 - 10.0 * (x[0] - 0.3).max(0.0).powi(2)],
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn a_step_that_breaks_a_limit_is_never_taken_for_the_height_it_gains() {
+    let mut problem = unit_box(3);
+    problem.state = vec![StateConstraint {
+        name: "cliff".into(),
+        // Wide: breaking the limit by a few thousandths costs the merit less than the height it gains.
+        scale: 1.0,
+    }];
+    let x0 = [0.25, 0.5, 0.5];
+    // The cheap model sees no limit at all.
+    let o = run(
+        &cliff,
+        &with_limit(coarse, 10.0),
+        &problem,
+        &x0,
+        &mut |_| {},
+    )
+    .expect("runs");
+    eprintln!(
+        "unseen limit: x = {:?}, H = {}, {:?}",
+        o.x, o.value, o.state
+    );
+    assert!(o.state[0].margin >= 0.0, "margin {}", o.state[0].margin);
+    assert!(o.value > fine(&x0));
+}
+
 #[test]
 fn a_failed_trial_shrinks_the_region_and_the_run_goes_on() {
     // The fine model fails beyond x1 = 0.6: the first trial, towards its peak at 0.62, may land there.

@@ -85,7 +85,7 @@ fn the_classic_multi_fidelity_plan_reaches_the_old_plans_optimum_with_a_dozen_fl
 }
 
 #[test]
-#[ignore = "some 70 flights of the old plan in the jump's flow: about two minutes on two cores"]
+#[ignore = "some 60 flights of the old plan in the jump's coarse flow: about four minutes on two cores"]
 fn the_jump_multi_fidelity_plan_reaches_the_old_plans_optimum_with_a_dozen_flights() {
     compare("jump.toml");
 }

@@ -19,6 +19,8 @@ pub struct Draft {
     pub target_distance_m: f64,
     pub optimizer: Settings,
     pub cfd_max_iterations: usize,
+    /// Most flights in the flow of the multi-fidelity plan.
+    pub multi_max_evaluations: usize,
     pub conditions: Conditions,
     /// The aircraft preset, as the study preset names it (relative to it).
     pub aircraft: String,
@@ -52,6 +54,7 @@ impl Document {
             target_distance_m: loaded.setup.target_distance_m,
             optimizer: loaded.optimizer,
             cfd_max_iterations: loaded.cfd_max_iterations,
+            multi_max_evaluations: loaded.multi.max_evaluations,
             conditions: loaded.conditions,
             aircraft: named.clone(),
         };
@@ -76,6 +79,7 @@ impl Document {
         study.setup.target_distance_m = self.draft.target_distance_m;
         study.optimizer = self.draft.optimizer;
         study.cfd_max_iterations = self.draft.cfd_max_iterations;
+        study.multi.max_evaluations = self.draft.multi_max_evaluations;
         if let Some(a) = self.aircraft.get(&self.draft.aircraft) {
             study.aircraft = a.clone();
         }
@@ -124,6 +128,7 @@ impl Document {
             || self.draft.target_distance_m != self.loaded.setup.target_distance_m
             || self.draft.optimizer != self.loaded.optimizer
             || self.draft.cfd_max_iterations != self.loaded.cfd_max_iterations
+            || self.draft.multi_max_evaluations != self.loaded.multi.max_evaluations
             || self.draft.conditions != self.loaded.conditions
             || Some(&self.draft.aircraft) != aircraft_key(&self.text).as_ref()
     }
@@ -214,6 +219,12 @@ impl Document {
         }
         if d.cfd_max_iterations != self.loaded.cfd_max_iterations {
             set("cfd_max_iterations", value(d.cfd_max_iterations as i64));
+        }
+        if d.multi_max_evaluations != self.loaded.multi.max_evaluations {
+            set(
+                "multi_max_evaluations",
+                value(d.multi_max_evaluations as i64),
+            );
         }
         if now.max_evaluations != was.max_evaluations {
             set("max_evaluations", value(now.max_evaluations as i64));

@@ -255,11 +255,12 @@ impl Job {
                 self.elapsed(),
             ),
             (Kind::Optimize, Some(stage)) => {
-                let s = self.study.optimizer_settings(stage.fidelity);
+                let (max_iterations, max_evaluations) =
+                    self.study.stage_budget(self.plan, stage.index);
                 let iterations = self.progress.iterations.len() - stage.iterations_before;
                 let evaluations = self.progress.evaluations - stage.evaluations_before;
-                let done = (iterations.saturating_sub(1) as f64 / s.max_iterations as f64)
-                    .max(evaluations as f64 / s.max_evaluations as f64);
+                let done = (iterations.saturating_sub(1) as f64 / max_iterations as f64)
+                    .max(evaluations as f64 / max_evaluations as f64);
                 (done, stage.started.elapsed())
             }
         };

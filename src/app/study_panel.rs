@@ -109,7 +109,7 @@ fn study_settings(
             .prefix("Target distance X = ")
             .suffix(" m"),
     );
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("Fidelity:");
         ui.selectable_value(fidelity, FidelityPlan::Bet, FidelityPlan::Bet.name())
             .on_hover_text("blade element theory with momentum inflow (milliseconds a flight)");
@@ -135,7 +135,10 @@ fn study_settings(
     ui.collapsing("Conditions of the day", |ui| {
         super::conditions_panel::ui(ui, &mut doc.draft.conditions)
     });
-    ui.collapsing("Optimizer", |ui| optimizer_fields(ui, &mut doc.draft));
+    let least_multi = doc.loaded().multi_least_evaluations();
+    ui.collapsing("Optimizer", |ui| {
+        optimizer_fields(ui, &mut doc.draft, least_multi)
+    });
 }
 
 /// Where the runs go for Rerun; returns whether the user asked to choose the recording's file.
@@ -165,7 +168,8 @@ fn rerun_choice(ui: &mut egui::Ui, rerun: &mut Rerun) -> bool {
     choose
 }
 
-fn optimizer_fields(ui: &mut egui::Ui, draft: &mut Draft) {
+/// `least_multi`: the fewest flights in the flow the multi-fidelity plan works with (`Study::multi_least_evaluations`).
+fn optimizer_fields(ui: &mut egui::Ui, draft: &mut Draft, least_multi: usize) {
     use crate::optim::FdStep;
     let s = &mut draft.optimizer;
     ui.add(
@@ -179,6 +183,14 @@ fn optimizer_fields(ui: &mut egui::Ui, draft: &mut Draft) {
             .prefix("max iterations with CFD "),
     )
     .on_hover_text("a flight in the flow solver takes seconds, not milliseconds");
+    ui.add(
+        egui::DragValue::new(&mut draft.multi_max_evaluations)
+            .range(least_multi..=10_000)
+            .prefix("max CFD flights, multi-fidelity "),
+    )
+    .on_hover_text(
+        "the BET optimum and a difference along each parameter, then one flight per step",
+    );
     ui.add(
         egui::DragValue::new(&mut s.max_evaluations)
             .range(1..=1_000_000)

@@ -46,7 +46,7 @@ pub fn run(
                     index,
                     count,
                 } => {
-                    bar.set_length(study.optimizer_settings(*fidelity).max_iterations as u64);
+                    bar.set_length(study.stage_budget(plan, *index).0 as u64);
                     bar.set_position(0);
                     if *count > 1 {
                         bar.set_prefix(format!(

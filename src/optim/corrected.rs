@@ -21,9 +21,9 @@
 use super::bfgs::optimize_batches;
 use super::merit::{self, Points, WEIGHT_OVER_MULTIPLIER};
 use super::space::{Space, shifted};
+use super::tally::Tally;
 use super::{
-    Batch, EvaluationRecord, Event, IterationRecord, OptimError, Outcome, Problem, Purpose,
-    Settings, StateMargin, StopReason, Value,
+    Batch, Event, OptimError, Outcome, Problem, Purpose, Settings, StateMargin, StopReason, Value,
 };
 use nalgebra::{DMatrix, DVector};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -78,11 +78,8 @@ struct Managed<'a> {
     space: Space,
     points: Points,
     inner: &'a Settings,
-    observer: &'a mut dyn FnMut(Event),
     cancel: &'a AtomicBool,
-    evaluations: usize,
-    iteration: usize,
-    history: Vec<IterationRecord>,
+    tally: Tally<'a>,
     /// The merit's weight per state constraint.
     weights: Vec<f64>,
 }
@@ -213,11 +210,8 @@ pub fn optimize_corrected(
         problem,
         points: Points::new(problem),
         inner,
-        observer,
         cancel,
-        evaluations: 0,
-        iteration: 0,
-        history: Vec::new(),
+        tally: Tally::new(observer),
         weights: vec![FIRST_WEIGHT; problem.state.len()],
         space,
     };
@@ -252,10 +246,10 @@ impl Managed<'_> {
             if step < h / 4.0 {
                 break StopReason::TrustRegion;
             }
-            if self.evaluations >= management.max_evaluations {
+            if self.tally.evaluations >= management.max_evaluations {
                 break StopReason::MaxEvaluations;
             }
-            self.iteration += 1;
+            self.tally.iteration += 1;
             let Some(found) = self.fine_values(std::slice::from_ref(&trial), Purpose::Trial) else {
                 break StopReason::Cancelled;
             };
@@ -284,10 +278,12 @@ impl Managed<'_> {
                 discrepancy,
             };
             correction.learn(&seen);
-            if actual > 0.0 {
+            // A step is taken for a better merit, never for more violation of the state constraints: a
+            // safety limit the fine model says is broken stays broken at any price of the merit's weights.
+            if actual > 0.0 && merit::violation(&fine) <= merit::violation(&centre.fine) {
                 // First-order consistent at the new centre too where the budget leaves a step after its
                 // differences.
-                correction = if self.evaluations + z0.len() < management.max_evaluations {
+                correction = if self.tally.evaluations + z0.len() < management.max_evaluations {
                     let points = self.difference_points(&seen.z, h);
                     let Some(fine) = self.fine_values(&points, Purpose::Gradient) else {
                         break StopReason::Cancelled;
@@ -377,34 +373,9 @@ impl Managed<'_> {
         if self.cancel.load(Ordering::Relaxed) {
             return None;
         }
-        let xs: Vec<Vec<f64>> = points.iter().map(|z| self.space.to_x(z)).collect();
-        let mut values = (self.fine)(&xs);
-        values.resize_with(xs.len(), || Err("the batch returned no value".into()));
-        let mut out = Vec::with_capacity(points.len());
-        for ((z, x), value) in points.iter().zip(xs).zip(values) {
-            let value = self.points.checked(value);
-            out.push(
-                value
-                    .as_ref()
-                    .map(|v| self.points.of(v))
-                    .map_err(Clone::clone),
-            );
-            let (value, margins) = match value {
-                Ok(v) => (Ok(v.objective), v.margins),
-                Err(e) => (Err(e), Vec::new()),
-            };
-            let record = EvaluationRecord {
-                index: self.evaluations,
-                iteration: self.iteration,
-                purpose,
-                x,
-                feasible: self.space.is_feasible(z),
-                value,
-                margins,
-            };
-            self.evaluations += 1;
-            (self.observer)(Event::Evaluation(&record));
-        }
+        let out = self
+            .tally
+            .evaluate(self.fine, &self.space, &self.points, points, purpose);
         if self.cancel.load(Ordering::Relaxed) {
             return None;
         }
@@ -443,6 +414,9 @@ impl Managed<'_> {
             region.upper[i] = region.upper[i].min(x[i] + radius * widths[i]);
         }
         let outcome = self.model_run(&region, &x, self.inner, correction, self.cancel)?;
+        if !self.problem.is_feasible(&outcome.x) {
+            return Err(StopReason::ModelFailed);
+        }
         // Per unit of margin to per unit of scaled violation.
         for ((w, s), scale) in self
             .weights
@@ -499,16 +473,12 @@ impl Managed<'_> {
 
     fn record(&mut self, centre: &Centre, stationarity: f64) {
         let value = self.points.value(&centre.fine);
-        let record = IterationRecord {
-            iteration: self.iteration,
-            x: self.space.to_x(&centre.z),
-            value: value.objective,
-            evaluations: self.evaluations,
-            projected_gradient: stationarity,
-            margins: value.margins,
-        };
-        (self.observer)(Event::Iteration(&record));
-        self.history.push(record);
+        self.tally.iterated(
+            self.space.to_x(&centre.z),
+            value.objective,
+            value.margins,
+            stationarity,
+        );
     }
 
     /// The outcome at the centre: its fine values, and the corrected model's gradient, active constraints and
@@ -562,8 +532,8 @@ impl Managed<'_> {
             gradient,
             active,
             state,
-            iterations: self.history,
-            evaluations: self.evaluations,
+            iterations: self.tally.history,
+            evaluations: self.tally.evaluations,
             stop,
             noise: 0.0,
             fd_steps: steps.to_vec(),

@@ -23,6 +23,7 @@ mod merit;
 pub mod noise;
 mod qp;
 mod space;
+mod tally;
 
 pub use bfgs::{optimize, optimize_batches};
 pub use corrected::{Management, Models, optimize_corrected};
@@ -202,7 +203,8 @@ pub enum StopReason {
     /// The corrected model's next step, or its trust region, is shorter than a quarter of its difference step:
     /// a change it cannot tell from noise ([`optimize_corrected`]).
     TrustRegion,
-    /// The cheap model fails at the centre, where the expensive one flew ([`optimize_corrected`]).
+    /// The optimization of the corrected cheap model fails from the centre, where the expensive model flew, or
+    /// leaves the feasible set ([`optimize_corrected`]).
     ModelFailed,
     MaxIterations,
     MaxEvaluations,
@@ -223,7 +225,9 @@ impl StopReason {
             StopReason::TrustRegion => {
                 "the corrected model has no step longer than its differences resolve"
             }
-            StopReason::ModelFailed => "the cheap model fails where the expensive one flew",
+            StopReason::ModelFailed => {
+                "the corrected cheap model could not be optimized from the best point"
+            }
             StopReason::MaxIterations => "iteration limit reached",
             StopReason::MaxEvaluations => "evaluation limit reached",
             StopReason::Cancelled => "cancelled",

@@ -294,6 +294,19 @@ impl Study {
         }
     }
 
+    /// Stage `index` of `plan`'s budgets: its most iterations and its most flights (procedures flown).
+    pub fn stage_budget(&self, plan: FidelityPlan, index: usize) -> (usize, usize) {
+        match plan.surrogate(index) {
+            // An iteration costs at least one of its flights.
+            Some(_) => (self.multi.max_evaluations, self.multi.max_evaluations),
+            None => {
+                let fidelity = plan.stages().get(index).copied().unwrap_or_default();
+                let s = self.optimizer_settings(fidelity);
+                (s.max_iterations, s.max_evaluations)
+            }
+        }
+    }
+
     /// The optimizer's settings for flights at `fidelity`.
     pub fn optimizer_settings(&self, fidelity: Fidelity) -> Settings {
         match fidelity {

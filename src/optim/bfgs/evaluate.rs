@@ -1,7 +1,7 @@
 //! Evaluating points: the objective and the state constraints' margins of scaled points, a batch at a time into
 //! ordered slots, each told to the observer; the budget and the cancellation checked between batches.
 use super::{Phase, Search};
-use crate::optim::{EvaluationRecord, Event, Purpose, StopReason, Value};
+use crate::optim::{Purpose, StopReason};
 use std::sync::atomic::Ordering;
 
 impl Search<'_> {
@@ -12,37 +12,8 @@ impl Search<'_> {
         points: &[Vec<f64>],
         purpose: Purpose,
     ) -> Vec<Result<Vec<f64>, String>> {
-        let xs: Vec<Vec<f64>> = points.iter().map(|z| self.space.to_x(z)).collect();
-        let mut values = (self.objective)(&xs);
-        // A batch that answers for fewer points than it was given fails the rest.
-        values.resize_with(xs.len(), || Err("the batch returned no value".into()));
-        let values: Vec<Result<Value, String>> =
-            values.into_iter().map(|v| self.points.checked(v)).collect();
-        let mut out = Vec::with_capacity(points.len());
-        for ((z, x), value) in points.iter().zip(xs).zip(values) {
-            out.push(
-                value
-                    .as_ref()
-                    .map(|v| self.points.of(v))
-                    .map_err(Clone::clone),
-            );
-            let (value, margins) = match value {
-                Ok(v) => (Ok(v.objective), v.margins),
-                Err(e) => (Err(e), Vec::new()),
-            };
-            let record = EvaluationRecord {
-                index: self.evaluations,
-                iteration: self.iteration,
-                purpose,
-                x,
-                feasible: self.space.is_feasible(z),
-                value,
-                margins,
-            };
-            self.evaluations += 1;
-            (self.observer)(Event::Evaluation(&record));
-        }
-        out
+        self.tally
+            .evaluate(self.objective, &self.space, &self.points, points, purpose)
     }
 
     /// Like `evaluate_now`, between the cancellation checks and after the budget check; a rejected point is
@@ -55,7 +26,7 @@ impl Search<'_> {
         if self.cancel.load(Ordering::Relaxed) {
             return Err(StopReason::Cancelled);
         }
-        if self.evaluations + points.len() > self.settings.max_evaluations {
+        if self.tally.evaluations + points.len() > self.settings.max_evaluations {
             return Err(StopReason::MaxEvaluations);
         }
         let values = self.evaluate_now(points, purpose);

@@ -11,9 +11,10 @@ mod line_search;
 use super::Batch;
 use super::merit::{self, Linearized, Points};
 use super::space::Space;
+use super::tally::Tally;
 use super::{
-    ActiveConstraint, Event, FdStep, IterationRecord, OptimError, Outcome, Problem, Purpose,
-    Settings, StateMargin, StopReason, Value,
+    ActiveConstraint, Event, FdStep, OptimError, Outcome, Problem, Purpose, Settings, StateMargin,
+    StopReason, Value,
 };
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
@@ -65,11 +66,8 @@ struct Search<'a> {
     /// The point at the whole step of the line search under way, for its second-order correction.
     full_step: Option<Vec<f64>>,
     settings: &'a Settings,
-    observer: &'a mut dyn FnMut(Event),
     cancel: &'a AtomicBool,
-    evaluations: usize,
-    iteration: usize,
-    history: Vec<IterationRecord>,
+    tally: Tally<'a>,
 }
 
 /// Optimizes `objective` from `x0` (which must be feasible), its batches of points evaluated in parallel on
@@ -135,11 +133,8 @@ pub fn optimize_batches(
         weights: vec![0.0; problem.state.len()],
         full_step: None,
         settings,
-        observer,
         cancel,
-        evaluations: 0,
-        iteration: 0,
-        history: Vec::new(),
+        tally: Tally::new(observer),
     };
     let p0 = search
         .evaluate_now(std::slice::from_ref(&z0), Purpose::Start)
@@ -158,7 +153,7 @@ pub fn optimize_batches(
         Ok(never) => match never {},
         Err(stop) => stop,
     };
-    if search.history.is_empty() {
+    if search.tally.history.is_empty() {
         search.record_iteration(&it);
     }
     if !matches!(
@@ -224,10 +219,10 @@ impl Search<'_> {
             if pg <= self.settings.gradient_tolerance {
                 return Err(StopReason::ProjectedGradient);
             }
-            if self.iteration >= self.settings.max_iterations {
+            if self.tally.iteration >= self.settings.max_iterations {
                 return Err(StopReason::MaxIterations);
             }
-            self.iteration += 1;
+            self.tally.iteration += 1;
             let model = hessian
                 .clone()
                 .unwrap_or_else(|| first_model(&g[0], self.space.width(), self.space.is_boxed()));
@@ -241,12 +236,14 @@ impl Search<'_> {
             let Some((z1, p1)) = accepted else {
                 // Before giving up: the curvature model may have gone stale (retry from steepest descent), then
                 // the noise may be larger here than where it was measured (measure it again, with new steps).
-                self.iteration -= 1;
+                self.tally.iteration -= 1;
                 if hessian.take().is_some() {
                     continue;
                 }
-                if self.settings.fd_step == FdStep::Auto && remeasured_at != Some(self.iteration) {
-                    remeasured_at = Some(self.iteration);
+                if self.settings.fd_step == FdStep::Auto
+                    && remeasured_at != Some(self.tally.iteration)
+                {
+                    remeasured_at = Some(self.tally.iteration);
                     let (noise, steps) = self.difference_steps(&it.z, it.f())?;
                     it.noise = it.noise.max(noise);
                     it.steps = steps;
@@ -298,16 +295,12 @@ impl Search<'_> {
             .grads
             .as_ref()
             .map_or(f64::NAN, |g| self.stationarity(&it.p, g, &it.z));
-        let record = IterationRecord {
-            iteration: self.iteration,
-            x: self.space.to_x(&it.z),
-            value: self.points.sign * it.f(),
-            evaluations: self.evaluations,
-            projected_gradient: pg,
-            margins: self.points.margins(&it.p),
-        };
-        (self.observer)(Event::Iteration(&record));
-        self.history.push(record);
+        self.tally.iterated(
+            self.space.to_x(&it.z),
+            self.points.sign * it.f(),
+            self.points.margins(&it.p),
+            pg,
+        );
         pg
     }
 
@@ -364,8 +357,8 @@ impl Search<'_> {
             gradient,
             active,
             state,
-            iterations: self.history,
-            evaluations: self.evaluations,
+            iterations: self.tally.history,
+            evaluations: self.tally.evaluations,
             stop,
             noise: it.noise,
             fd_steps: it.steps.iter().zip(width).map(|(h, w)| h * w).collect(),
