@@ -97,7 +97,6 @@ struct Seen {
 }
 
 /// The correction about a centre, for each entry e of a point: c_e(z) = d_e + g_eᵀs + ½ sᵀM_e s, s = z - centre.
-#[derive(Clone)]
 struct Correction {
     centre: Vec<f64>,
     value: Point,
@@ -143,7 +142,7 @@ impl Correction {
     }
 
     /// The same quadratic, expanded about a new centre z.
-    fn moved(&self, z: &[f64]) -> Correction {
+    fn moved(self, z: &[f64]) -> Correction {
         let s = difference(z, &self.centre);
         Correction {
             centre: z.to_vec(),
@@ -154,7 +153,7 @@ impl Correction {
                 .zip(&self.curvatures)
                 .map(|(g, m)| g + m * &s)
                 .collect(),
-            curvatures: self.curvatures.clone(),
+            curvatures: self.curvatures,
         }
     }
 
@@ -407,7 +406,7 @@ impl Managed<'_> {
         correction: &Correction,
     ) -> Result<ModelOptimum, StopReason> {
         let x = self.space.to_x(centre);
-        let widths = self.space.width().to_vec();
+        let widths = self.space.width();
         let mut region = self.problem.clone();
         for i in 0..x.len() {
             region.lower[i] = region.lower[i].max(x[i] - radius * widths[i]);

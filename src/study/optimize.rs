@@ -11,6 +11,7 @@ use super::{Cancel, Evaluation, Study};
 use crate::error::{Error, Result};
 use crate::optim::{self, OptimError, Outcome};
 use std::cell::RefCell;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// A finished optimization at one fidelity: the optimizer's outcome and the full flights, at that fidelity, of
@@ -176,16 +177,14 @@ impl Study {
                         }
                         Progress::Finished { .. } => {}
                     };
-                    match &robust {
-                        Some(r) => r.values(&points, &mut progress),
-                        None => executor.fly(
-                            &Flight::each(self, &points),
-                            fidelity,
-                            Ask::Value,
-                            stop,
-                            &mut progress,
-                        ),
-                    }
+                    self.values(
+                        robust.as_ref(),
+                        executor,
+                        &points,
+                        fidelity,
+                        stop,
+                        &mut progress,
+                    )
                 }
             };
             let flown = match flown {
@@ -221,17 +220,8 @@ impl Study {
                     None => None,
                 };
                 let coarse = |xs: &[Vec<f64>]| -> Vec<FlightValue> {
-                    let flown = match &robust {
-                        Some(r) => r.values(xs, &mut |_| {}),
-                        None => local.fly(
-                            &Flight::each(self, xs),
-                            cheap,
-                            Ask::Value,
-                            stop,
-                            &mut |_| {},
-                        ),
-                    };
-                    flown.unwrap_or_else(|e| vec![Err(e.to_string()); xs.len()])
+                    self.values(robust.as_ref(), &local, xs, cheap, stop, &mut |_| {})
+                        .unwrap_or_else(|e| vec![Err(e.to_string()); xs.len()])
                 };
                 let models = optim::Models {
                     fine: &batch,
@@ -308,6 +298,31 @@ impl Study {
             optimization: &optimization,
         });
         Ok(optimization)
+    }
+}
+
+impl Study {
+    /// The values of procedures at `fidelity`: each over the condition set's cases where `robust` is given (it
+    /// flies them on its own executor), else one flight each on `executor`.
+    fn values(
+        &self,
+        robust: Option<&RobustProblem>,
+        executor: &dyn Executor,
+        points: &[Vec<f64>],
+        fidelity: Fidelity,
+        stop: Option<&AtomicBool>,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Vec<FlightValue>> {
+        match robust {
+            Some(r) => r.values(points, progress),
+            None => executor.fly(
+                &Flight::each(self, points),
+                fidelity,
+                Ask::Value,
+                stop,
+                progress,
+            ),
+        }
     }
 }
 
