@@ -1,7 +1,8 @@
 //! The corrected-model optimizer (trust-region model management) on problems whose fine optimum is known in
 //! closed form, the cheap model a different quadratic: it must reach the fine optimum on a dozen fine
 //! evaluations where the quasi-Newton iteration on the fine objective alone needs several times more, hold a
-//! state constraint that only the fine model gets right, and keep its contract (failures, budget, stop).
+//! state constraint that only the fine model gets right (pulling a step that broke a concave one back to where
+//! its chord holds), and keep its contract (failures, budget, stop).
 
 use gyrolab::optim::{
     self, Batch, Event, Management, Models, OptimError, Problem, Purpose, Sense, Settings,
@@ -262,6 +263,66 @@ fn a_step_that_breaks_a_limit_is_never_taken_for_the_height_it_gains() {
     );
     assert!(o.state[0].margin >= 0.0, "margin {}", o.state[0].margin);
     assert!(o.value > fine(&x0));
+}
+
+/// A limit the fine model places nearer and curves (concave, as a minimum over a flight is where its
+/// minimum moves): margin 0.32 - x0 - 2 (x0 - 0.25)², zero at x0 = 0.3122; the cheap model's is 0.33 - x0.
+fn concave_limit(xs: &[Vec<f64>]) -> Vec<Result<Value, String>> {
+    xs.iter()
+        .map(|x| {
+            Ok(Value {
+                objective: fine(x),
+                margins: vec![0.32 - x[0] - 2.0 * (x[0] - 0.25).powi(2)],
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn a_step_that_breaks_a_concave_limit_is_pulled_back_to_where_its_chord_holds() {
+    let mut problem = unit_box(3);
+    problem.state = vec![StateConstraint {
+        name: "concave".into(),
+        scale: 1.0,
+    }];
+    let x0 = [0.25, 0.5, 0.5];
+    // (purpose, point, margin) of every fine evaluation.
+    let mut seen: Vec<(Purpose, Vec<f64>, f64)> = Vec::new();
+    let o = run(
+        &concave_limit,
+        &with_limit(coarse, 0.33),
+        &problem,
+        &x0,
+        &mut |e| {
+            if let Event::Evaluation(r) = e {
+                seen.push((r.purpose, r.x.clone(), r.margins[0]));
+            }
+        },
+    )
+    .expect("runs");
+    eprintln!(
+        "concave limit: x = {:?}, H = {}, {:?}",
+        o.x, o.value, o.state
+    );
+    // The first-order model extrapolates the margin from the start and holds the limit at x0 = 0.32, past
+    // it: that trial is refused, and the next is the point along it where the margin's chord from the start
+    // reaches zero, which the concave margin holds.
+    let pulled_back = seen.windows(2).enumerate().any(|(k, w)| {
+        let [(Purpose::Trial, broke, m), (Purpose::Trial, next, m_next)] = w else {
+            return false;
+        };
+        *m < 0.0
+            && *m_next >= 0.0
+            && seen[..k].iter().any(|(_, centre, m_centre)| {
+                let t = m_centre / (m_centre - m);
+                *m_centre >= 0.0
+                    && (0..3)
+                        .all(|i| (centre[i] + t * (broke[i] - centre[i]) - next[i]).abs() < 1e-9)
+            })
+    });
+    assert!(pulled_back, "no trial pulled back: {seen:?}");
+    assert!(o.state[0].margin >= 0.0, "margin {}", o.state[0].margin);
+    assert!((o.x[0] - 0.3122).abs() < 0.01, "x0 = {}", o.x[0]);
 }
 
 #[test]

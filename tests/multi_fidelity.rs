@@ -2,13 +2,14 @@
 //! flight): `--fidelity multi` (BET, then the flow through BET corrected to match it) must reach within 2 cm of
 //! the optimum that `--fidelity bet-then-cfd` (BET, then BFGS with every flight in the flow) finds, with at most
 //! twelve flights in the flow and fewer than it. The classic takeoff runs in the suite (some 80 flights of the
-//! old plan); the jump with `--ignored`.
+//! old plan); the jump with `--ignored`. A `multi` run killed in its flow stage resumes to the same result.
 
 mod common;
 
-use common::{aircraft_text, gyrolab, repo, scratch, stderr};
+use common::{aircraft_text, gyrolab, gyrolab_command, repo, scratch, stderr};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 /// A preset on the coarse grid, without its [fields] table, its aircraft in the scratch folder.
 fn coarse_study(dir: &Path, preset: &str) -> PathBuf {
@@ -29,9 +30,8 @@ fn coarse_study(dir: &Path, preset: &str) -> PathBuf {
     study
 }
 
-/// Optimizes with `plan`: H(X) of the optimum in the flow, and the flights in the flow the optimizer asked for.
-fn optimize(study: &Path, out: &Path, plan: &str) -> (f64, u64, Value) {
-    let o = gyrolab(&[
+fn optimize_args<'a>(study: &'a Path, out: &'a Path, plan: &'a str) -> Vec<&'a str> {
+    vec![
         "--headless",
         "optimize",
         study.to_str().unwrap(),
@@ -39,7 +39,12 @@ fn optimize(study: &Path, out: &Path, plan: &str) -> (f64, u64, Value) {
         out.to_str().unwrap(),
         "--fidelity",
         plan,
-    ]);
+    ]
+}
+
+/// Optimizes with `plan`: H(X) of the optimum in the flow, and the flights in the flow the optimizer asked for.
+fn optimize(study: &Path, out: &Path, plan: &str) -> (f64, u64, Value) {
+    let o = gyrolab(&optimize_args(study, out, plan));
     assert!(o.status.success(), "{plan}: {}", stderr(&o));
     let result: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
@@ -77,6 +82,43 @@ fn compare(preset: &str) {
         new["stages"][1]["iterations"][0]["params"],
         new["stages"][0]["optimized"]["params"]
     );
+    resumes_after_a_kill_in_the_flow(&study, &dir, &dir.join("new"));
+}
+
+fn journal_lines(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("journal.gyrolab")).map_or(0, |t| t.lines().count())
+}
+
+/// The `multi` run of `whole` again, killed (SIGKILL) after five flights in the flow, then resumed: the
+/// uninterrupted run's result.json (but for the wall times), nothing finished flown again.
+fn resumes_after_a_kill_in_the_flow(study: &Path, dir: &Path, whole: &Path) {
+    let expected = common::result_without_wall_times(whole);
+    let flights = journal_lines(whole);
+    let bet_flights = expected["stages"][0]["evaluations_total"].as_u64().unwrap() as usize;
+    let out = dir.join("killed");
+    let mut child = gyrolab_command(&optimize_args(study, &out, "multi"))
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    // The header, the BET stage's flights, then five in the flow.
+    while journal_lines(&out) < 1 + bet_flights + 5 {
+        assert!(
+            started.elapsed() < Duration::from_secs(300),
+            "the run never got there"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(journal_lines(&out) < flights);
+    assert!(!out.join("result.json").exists());
+    let mut args = optimize_args(study, &out, "multi");
+    args.push("--resume");
+    let o = gyrolab(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("resuming"), "{}", stderr(&o));
+    assert_eq!(common::result_without_wall_times(&out), expected);
+    assert_eq!(journal_lines(&out), flights, "a flight flown twice");
 }
 
 #[test]

@@ -14,18 +14,24 @@
 //!   not bias the slopes.
 //! - An iteration optimizes the model over the feasible set within a box of radius Δ about the centre (the full
 //!   quasi-Newton optimizer, on coarse evaluations that cost nothing next to a fine one) and evaluates the
-//!   model's optimum in the fine objective. The step is taken when the fine ℓ1 merit improves. Δ grows when
-//!   the model predicted the change well and shrinks when it did not (ρ = actual / predicted change); a
-//!   rejected step still teaches the correction.
+//!   model's optimum in the fine objective. The step is taken when the fine ℓ1 merit improves and no state
+//!   constraint is broken more than at the centre. Δ grows after a step taken that the model predicted well
+//!   and shrinks when it did not (ρ = actual / predicted change); a rejected step still teaches the
+//!   correction.
+//! - A step whose merit bore the model out but which broke a limit is pulled back along itself to where the
+//!   broken margins' chords from the centre reach their limits, and that point is tried next. The margins are
+//!   minima over the flight, which an extrapolating model overrates near their limits and which lie above
+//!   their chords; the flow's noise alone would otherwise put every model step on the limit's wrong side half
+//!   the time.
 
 use super::bfgs::optimize_batches;
+use super::correction::{Correction, Point, Seen, difference};
 use super::merit::{self, Points, WEIGHT_OVER_MULTIPLIER};
 use super::space::{Space, shifted};
 use super::tally::Tally;
 use super::{
     Batch, Event, OptimError, Outcome, Problem, Purpose, Settings, StateMargin, StopReason, Value,
 };
-use nalgebra::{DMatrix, DVector};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The two models of one objective: the expensive one to optimize, and the cheap one that stands in for it.
@@ -67,10 +73,6 @@ const GOOD_FIT: f64 = 0.75;
 /// optimizer's first price.
 const FIRST_WEIGHT: f64 = 1.0;
 
-/// A point with its values in the minimized sense: the objective (negated when maximizing), then each state
-/// constraint's scaled violation -margin / scale (≤ 0 holds).
-type Point = Vec<f64>;
-
 struct Managed<'a> {
     fine: &'a Batch<'a>,
     coarse: &'a Batch<'a>,
@@ -90,86 +92,23 @@ struct Centre {
     fine: Point,
 }
 
-/// A fine point with the discrepancy fine - coarse there.
-struct Seen {
-    z: Vec<f64>,
-    discrepancy: Point,
-}
-
-/// The correction about a centre, for each entry e of a point: c_e(z) = d_e + g_eᵀs + ½ sᵀM_e s, s = z - centre.
-struct Correction {
-    centre: Vec<f64>,
-    value: Point,
-    slopes: Vec<DVector<f64>>,
-    curvatures: Vec<DMatrix<f64>>,
-}
-
-impl Correction {
-    /// Exact at `centre`, its slopes the one-sided differences of the discrepancy to the points `around` it,
-    /// each a step along one parameter, less the share of `curvatures` in them; a parameter without one keeps
-    /// the coarse model's slope.
-    fn differenced(centre: &Seen, around: &[Seen], curvatures: Vec<DMatrix<f64>>) -> Correction {
-        let n = centre.z.len();
-        let mut slopes = vec![DVector::zeros(n); centre.discrepancy.len()];
-        for point in around {
-            let s = difference(&point.z, &centre.z);
-            let i = s.iamax();
-            for (e, slope) in slopes.iter_mut().enumerate() {
-                let change = point.discrepancy[e] - centre.discrepancy[e];
-                slope[i] = change / s[i] - 0.5 * curvatures[e][(i, i)] * s[i];
-            }
-        }
-        Correction {
-            centre: centre.z.clone(),
-            value: centre.discrepancy.clone(),
-            slopes,
-            curvatures,
-        }
-    }
-
-    /// The least change of the curvatures (rank one, along the step) that makes the correction exact where
-    /// the discrepancy `found` was seen: what a trial step teaches, taken or not.
-    fn learn(&mut self, found: &Seen) {
-        let s = difference(&found.z, &self.centre);
-        let ss = s.dot(&s);
-        if ss <= 0.0 {
-            return;
-        }
-        let predicted = self.at(&found.z);
-        for (e, m) in self.curvatures.iter_mut().enumerate() {
-            *m += &s * s.transpose() * (2.0 * (found.discrepancy[e] - predicted[e]) / (ss * ss));
-        }
-    }
-
-    /// The same quadratic, expanded about a new centre z.
-    fn moved(self, z: &[f64]) -> Correction {
-        let s = difference(z, &self.centre);
-        Correction {
-            centre: z.to_vec(),
-            value: self.at(z),
-            slopes: self
-                .slopes
-                .iter()
-                .zip(&self.curvatures)
-                .map(|(g, m)| g + m * &s)
-                .collect(),
-            curvatures: self.curvatures,
-        }
-    }
-
-    fn at(&self, z: &[f64]) -> Point {
-        let s = difference(z, &self.centre);
-        (0..self.value.len())
-            .map(|e| {
-                self.value[e] + self.slopes[e].dot(&s) + 0.5 * s.dot(&(&self.curvatures[e] * &s))
-            })
+/// The point along centre → trial where the first broken margin's chord reaches its limit (the centre's
+/// violation where the centre broke it already); `None` where that is the centre itself.
+fn pull_back(centre: &Centre, trial: &[f64], fine: &[f64]) -> Option<Vec<f64>> {
+    let t = centre.fine[1..]
+        .iter()
+        .zip(&fine[1..])
+        .filter(|(c, f)| **f > c.max(0.0))
+        .map(|(c, f)| (c.max(0.0) - c) / (f - c))
+        .fold(1.0, f64::min);
+    (t > 0.0 && t < 1.0).then(|| {
+        centre
+            .z
+            .iter()
+            .zip(trial)
+            .map(|(c, z)| c + t * (z - c))
             .collect()
-    }
-}
-
-/// a - b.
-fn difference(a: &[f64], b: &[f64]) -> DVector<f64> {
-    DVector::from_iterator(a.len(), a.iter().zip(b).map(|(a, b)| a - b))
+    })
 }
 
 /// Optimizes the `fine` objective from `x0` (feasible) through the `coarse` one corrected to match it, spending
@@ -221,24 +160,35 @@ pub fn optimize_corrected(
 impl Managed<'_> {
     fn iterate(mut self, z0: &[f64], management: &Management) -> Result<Outcome, OptimError> {
         let h = management.difference_step;
-        let (mut correction, mut centre, steps) = self.first_correction(z0, h)?;
+        let (mut seen, mut centre, steps) = self.first_points(z0, h)?;
+        let mut correction = Correction::interpolating(&seen, &centre.z);
         let mut radius = management.initial_radius;
         let mut recorded = false;
+        // A step refused for its violation alone, pulled back towards the centre.
+        let mut pulled_back: Option<Vec<f64>> = None;
         let stop = loop {
-            let model = match self.model_optimum(&centre.z, radius, &correction) {
-                Ok(model) => model,
-                Err(stop) => break stop,
+            let (trial, predicted_point) = match pulled_back.take() {
+                Some(z) => match self.model_at(&z, &correction) {
+                    Some(point) => (z, point),
+                    None => continue,
+                },
+                None => {
+                    let model = match self.model_optimum(&centre.z, radius, &correction) {
+                        Ok(model) => model,
+                        Err(stop) => break stop,
+                    };
+                    if !recorded {
+                        self.record(&centre, model.centre_stationarity);
+                        recorded = true;
+                    }
+                    (model.z, model.point)
+                }
             };
-            if !recorded {
-                self.record(&centre, model.centre_stationarity);
-                recorded = true;
-            }
-            let predicted = self.merit(&centre.fine) - self.merit(&model.point);
+            let predicted = self.merit(&centre.fine) - self.merit(&predicted_point);
             let scale = self.merit(&centre.fine).abs().max(1.0);
             if predicted <= self.inner.objective_tolerance * scale {
                 break StopReason::ObjectiveChange;
             }
-            let trial = model.z;
             let step = difference(&trial, &centre.z).amax();
             // A shorter step's change is within what the differences resolve: noise, to the fine model. (The
             // trust region shrinks below it after steps that the fine values did not bear out.)
@@ -258,54 +208,52 @@ impl Managed<'_> {
                 continue;
             };
             let actual = self.merit(&centre.fine) - self.merit(&fine);
+            // A step is taken for a better merit, never for more violation of the state constraints: a
+            // safety limit the fine model says is broken stays broken at any price of the merit's weights.
+            let taken = actual > 0.0 && merit::violation(&fine) <= merit::violation(&centre.fine);
             let fit = actual / predicted;
             if fit < POOR_FIT {
                 radius = POOR_FIT * step;
-            } else if fit > GOOD_FIT && step >= 0.99 * radius {
+            } else if taken && fit > GOOD_FIT && step >= 0.99 * radius {
+                // Only a step taken widens the region: one refused for its violation was not borne out.
                 radius = (2.0 * radius).min(1.0);
+            } else if !taken {
+                // The merit bore the model out but a limit broke: back along the step to where the chords of
+                // the broken margins from the centre reach their limits. A margin is a minimum over the
+                // flight (of rotor speed, height, ...), so concave where its minimum moves in time: the chord
+                // lies below it and the point holds, where the model, extrapolating, held the limit too far.
+                // (Not when that step is too short to resolve: the model tries again.)
+                pulled_back = pull_back(&centre, &trial, &fine)
+                    .filter(|z| difference(z, &centre.z).amax() >= h / 4.0);
             }
-            // The coarse values there are the model's less its correction.
-            let discrepancy = model
-                .point
-                .iter()
-                .zip(correction.at(&trial))
-                .zip(&fine)
-                .map(|((m, c), f)| f - (m - c))
-                .collect();
-            let seen = Seen {
-                z: trial,
-                discrepancy,
-            };
-            correction.learn(&seen);
-            // A step is taken for a better merit, never for more violation of the state constraints: a
-            // safety limit the fine model says is broken stays broken at any price of the merit's weights.
-            if actual > 0.0 && merit::violation(&fine) <= merit::violation(&centre.fine) {
+            if let Some(seen_here) = self.seen(vec![trial.clone()], vec![Ok(fine.clone())]).pop() {
+                seen.push(seen_here);
+            }
+            if taken {
                 // First-order consistent at the new centre too where the budget leaves a step after its
                 // differences.
-                correction = if self.tally.evaluations + z0.len() < management.max_evaluations {
-                    let points = self.difference_points(&seen.z, h);
+                if self.tally.evaluations + z0.len() < management.max_evaluations {
+                    let points = self.difference_points(&trial, h);
                     let Some(fine) = self.fine_values(&points, Purpose::Gradient) else {
                         break StopReason::Cancelled;
                     };
-                    let around = self.seen(points, fine);
-                    Correction::differenced(&seen, &around, correction.curvatures)
-                } else {
-                    correction.moved(&seen.z)
-                };
-                centre = Centre { z: seen.z, fine };
+                    seen.extend(self.seen(points, fine));
+                }
+                centre = Centre { z: trial, fine };
                 recorded = false;
             }
+            correction = Correction::interpolating(&seen, &centre.z);
         };
         self.finish(&centre, &correction, recorded, stop, &steps)
     }
 
-    /// The fine values at the start and its difference points, flown as one batch, and the correction they
-    /// give; returns it, the start and the difference steps in the parameters' units.
-    fn first_correction(
+    /// The fine values at the start and its difference points, flown as one batch; returns the discrepancies
+    /// seen (the start's first), the start and the difference steps in the parameters' units.
+    fn first_points(
         &mut self,
         z0: &[f64],
         h: f64,
-    ) -> Result<(Correction, Centre, Vec<f64>), OptimError> {
+    ) -> Result<(Vec<Seen>, Centre, Vec<f64>), OptimError> {
         let mut points = vec![z0.to_vec()];
         points.extend(self.difference_points(z0, h));
         let Some(mut fine) = self.fine_values(&points, Purpose::Start) else {
@@ -323,14 +271,20 @@ impl Managed<'_> {
                 )));
             }
         };
-        let start = Seen {
+        let mut seen = vec![Seen {
             z: z0.to_vec(),
             discrepancy: fine.iter().zip(&coarse).map(|(f, c)| f - c).collect(),
-        };
-        let flat = vec![DMatrix::zeros(z0.len(), z0.len()); start.discrepancy.len()];
-        let correction = Correction::differenced(&start, &around, flat);
+        }];
+        seen.extend(around);
         let steps = self.space.width().iter().map(|w| h * w).collect();
-        Ok((correction, Centre { z: start.z, fine }, steps))
+        Ok((
+            seen,
+            Centre {
+                z: z0.to_vec(),
+                fine,
+            },
+            steps,
+        ))
     }
 
     /// One step h along each parameter from z, forward unless that leaves the feasible set.
@@ -390,6 +344,18 @@ impl Managed<'_> {
             .into_iter()
             .map(|v| self.points.checked(v).map(|v| self.points.of(&v)))
             .collect()
+    }
+
+    /// The corrected model's values at a scaled point; `None` where the coarse model fails there.
+    fn model_at(&self, z: &[f64], correction: &Correction) -> Option<Point> {
+        let coarse = self.coarse_values(&[z.to_vec()]).pop()?.ok()?;
+        Some(
+            coarse
+                .iter()
+                .zip(correction.at(z))
+                .map(|(a, b)| a + b)
+                .collect(),
+        )
     }
 
     /// The ℓ1 merit of a point under the run's weights.

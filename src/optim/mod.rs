@@ -19,6 +19,7 @@
 
 mod bfgs;
 mod corrected;
+mod correction;
 mod merit;
 pub mod noise;
 mod qp;
