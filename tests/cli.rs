@@ -350,6 +350,14 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
     }
     let summary = read_json(&dir.join("one/summary.json"));
     assert_eq!(summary["fidelity"], "cfd");
+    // The grid it flew on: 3 cells per radius of the 4.3 m rotor, the disc 2 cells thick, a box of 10^4 cells.
+    let grid = &summary["flow_grid"];
+    assert_eq!(grid["disc_cells_per_radius"], 3.0, "{grid}");
+    assert_eq!(grid["disc_cells_across"], 2.0, "{grid}");
+    let h = grid["smallest_cell_m"].as_f64().unwrap();
+    assert!((h - 4.3 / 3.0).abs() < 1e-12, "{grid}");
+    let cells = grid["cells"].as_u64().unwrap() as f64;
+    assert!(cells > 5e3 && cells < 5e4, "{grid}");
     // With the fuselage a solid in the flow and the propeller's slipstream in it, the flight differs.
     let dressed = dir.join("dressed");
     std::fs::create_dir_all(&dressed).unwrap();
@@ -460,6 +468,10 @@ fn a_bet_then_cfd_optimization_goes_on_in_the_flow_solver_from_the_bet_optimum()
         (&bet["fidelity"], &cfd["fidelity"]),
         (&"bet".into(), &"cfd".into())
     );
+    // Only the flow's stage, and the result it ends with, report a flow grid.
+    assert!(bet["flow_grid"].is_null());
+    assert_eq!(r["flow_grid"]["disc_cells_per_radius"], 3.0);
+    assert_eq!(r["flow_grid"], cfd["flow_grid"]);
     // The flow solver's stage starts at the BET optimum, flies at most its one iteration, and ends no lower.
     let cfd_iterations = cfd["iterations"].as_array().unwrap();
     assert_eq!(cfd_iterations[0]["params"], bet["optimized"]["params"]);

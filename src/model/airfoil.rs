@@ -170,8 +170,9 @@ impl Polar {
         (l0 + s * (l1 - l0), d0 + s * (d1 - d0))
     }
 
-    /// c_l, c_d at any α in [-π, π]: the data inside its range, the extension outside.
-    pub fn extended(&self, alpha: f64, cd_max: f64) -> (f64, f64) {
+    /// c_l, c_d at any α in [-π, π]: the data inside its range, the extension outside (its smallest drag
+    /// found once, not per angle).
+    pub fn extension(&self, cd_max: f64) -> impl Fn(f64) -> (f64, f64) + '_ {
         let first = self.points[0];
         let last = self.points[self.points.len() - 1];
         let cd_min = self
@@ -179,14 +180,16 @@ impl Polar {
             .iter()
             .map(|p| p.2)
             .fold(f64::INFINITY, f64::min);
-        if alpha > last.0 {
-            post_stall(alpha, last.0, last.1, last.2, cd_max, cd_min)
-        } else if alpha < first.0 {
-            // Mirror of the positive construction, built on the negative stall point.
-            let (cl, cd) = post_stall(-alpha, -first.0, -first.1, first.2, cd_max, cd_min);
-            (-cl, cd)
-        } else {
-            self.interpolate(alpha)
+        move |alpha| {
+            if alpha > last.0 {
+                post_stall(alpha, last.0, last.1, last.2, cd_max, cd_min)
+            } else if alpha < first.0 {
+                // Mirror of the positive construction, built on the negative stall point.
+                let (cl, cd) = post_stall(-alpha, -first.0, -first.1, first.2, cd_max, cd_min);
+                (-cl, cd)
+            } else {
+                self.interpolate(alpha)
+            }
         }
     }
 }
@@ -286,9 +289,10 @@ impl Airfoil {
         let tables: Vec<Vec<[f64; 4]>> = polars
             .iter()
             .map(|p| {
+                let at = p.extension(cd_max);
                 node_slopes(
                     (0..TABLE_LEN)
-                        .map(|k| p.extended(-PI + k as f64 * TABLE_STEP, cd_max))
+                        .map(|k| at(-PI + k as f64 * TABLE_STEP))
                         .collect(),
                 )
             })
@@ -417,20 +421,21 @@ mod tests {
     fn extension_is_continuous_at_the_stall_points_and_at_180() {
         let p = Polar::parse(SAMPLE, Path::new("t.pol")).unwrap();
         let cd_max = 1.47;
+        let extended = p.extension(cd_max);
         for a_deg in [12.0_f64, -10.0] {
             let a = a_deg.to_radians();
-            let inside = p.extended(a, cd_max);
-            let outside = p.extended(a + 1e-9 * a.signum(), cd_max);
+            let inside = extended(a);
+            let outside = extended(a + 1e-9 * a.signum());
             assert!((inside.0 - outside.0).abs() < 1e-6 && (inside.1 - outside.1).abs() < 1e-6);
         }
         // Flat-plate limits: at 90° the drag is c_d,max and the lift is nearly zero; at 180° no lift.
-        let (cl90, cd90) = p.extended(PI / 2.0, cd_max);
+        let (cl90, cd90) = extended(PI / 2.0);
         assert!(
             (cd90 - cd_max).abs() < 0.05 && cl90.abs() < 0.1,
             "{cl90} {cd90}"
         );
-        let (l_p, _) = p.extended(PI - 1e-9, cd_max);
-        let (l_m, _) = p.extended(-PI + 1e-9, cd_max);
+        let (l_p, _) = extended(PI - 1e-9);
+        let (l_m, _) = extended(-PI + 1e-9);
         assert!(l_p.abs() < 1e-6 && l_m.abs() < 1e-6);
     }
 

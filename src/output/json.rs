@@ -3,6 +3,7 @@
 
 use crate::optim::StateMargin;
 use crate::study::{Evaluation, Fidelity, Margin, Optimization, Study};
+use crate::vbm::GridReport;
 use serde_json::{Map, Value, json};
 
 /// The summary.json object of a simulated procedure.
@@ -34,6 +35,17 @@ pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Val
         "constraints": constraints,
         "conditions": conditions_json(study),
         "safety": safety_json(study, &eval.margins, None),
+        "flow_grid": eval.flow_grid.as_deref().map(flow_grid_json),
+    })
+}
+
+/// How finely a flight's flow resolved its rotor.
+fn flow_grid_json(g: &GridReport) -> Value {
+    json!({
+        "cells": g.cells,
+        "disc_cells_per_radius": g.disc_cells_per_radius,
+        "disc_cells_across": g.disc_cells_across,
+        "smallest_cell_m": g.smallest_cell_m,
     })
 }
 
@@ -164,5 +176,6 @@ fn stage_json(study: &Study, r: &Optimization) -> Value {
         "noise_m": o.noise,
         "fd_steps": params_json(study, &o.fd_steps),
         "robust": r.robust,
+        "flow_grid": r.optimized.flow_grid.as_deref().map(flow_grid_json),
     })
 }

@@ -3,6 +3,7 @@
 //! where a result was expected. The commands and the window's export both write through here.
 
 mod fields;
+mod fixed;
 mod journal;
 mod json;
 mod point;

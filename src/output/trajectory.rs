@@ -1,7 +1,7 @@
 //! A flight's trajectory as CSV: the contract's columns, then the rotor's and the gear's.
 
+use super::fixed::push_fixed;
 use crate::sim::Trajectory;
-use std::fmt::Write as _;
 
 /// The trajectory CSV of the contract, then extra columns.
 pub const TRAJECTORY_COLUMNS: &str = "t_s,x_m,z_m,vx_mps,vz_mps,rotor_rpm,phi_r_deg,theta0_deg,theta_p_deg,\
@@ -16,30 +16,39 @@ pub fn trajectory_csv(traj: &Trajectory) -> String {
         let [x, _, vx, vz, _, _] = s.state;
         let c = &s.controls;
         let r = &s.rotor;
-        let _ = writeln!(
-            out,
-            "{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4},{:.2},{:.2},{},{:.3},{:.3},{:.4},{:.4},{:.4},{:.2},{:.4},{:.3}",
-            s.t,
-            x,
-            s.height(),
-            vx,
-            vz,
-            s.rotor_rpm(),
-            c.phi_r.to_degrees(),
-            c.theta0.to_degrees(),
-            c.theta_p.to_degrees(),
-            r.thrust,
-            s.propeller.thrust,
-            u8::from(s.on_ground()),
-            r.torque,
-            r.h_force,
-            r.flap_a1.to_degrees(),
-            r.flap_b1.to_degrees(),
-            r.induced_velocity,
-            s.gear_force,
-            s.airspeed(),
-            s.propeller.shaft_power / 1e3,
-        );
+        let before = [
+            (s.t, 4),
+            (x, 4),
+            (s.height(), 4),
+            (vx, 4),
+            (vz, 4),
+            (s.rotor_rpm(), 3),
+            (c.phi_r.to_degrees(), 4),
+            (c.theta0.to_degrees(), 4),
+            (c.theta_p.to_degrees(), 4),
+            (r.thrust, 2),
+            (s.propeller.thrust, 2),
+        ];
+        let after = [
+            (r.torque, 3),
+            (r.h_force, 3),
+            (r.flap_a1.to_degrees(), 4),
+            (r.flap_b1.to_degrees(), 4),
+            (r.induced_velocity, 4),
+            (s.gear_force, 2),
+            (s.airspeed(), 4),
+            (s.propeller.shaft_power / 1e3, 3),
+        ];
+        for (value, decimals) in before {
+            push_fixed(&mut out, value, decimals);
+            out.push(',');
+        }
+        out.push(if s.on_ground() { '1' } else { '0' });
+        for (value, decimals) in after {
+            out.push(',');
+            push_fixed(&mut out, value, decimals);
+        }
+        out.push('\n');
     }
     out
 }

@@ -10,7 +10,7 @@ use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
 use crate::sim::{FlightSetup, Sample, Simulator, Trajectory};
-use crate::vbm::CoupledFlow;
+use crate::vbm::{CoupledFlow, GridReport};
 use std::sync::atomic::AtomicBool;
 
 /// Flight time between the flow planes a coupled flight reports [s].
@@ -28,6 +28,8 @@ pub struct Evaluation {
     pub feasible: bool,
     /// The safety limits' margins, up to the horizon after the target.
     pub margins: Vec<Margin>,
+    /// The flow's grid, for a flight in the flow (boxed: an evaluation travels in messages, and most have none).
+    pub flow_grid: Option<Box<GridReport>>,
 }
 
 impl Evaluation {
@@ -134,6 +136,10 @@ impl Study {
                         views.show(flight, sample, flow, sink);
                     },
                 )
+                .map(|e| Evaluation {
+                    flow_grid: Some(Box::new(flow.grid_report())),
+                    ..e
+                })
             }
         }?;
         sink.event(&RunEvent::FlightFinished {
@@ -210,6 +216,7 @@ impl Study {
             constraint_slack,
             feasible,
             margins,
+            flow_grid: None,
         })
     }
 }

@@ -8,7 +8,9 @@
 //! so that its slipstream is there.
 
 use super::blades::Blades;
-use super::rotor_box::{Sizing, disc_forward, rotor_blades, rotor_loads, rotor_zone};
+use super::rotor_box::{
+    DISC_CELLS_ACROSS, GridReport, Sizing, disc_forward, rotor_blades, rotor_loads, rotor_zone,
+};
 use super::settings::FlowSettings;
 use crate::flow::{Boundaries, Boundary, Flow, Grid, Solid};
 use crate::flow::{Disc, Zone, cross, dot};
@@ -107,7 +109,7 @@ impl<'a> CoupledFlow<'a> {
                 axis: [1.0, 0.0, 0.0],
                 radius: 0.5 * spec.diameter_m,
                 root: 0.0,
-                thickness: 2.0 * grid.h,
+                thickness: DISC_CELLS_ACROSS * grid.h,
             },
         )
         .map_err(|e| format!("the propeller: {e}"))
@@ -172,6 +174,11 @@ impl<'a> CoupledFlow<'a> {
     }
 
     /// The flow as it is.
+    /// How finely the box resolves the rotor.
+    pub fn grid_report(&self) -> GridReport {
+        GridReport::new(self.flow.grid(), self.rotor.spec.radius_m)
+    }
+
     pub fn flow(&self) -> &Flow {
         &self.flow
     }

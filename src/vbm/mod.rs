@@ -12,4 +12,5 @@ mod settings;
 
 pub use coupled::CoupledFlow;
 pub use held::HeldRotor;
+pub use rotor_box::GridReport;
 pub use settings::FlowSettings;

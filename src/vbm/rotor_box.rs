@@ -46,12 +46,36 @@ impl Sizing {
     }
 }
 
+/// How finely a box resolves its rotor, as a flow run reports it (its `flow_grid`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridReport {
+    pub cells: usize,
+    pub disc_cells_per_radius: f64,
+    /// Cells across the disc's thickness, over which its forces are spread.
+    pub disc_cells_across: f64,
+    pub smallest_cell_m: f64,
+}
+
+impl GridReport {
+    pub fn new(grid: &Grid, radius: f64) -> GridReport {
+        GridReport {
+            cells: grid.cells(),
+            disc_cells_per_radius: radius / grid.h,
+            disc_cells_across: DISC_CELLS_ACROSS,
+            smallest_cell_m: grid.h,
+        }
+    }
+}
+
+/// The virtual blades' zones are this many cells thick.
+pub const DISC_CELLS_ACROSS: f64 = 2.0;
+
 fn whole_cells(metres: f64, h: f64) -> usize {
     (metres / h).round().max(2.0) as usize
 }
 
 /// The zone of the rotor's virtual blades: its disc about `hub`, the shaft tilted back by `shaft_tilt` [rad],
-/// two cells thick.
+/// `DISC_CELLS_ACROSS` cells thick.
 pub fn rotor_zone(
     grid: &Grid,
     rotor: &BetRotor,
@@ -66,7 +90,7 @@ pub fn rotor_zone(
             axis: [-s, 0.0, c],
             radius: rotor.spec.radius_m,
             root: rotor.spec.root_cutout_m,
-            thickness: 2.0 * grid.h,
+            thickness: DISC_CELLS_ACROSS * grid.h,
         },
     )
 }
