@@ -4,8 +4,8 @@
 # start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
 # lanes), the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
 # takeoff's editor, the offer to resume an optimization cut short, and (with a Slurm cluster up,
-# scripts/slurm_local.sh start) an optimization's batch waiting in the cluster's queue. The Compute button is
-# clicked where it is at 1440 x 900.
+# scripts/slurm_local.sh start) an optimization's batch waiting in the cluster's queue, and (with CFD=1) a flight
+# in the flow with its planes. The Compute button is clicked where it is at 1440 x 900.
 #
 #   apt-get install xvfb xdotool imagemagick     # the X server, the keyboard, `import`
 #   cargo build --release
@@ -101,6 +101,21 @@ shot workbench_presenter
 xdotool key ctrl+0
 close_window
 
+# With CFD=1: the classic takeoff flown in the flow (the fidelity's button clicked where it is at 1440 x 900; the
+# flight takes a minute or so), its results with the flow's planes, and those planes enlarged by a click.
+if [ -n "${CFD:-}" ]; then
+    open_window presets/classic.toml
+    xdotool key ctrl+1
+    xdotool mousemove 127 171 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+    xdotool key F5
+    sleep "${CFD_WAIT:-75}"
+    xdotool key ctrl+2
+    shot workbench_cfd 2
+    xdotool mousemove 900 545 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+    shot workbench_flow 2
+    close_window
+fi
+
 # An optimization cut short (the window killed mid-run): its journal, as the headless run keeps it, cut after 40
 # flights, where the window keeps the study's (a folder named for the FNV-1a of the preset's path).
 PRESET=$(realpath presets/classic.toml)
@@ -132,3 +147,4 @@ if squeue > /dev/null 2>&1; then
     sleep 3
     close_window
 fi
+

@@ -25,6 +25,19 @@ pub struct PlaneField {
     /// Where the point the plane was taken through lies on it, in cells from the top-left corner (right, down):
     /// what a picture of the plane is drawn around.
     pub through: [f64; 2],
+    /// Lines to draw over the picture (the bodies in the flow, as whoever put them there sees them), each a
+    /// polyline in the same cells from the top-left corner.
+    pub outline: Vec<Vec<[f64; 2]>>,
+}
+
+impl PlaneField {
+    /// A point of the plane [m, from the point it was taken through: right, up] in cells from the top-left.
+    pub fn cells_at(&self, [right, up]: [f64; 2]) -> [f64; 2] {
+        [
+            self.through[0] + right / self.cell_m,
+            self.through[1] - up / self.cell_m,
+        ]
+    }
 }
 
 /// The speed |u| on `plane` through the point `hub` [m]. Where the plane falls between two layers of cells,
@@ -70,6 +83,7 @@ pub fn speed_on(flow: &Flow, plane: Plane, hub: [f64; 3]) -> PlaneField {
             (hub[0] - g.origin[0]) / g.h,
             height as f64 - (hub[across] - g.origin[across]) / g.h,
         ],
+        outline: Vec::new(),
     }
 }
 

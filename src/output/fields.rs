@@ -6,10 +6,13 @@ use super::vti::write_vti;
 use crate::error::{Error, Result};
 use crate::files::{prepare_dir, write_atomic};
 use crate::flow::speed_planes;
-use crate::flow::{Flow, Plane};
+use crate::flow::{Flow, Plane, PlaneField};
 use crate::study::{RunEvent, Sink};
 use crate::viz::colormap::{FLOW_SPEED, FieldScale, field_png};
 use std::path::Path;
+
+/// Pixels across a cell of the flow in the speed pictures (the field interpolated between cell centres).
+const PIXELS_PER_CELL: usize = 16;
 
 /// A sink that writes each flow snapshot of a run into DIR/FLIGHT: flow_tT.vti and the speed on the two planes
 /// through the hub (on the fixed 0-40 m/s scale, so that flights and times compare), published as one set when
@@ -46,38 +49,38 @@ impl Sink for FieldWriter {
                 flight,
                 t,
                 flow,
-                hub,
+                planes,
             },
         ) = (&self.set, &self.failed, e)
         {
             let stem = format!("_t{t:06.2}");
             let dir = set.staging().join(flight.to_string());
-            if let Err(e) = write_flow_files(&dir, &stem, flow, *hub, &FLOW_SPEED) {
+            if let Err(e) = write_flow_files(&dir, &stem, flow, *planes, &FLOW_SPEED) {
                 self.failed = Some(e);
             }
         }
     }
 }
 
-/// flow{stem}.vti and the speed on the two planes through `hub` as speed_symmetry_plane{stem}.png and
+/// flow{stem}.vti and the speed on the two `planes` as speed_symmetry_plane{stem}.png and
 /// speed_horizontal_plane{stem}.png, in `dir`, on `scale`.
 fn write_flow_files(
     dir: &Path,
     stem: &str,
     flow: &Flow,
-    hub: [f64; 3],
+    planes: &[PlaneField],
     scale: &FieldScale,
 ) -> Result<()> {
     prepare_dir(dir)?;
     write_vti(flow, &dir.join(format!("flow{stem}.vti")))?;
-    for p in &speed_planes(flow, hub) {
+    for p in planes {
         let name = match p.plane {
             Plane::Symmetry => "symmetry",
             Plane::Horizontal => "horizontal",
         };
         write_atomic(
             &dir.join(format!("speed_{name}_plane{stem}.png")),
-            &field_png(p.width, p.height, &p.speeds, scale, 8),
+            &field_png(p, scale, PIXELS_PER_CELL),
         )?;
     }
     Ok(())
@@ -86,7 +89,8 @@ fn write_flow_files(
 /// The flow of a rotor's box (hub at the origin) in `dir`, both pictures on one colour scale from 0 to the
 /// highest speed rounded up to 5 m/s; returns that top.
 pub fn write_rotor_fields(dir: &Path, flow: &Flow) -> Result<f64> {
-    let fastest = speed_planes(flow, [0.0; 3])
+    let planes = speed_planes(flow, [0.0; 3]);
+    let fastest = planes
         .iter()
         .flat_map(|p| p.speeds.iter())
         .fold(0.0f64, |m, &v| m.max(v));
@@ -96,6 +100,6 @@ pub fn write_rotor_fields(dir: &Path, flow: &Flow) -> Result<f64> {
         unit: "m/s",
         range: (0.0, top),
     };
-    write_flow_files(dir, "", flow, [0.0; 3], &scale)?;
+    write_flow_files(dir, "", flow, &planes, &scale)?;
     Ok(top)
 }

@@ -254,7 +254,7 @@ impl<'t> FlowViews<'t> {
                 flight,
                 t: sample.t,
                 flow: flow.flow(),
-                hub: flow.hub(),
+                planes: &flow.planes(),
             });
         }
     }

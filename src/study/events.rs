@@ -37,12 +37,12 @@ pub enum RunEvent<'a> {
         count: usize,
     },
     /// The whole flow around a flight in the flow solver at one of the study's field times: at the first step
-    /// at or after it, `t`, the rotor's hub at `hub` in the box.
+    /// at or after it, `t`, with the speed on the planes through the hub and the aircraft drawn on them.
     FlowSnapshot {
         flight: FlightId,
         t: f64,
         flow: &'a Flow,
-        hub: [f64; 3],
+        planes: &'a [PlaneField; 2],
     },
     /// An optimizer evaluation or iteration (the flights it evaluates are not streamed: there are hundreds).
     Optimizer(optim::Event<'a>),

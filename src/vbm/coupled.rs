@@ -14,7 +14,7 @@ use super::rotor_box::{
 use super::settings::FlowSettings;
 use crate::flow::{Boundaries, Boundary, Flow, Grid, Solid};
 use crate::flow::{Disc, Zone, cross, dot};
-use crate::flow::{PlaneField, speed_planes};
+use crate::flow::{Plane, PlaneField, speed_planes};
 use crate::model::Aircraft;
 use crate::model::aero::{Aerodynamics, StepEnd};
 use crate::model::propeller::PropellerLoads;
@@ -173,12 +173,12 @@ impl<'a> CoupledFlow<'a> {
         self.advance(0.0, condition, hub_wind, 0.0, propeller)
     }
 
-    /// The flow as it is.
     /// How finely the box resolves the rotor.
     pub fn grid_report(&self) -> GridReport {
         GridReport::new(self.flow.grid(), self.rotor.spec.radius_m)
     }
 
+    /// The flow as it is.
     pub fn flow(&self) -> &Flow {
         &self.flow
     }
@@ -188,9 +188,13 @@ impl<'a> CoupledFlow<'a> {
         self.zone.disc.hub
     }
 
-    /// The speed on the planes through the hub.
+    /// The speed on the planes through the hub, with the aircraft drawn on them.
     pub fn planes(&self) -> [PlaneField; 2] {
-        speed_planes(&self.flow, self.zone.disc.hub)
+        let mut planes = speed_planes(&self.flow, self.zone.disc.hub);
+        for p in &mut planes {
+            p.outline = outline(self.aircraft, self.zone.disc.axis, p);
+        }
+        planes
     }
 
     /// The rotor's loads at `condition` on the flow as it is (the flight integrator's stages).
@@ -306,4 +310,57 @@ impl Aerodynamics for CoupledFlow<'_> {
         )
         .map_err(|e| format!("the flow solver: {e}"))
     }
+}
+
+/// The aircraft on a plane through its hub, the shaft along `axis`: on the symmetry plane the rotor disc (edge
+/// on, at its tilt), the mast, the pod, the propeller's disc and the ground; on the horizontal plane the disc
+/// seen from above, the pod and the propeller. In the plane's cells.
+fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[f64; 2]>> {
+    let radius = aircraft.rotor.spec.radius_m;
+    let body = &aircraft.airframe.fuselage;
+    let [pod_ahead, pod_up] = body.centre_from_hub_m;
+    let prop = &aircraft.propeller.spec;
+    let [prop_ahead, prop_up] = prop.centre_from_hub_m;
+    let half_prop = 0.5 * prop.diameter_m;
+    // The disc's direction forward in its plane: the shaft turned a quarter forward.
+    let forward = [axis[2], -axis[0]];
+    let ellipse = |centre: [f64; 2], half: [f64; 2]| -> Vec<[f64; 2]> {
+        (0..=48)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 48.0;
+                [centre[0] + half[0] * a.cos(), centre[1] + half[1] * a.sin()]
+            })
+            .collect()
+    };
+    let shapes: Vec<Vec<[f64; 2]>> = match plane.plane {
+        Plane::Symmetry => {
+            let pod = [pod_ahead, pod_up];
+            let half = [0.5 * body.length_m, 0.5 * body.height_m];
+            // Seen from the side the ground is the box's floor: the hub's height below the hub.
+            let ground = -(plane.height as f64 - plane.through[1]) * plane.cell_m;
+            let wide = plane.width as f64 * plane.cell_m;
+            vec![
+                vec![
+                    [-radius * forward[0], -radius * forward[1]],
+                    [radius * forward[0], radius * forward[1]],
+                ],
+                vec![[0.0, 0.0], [pod_ahead, pod_up + half[1]]],
+                ellipse(pod, half),
+                vec![
+                    [prop_ahead, prop_up - half_prop],
+                    [prop_ahead, prop_up + half_prop],
+                ],
+                vec![[-wide, ground], [wide, ground]],
+            ]
+        }
+        Plane::Horizontal => vec![
+            ellipse([0.0, 0.0], [radius * forward[0].abs(), radius]),
+            ellipse([pod_ahead, 0.0], [0.5 * body.length_m, 0.5 * body.width_m]),
+            vec![[prop_ahead, -half_prop], [prop_ahead, half_prop]],
+        ],
+    };
+    shapes
+        .into_iter()
+        .map(|line| line.into_iter().map(|p| plane.cells_at(p)).collect())
+        .collect()
 }

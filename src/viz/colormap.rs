@@ -1,6 +1,7 @@
 //! Scalar fields as colormapped images with a fixed, labelled value range, so that frames of a run and runs of a
 //! study compare at a glance.
 
+use crate::flow::PlaneField;
 use crate::model::disc_map::DiscMap;
 
 /// Viridis (perceptually uniform, legible in grey scale) at nine evenly spaced stops, interpolated linearly.
@@ -90,20 +91,45 @@ impl DiscRaster {
     }
 }
 
-/// A PNG of a `width` × `height` field (rows from the top), each value a `zoom` × `zoom` block of its colour.
-pub fn field_png(
-    width: usize,
-    height: usize,
-    values: &[f64],
-    scale: &FieldScale,
-    zoom: usize,
-) -> Vec<u8> {
+/// A PNG of a plane's field, `zoom` pixels across a cell, the values interpolated bilinearly between the cells'
+/// centres; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
+/// tenth of its range (the scale's ends are the picture's fixed range, written in the file's documentation).
+pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8> {
     use image::ImageEncoder;
+    let (width, height) = (plane.width, plane.height);
     let (w, h) = (width * zoom, height * zoom);
-    let mut rgb = Vec::with_capacity(3 * w * h);
-    for y in 0..h {
-        for x in 0..w {
-            rgb.extend(scale.color(values[(y / zoom) * width + x / zoom]));
+    let bar = (zoom * 3).max(12);
+    let mut rgb = vec![255u8; 3 * w * (h + bar)];
+    let value = |x: usize, y: usize| plane.speeds[y * width + x];
+    for py in 0..h {
+        let (y0, y1, fy) = between(py, zoom, height);
+        for px in 0..w {
+            let (x0, x1, fx) = between(px, zoom, width);
+            let top = value(x0, y0) + fx * (value(x1, y0) - value(x0, y0));
+            let bottom = value(x0, y1) + fx * (value(x1, y1) - value(x0, y1));
+            let k = 3 * (py * w + px);
+            rgb[k..k + 3].copy_from_slice(&scale.color(top + fy * (bottom - top)));
+        }
+    }
+    let cell = zoom as f64;
+    for line in &plane.outline {
+        for pair in line.windows(2) {
+            let [a, b] = [pair[0], pair[1]].map(|[x, y]| [x * cell, y * cell]);
+            draw_line(&mut rgb, w, h, a, b);
+        }
+    }
+    let (lo, hi) = scale.range;
+    for px in 0..w {
+        let color = scale.color(lo + (hi - lo) * (px as f64 + 0.5) / w as f64);
+        let tick = (px * 10) % w < 10 && px > 0;
+        for py in h + 2..h + bar {
+            let k = 3 * (py * w + px);
+            let c = if tick && py < h + bar / 2 {
+                [255; 3]
+            } else {
+                color
+            };
+            rgb[k..k + 3].copy_from_slice(&c);
         }
     }
     let mut png = Vec::new();
@@ -111,10 +137,37 @@ pub fn field_png(
     let _ = image::codecs::png::PngEncoder::new(&mut png).write_image(
         &rgb,
         w as u32,
-        h as u32,
+        (h + bar) as u32,
         image::ExtendedColorType::Rgb8,
     );
     png
+}
+
+/// The cells either side of pixel `p`'s centre along an axis of `n` cells `zoom` pixels wide, and the weight
+/// of the second (the first and last half cells hold the edge value).
+fn between(p: usize, zoom: usize, n: usize) -> (usize, usize, f64) {
+    let u = ((p as f64 + 0.5) / zoom as f64 - 0.5).clamp(0.0, (n - 1) as f64);
+    let i = (u as usize).min(n.saturating_sub(2));
+    (i, (i + 1).min(n - 1), u - i as f64)
+}
+
+/// A white line from a to b [pixels] on a `w` × `h` RGB picture, clipped to it (a line along an edge, as the
+/// ground on the floor of the box, on the edge's pixels).
+fn draw_line(rgb: &mut [u8], w: usize, h: usize, a: [f64; 2], b: [f64; 2]) {
+    let steps = (b[0] - a[0]).abs().max((b[1] - a[1]).abs()).ceil().max(1.0) as usize;
+    let inside = |v: f64, n: usize| {
+        (-1.0..=n as f64 + 1.0)
+            .contains(&v)
+            .then(|| (v.max(0.0) as usize).min(n - 1))
+    };
+    for s in 0..=steps {
+        let t = s as f64 / steps as f64;
+        let (x, y) = (a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+        if let (Some(x), Some(y)) = (inside(x, w), inside(y, h)) {
+            let k = 3 * (y * w + x);
+            rgb[k..k + 3].copy_from_slice(&[255; 3]);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -136,5 +189,45 @@ mod tests {
         let bar = s.colorbar(8, 2);
         assert_eq!(bar.len(), 8 * 2 * 4);
         assert!(bar[..4] != bar[28..32], "the bar runs through the colours");
+    }
+
+    #[test]
+    fn a_plane_is_interpolated_between_cell_centres_with_its_outline_over_it() {
+        // Two cells side by side, 0 and 40 m/s; a line down the right cell's middle.
+        let plane = PlaneField {
+            plane: crate::flow::Plane::Symmetry,
+            width: 2,
+            height: 1,
+            speeds: vec![0.0, 40.0],
+            cell_m: 1.0,
+            through: [1.0, 0.5],
+            outline: vec![vec![[1.75, 0.0], [1.75, 1.0]]],
+        };
+        let zoom = 8;
+        let png = field_png(&plane, &FLOW_SPEED, zoom);
+        let image = image::load_from_memory(&png).unwrap().to_rgb8();
+        let bar = 3 * zoom;
+        assert_eq!(image.dimensions(), (16, (zoom + bar) as u32));
+        let at = |x: u32, y: u32| image.get_pixel(x, y).0;
+        // The first cell's centre and the edge half cell hold its value; half way between the centres, 20 m/s.
+        assert_eq!(at(0, 4), FLOW_SPEED.color(0.0));
+        assert_eq!(at(3, 4), FLOW_SPEED.color(0.0));
+        let (left, right) = (at(7, 4), at(8, 4));
+        assert_eq!(left, FLOW_SPEED.color(40.0 * (7.5 - 4.0) / 8.0));
+        assert_eq!(right, FLOW_SPEED.color(40.0 * (8.5 - 4.0) / 8.0));
+        // The outline, white, at x = 1.75 cells = 14 pixels, top to bottom.
+        for y in 0..zoom as u32 {
+            assert_eq!(at(14, y), [255; 3], "row {y}");
+        }
+        assert_ne!(at(13, 4), [255; 3]);
+        // Under it the scale, dark on the left, yellow on the right.
+        assert_eq!(
+            at(0, zoom as u32 + bar as u32 - 1),
+            FLOW_SPEED.color(40.0 * 0.5 / 16.0)
+        );
+        assert_eq!(
+            at(15, zoom as u32 + bar as u32 - 1),
+            FLOW_SPEED.color(40.0 * 15.5 / 16.0)
+        );
     }
 }
