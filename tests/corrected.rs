@@ -186,21 +186,29 @@ fn with_noise_it_needs_a_fraction_of_the_fine_evaluations_of_the_quasi_newton_it
     );
 }
 
-/// A limit only the fine model places right: x0 ≤ 0.30 (the cheap model puts it at 0.45).
-fn with_limit(
+/// The objective `f` with one state constraint's `margin`.
+fn limited(
     f: fn(&[f64]) -> f64,
-    limit: f64,
+    margin: impl Fn(&[f64]) -> f64,
 ) -> impl Fn(&[Vec<f64>]) -> Vec<Result<Value, String>> {
     move |xs: &[Vec<f64>]| {
         xs.iter()
             .map(|x| {
                 Ok(Value {
                     objective: f(x),
-                    margins: vec![limit - x[0]],
+                    margins: vec![margin(x)],
                 })
             })
             .collect()
     }
+}
+
+/// A limit x0 ≤ `limit` (only the fine model places it right: 0.30, where the cheap model puts it at 0.45).
+fn with_limit(
+    f: fn(&[f64]) -> f64,
+    limit: f64,
+) -> impl Fn(&[Vec<f64>]) -> Vec<Result<Value, String>> {
+    limited(f, move |x| limit - x[0])
 }
 
 #[test]
@@ -228,15 +236,8 @@ fn a_state_limit_is_held_where_the_fine_model_places_it() {
 
 /// A limit the start cannot see: the margin is flat up to x0 = 0.3, then falls off a cliff (as a rotor's speed
 /// holds, then decays once the procedure asks too much of it).
-fn cliff(xs: &[Vec<f64>]) -> Vec<Result<Value, String>> {
-    xs.iter()
-        .map(|x| {
-            Ok(Value {
-                objective: fine(x),
-                margins: vec![0.001 - 10.0 * (x[0] - 0.3).max(0.0).powi(2)],
-            })
-        })
-        .collect()
+fn cliff(x: &[f64]) -> f64 {
+    0.001 - 10.0 * (x[0] - 0.3).max(0.0).powi(2)
 }
 
 #[test]
@@ -250,7 +251,7 @@ fn a_step_that_breaks_a_limit_is_never_taken_for_the_height_it_gains() {
     let x0 = [0.25, 0.5, 0.5];
     // The cheap model sees no limit at all.
     let o = run(
-        &cliff,
+        &limited(fine, cliff),
         &with_limit(coarse, 10.0),
         &problem,
         &x0,
@@ -267,15 +268,8 @@ fn a_step_that_breaks_a_limit_is_never_taken_for_the_height_it_gains() {
 
 /// A limit the fine model places nearer and curves (concave, as a minimum over a flight is where its
 /// minimum moves): margin 0.32 - x0 - 2 (x0 - 0.25)², zero at x0 = 0.3122; the cheap model's is 0.33 - x0.
-fn concave_limit(xs: &[Vec<f64>]) -> Vec<Result<Value, String>> {
-    xs.iter()
-        .map(|x| {
-            Ok(Value {
-                objective: fine(x),
-                margins: vec![0.32 - x[0] - 2.0 * (x[0] - 0.25).powi(2)],
-            })
-        })
-        .collect()
+fn concave_limit(x: &[f64]) -> f64 {
+    0.32 - x[0] - 2.0 * (x[0] - 0.25).powi(2)
 }
 
 #[test]
@@ -289,7 +283,7 @@ fn a_step_that_breaks_a_concave_limit_is_pulled_back_to_where_its_chord_holds() 
     // (purpose, point, margin) of every fine evaluation.
     let mut seen: Vec<(Purpose, Vec<f64>, f64)> = Vec::new();
     let o = run(
-        &concave_limit,
+        &limited(fine, concave_limit),
         &with_limit(coarse, 0.33),
         &problem,
         &x0,

@@ -6,10 +6,10 @@
 
 mod common;
 
-use common::{aircraft_text, gyrolab, gyrolab_command, repo, scratch, stderr};
+use common::{aircraft_text, gyrolab, journal_lines, kill_at_journal_lines, repo, scratch, stderr};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// A preset on the coarse grid, without its [fields] table, its aircraft in the scratch folder.
 fn coarse_study(dir: &Path, preset: &str) -> PathBuf {
@@ -85,10 +85,6 @@ fn compare(preset: &str) {
     resumes_after_a_kill_in_the_flow(&study, &dir, &dir.join("new"));
 }
 
-fn journal_lines(out: &Path) -> usize {
-    std::fs::read_to_string(out.join("journal.gyrolab")).map_or(0, |t| t.lines().count())
-}
-
 /// The `multi` run of `whole` again, killed (SIGKILL) after five flights in the flow, then resumed: the
 /// uninterrupted run's result.json (but for the wall times), nothing finished flown again.
 fn resumes_after_a_kill_in_the_flow(study: &Path, dir: &Path, whole: &Path) {
@@ -96,20 +92,13 @@ fn resumes_after_a_kill_in_the_flow(study: &Path, dir: &Path, whole: &Path) {
     let flights = journal_lines(whole);
     let bet_flights = expected["stages"][0]["evaluations_total"].as_u64().unwrap() as usize;
     let out = dir.join("killed");
-    let mut child = gyrolab_command(&optimize_args(study, &out, "multi"))
-        .spawn()
-        .unwrap();
-    let started = Instant::now();
     // The header, the BET stage's flights, then five in the flow.
-    while journal_lines(&out) < 1 + bet_flights + 5 {
-        assert!(
-            started.elapsed() < Duration::from_secs(300),
-            "the run never got there"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
+    kill_at_journal_lines(
+        &optimize_args(study, &out, "multi"),
+        &out,
+        1 + bet_flights + 5,
+        Duration::from_secs(300),
+    );
     assert!(journal_lines(&out) < flights);
     assert!(!out.join("result.json").exists());
     let mut args = optimize_args(study, &out, "multi");

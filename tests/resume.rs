@@ -4,10 +4,10 @@
 
 mod common;
 
-use common::{gyrolab, gyrolab_command, repo, scratch, stderr};
+use common::{gyrolab, journal_lines, kill_at_journal_lines, repo, scratch, stderr};
 use serde_json::Value;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 const JOURNAL: &str = "journal.gyrolab";
 
@@ -31,10 +31,6 @@ fn result(out: &Path) -> Value {
     common::result_without_wall_times(out)
 }
 
-fn journal_lines(out: &Path) -> usize {
-    std::fs::read_to_string(out.join(JOURNAL)).map_or(0, |t| t.lines().count())
-}
-
 #[test]
 fn a_killed_optimization_resumes_to_the_uninterrupted_result() {
     let dir = scratch("resume");
@@ -52,25 +48,18 @@ fn a_killed_optimization_resumes_to_the_uninterrupted_result() {
 
     for kill_after in [20, 120, 250] {
         let out = dir.join(format!("killed-{kill_after}"));
-        let mut child = gyrolab_command(&[
-            "--headless",
-            "optimize",
-            repo().join("presets/jump.toml").to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .spawn()
-        .unwrap();
-        let started = Instant::now();
-        while journal_lines(&out) < kill_after {
-            assert!(
-                started.elapsed() < Duration::from_secs(60),
-                "the run never got there"
-            );
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        child.kill().unwrap();
-        child.wait().unwrap();
+        kill_at_journal_lines(
+            &[
+                "--headless",
+                "optimize",
+                repo().join("presets/jump.toml").to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &out,
+            kill_after,
+            Duration::from_secs(60),
+        );
         let kept = journal_lines(&out);
         assert!(kept < flights, "killed mid-run: {kept} of {flights} lines");
         assert!(!out.join("result.json").exists());

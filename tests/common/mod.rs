@@ -158,3 +158,21 @@ pub fn write_script(path: &Path, text: &str) {
     std::fs::write(path, text).unwrap();
     Command::new("chmod").arg("+x").arg(path).status().unwrap();
 }
+
+/// The lines of an optimization's journal in `out` (its header, then a line per finished flight).
+pub fn journal_lines(out: &Path) -> usize {
+    std::fs::read_to_string(out.join("journal.gyrolab")).map_or(0, |t| t.lines().count())
+}
+
+/// Runs gyrolab with `args` and kills it (SIGKILL) once its journal in `out` has `lines` lines, which it must
+/// reach within `limit`.
+pub fn kill_at_journal_lines(args: &[&str], out: &Path, lines: usize, limit: std::time::Duration) {
+    let mut child = gyrolab_command(args).spawn().unwrap();
+    let started = std::time::Instant::now();
+    while journal_lines(out) < lines {
+        assert!(started.elapsed() < limit, "the run never got there");
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+}
