@@ -344,7 +344,7 @@ fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[
                     [-radius * forward[0], -radius * forward[1]],
                     [radius * forward[0], radius * forward[1]],
                 ],
-                vec![[0.0, 0.0], [pod_ahead, pod_up + half[1]]],
+                vec![[0.0, 0.0], [0.0, pod_up + half[1]]],
                 ellipse(pod, half),
                 vec![
                     [prop_ahead, prop_up - half_prop],

@@ -93,10 +93,9 @@ pub(super) struct FlightLog {
     times: Vec<f64>,
     values: [Vec<f64>; SERIES.len()],
     path: Vec<[f64; 2]>,
-    /// ∫Ω dt so far, the time and the shaft tilt of the last sample [rad, s, rad].
+    /// ∫Ω dt so far and the time of the last sample [rad, s].
     azimuth: f64,
     last_t: f64,
-    pub(super) phi_r: f64,
     last_send: Instant,
     next_scalar: f64,
     next_pose: f64,
@@ -145,7 +144,6 @@ impl Log {
             path: Vec::new(),
             azimuth: 0.0,
             last_t: 0.0,
-            phi_r: 0.0,
             last_send: Instant::now(),
             next_scalar: 0.0,
             next_pose: 0.0,
@@ -161,7 +159,6 @@ impl Log {
         let t = s.t;
         f.azimuth += s.state[4] * (t - f.last_t).max(0.0);
         f.last_t = t;
-        f.phi_r = s.controls.phi_r;
         if t >= f.next_scalar {
             f.next_scalar = t + SCALAR_INTERVAL_S - 1e-9;
             f.times.push(t);

@@ -3,7 +3,6 @@
 
 use super::log::{DISC_INFLOW, DISC_LOADING, FIELD_PIXELS, FLOW_FIELDS, HEIGHT_EXAGGERATION, Log};
 use crate::flow::{Plane, PlaneField};
-use crate::model::Aircraft;
 use crate::sim::Sample;
 use crate::study::Study;
 use crate::viz::colormap::{DiscRaster, FLOW_SPEED};
@@ -97,7 +96,6 @@ impl Log {
     /// The speed on the planes through the hub, one image each, the horizontal plane below the symmetry plane,
     /// each with the aircraft's outline drawn over it where it flies.
     pub(super) fn flow_planes(&mut self, t: f64, planes: &[PlaneField]) {
-        let phi_r = self.flight.as_ref().map_or(0.0, |f| f.phi_r);
         self.rec.reset_time();
         self.rec.set_duration_secs("sim_time", t);
         let mut top = 0.0;
@@ -122,8 +120,12 @@ impl Log {
                 ),
                 self.rec.log(
                     format!("{path}/aircraft"),
-                    &LineStrips2D::new(outline(&self.aircraft, p, phi_r))
-                        .with_colors([Color::from_rgb(255, 255, 255)]),
+                    &LineStrips2D::new(p.outline.iter().map(|line| {
+                        line.iter()
+                            .map(|&[x, y]| [x as f32, y as f32])
+                            .collect::<Vec<_>>()
+                    }))
+                    .with_colors([Color::from_rgb(255, 255, 255)]),
                 ),
             ];
             for r in results {
@@ -159,45 +161,5 @@ impl Log {
                 self.check(r);
             }
         }
-    }
-}
-
-/// The aircraft's outline on a plane of the flow, in the plane's cells: from the side on the symmetry plane (the
-/// pod, the mast, the rotor disc tilted by `phi_r`, the propeller), from above on the horizontal plane through
-/// the hub (the disc's circle, the pod).
-fn outline(aircraft: &Aircraft, plane: &PlaneField, phi_r: f64) -> Vec<Vec<[f32; 2]>> {
-    let to = |dx: f64, dz: f64| {
-        [
-            (plane.through[0] + dx / plane.cell_m) as f32,
-            (plane.through[1] - dz / plane.cell_m) as f32,
-        ]
-    };
-    let body = &aircraft.airframe.fuselage;
-    let [cx, cz] = body.centre_from_hub_m;
-    let r = aircraft.rotor.spec.radius_m;
-    let ellipse = |a: f64, b: f64, c: (f64, f64)| -> Vec<[f32; 2]> {
-        (0..=32)
-            .map(|k| {
-                let (s, co) = (k as f64 / 32.0 * std::f64::consts::TAU).sin_cos();
-                to(c.0 + a * co, c.1 + b * s)
-            })
-            .collect()
-    };
-    match plane.plane {
-        Plane::Symmetry => {
-            let [px, pz] = aircraft.propeller.spec.centre_from_hub_m;
-            let half = 0.5 * aircraft.propeller.spec.diameter_m;
-            let (s, c) = phi_r.sin_cos();
-            vec![
-                ellipse(0.5 * body.length_m, 0.5 * body.height_m, (cx, cz)),
-                vec![to(0.0, cz + 0.5 * body.height_m), to(0.0, 0.0)],
-                vec![to(-r * c, -r * s), to(r * c, r * s)],
-                vec![to(px, pz - half), to(px, pz + half)],
-            ]
-        }
-        Plane::Horizontal => vec![
-            ellipse(r, r, (0.0, 0.0)),
-            ellipse(0.5 * body.length_m, 0.5 * body.width_m, (cx, 0.0)),
-        ],
     }
 }
