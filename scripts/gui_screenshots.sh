@@ -113,6 +113,13 @@ if [ -n "${CFD:-}" ]; then
     shot workbench_cfd 2
     xdotool mousemove 900 545 click 1 mousemove 1000 $((${SIZE#*x} - 10))
     shot workbench_flow 2
+    # The window remembers the fidelity: the planes' window closed (its ×), back to BET for the shots after these.
+    xdotool mousemove 958 33 click 1
+    sleep 1
+    xdotool key ctrl+1
+    sleep 1
+    xdotool mousemove 80 171 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+    sleep 1
     close_window
 fi
 

@@ -338,7 +338,10 @@ fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[
             let half = [0.5 * body.length_m, 0.5 * body.height_m];
             // Seen from the side the ground is the box's floor: the hub's height below the hub.
             let ground = -(plane.height as f64 - plane.through[1]) * plane.cell_m;
-            let wide = plane.width as f64 * plane.cell_m;
+            let (left, right) = (
+                -plane.through[0] * plane.cell_m,
+                (plane.width as f64 - plane.through[0]) * plane.cell_m,
+            );
             vec![
                 vec![
                     [-radius * forward[0], -radius * forward[1]],
@@ -350,7 +353,7 @@ fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[
                     [prop_ahead, prop_up - half_prop],
                     [prop_ahead, prop_up + half_prop],
                 ],
-                vec![[-wide, ground], [wide, ground]],
+                vec![[left, ground], [right, ground]],
             ]
         }
         Plane::Horizontal => vec![

@@ -6,6 +6,7 @@ use crate::flow::{Plane, PlaneField};
 use crate::sim::Sample;
 use crate::study::Study;
 use crate::viz::colormap::{DiscRaster, FLOW_SPEED};
+use rerun::components::MagnificationFilter;
 use rerun::{
     Color, Image, LineStrips2D, LineStrips3D, Points2D, Points3D, Transform3D, ViewCoordinates,
 };
@@ -116,7 +117,8 @@ impl Log {
                 ),
                 self.rec.log(
                     format!("{path}/speed"),
-                    &Image::from_rgba32(rgba, [p.width as u32, p.height as u32]),
+                    &Image::from_rgba32(rgba, [p.width as u32, p.height as u32])
+                        .with_magnification_filter(MagnificationFilter::Linear),
                 ),
                 self.rec.log(
                     format!("{path}/aircraft"),
