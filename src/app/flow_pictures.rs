@@ -103,7 +103,7 @@ fn color_bar(ui: &mut egui::Ui, scale: &FieldScale, width: f32) {
     let (lo, hi) = scale.range;
     for k in 0..steps {
         let f = k as f32 / steps as f32;
-        let [r, g, b] = scale.color(lo + (hi - lo) * (f64::from(f) + 0.5 / f64::from(steps)));
+        let [r, g, b] = scale.bar_color(k, steps);
         let x0 = strip.left() + f * width;
         painter.rect_filled(
             egui::Rect::from_x_y_ranges(x0..=x0 + width / steps as f32 + 0.5, strip.y_range()),

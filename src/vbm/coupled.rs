@@ -183,11 +183,6 @@ impl<'a> CoupledFlow<'a> {
         &self.flow
     }
 
-    /// Where the hub is in the box [m].
-    pub fn hub(&self) -> [f64; 3] {
-        self.zone.disc.hub
-    }
-
     /// The speed on the planes through the hub, with the aircraft drawn on them.
     pub fn planes(&self) -> [PlaneField; 2] {
         let mut planes = speed_planes(&self.flow, self.zone.disc.hub);

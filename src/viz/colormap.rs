@@ -46,12 +46,15 @@ impl FieldScale {
         rgb
     }
 
+    /// The colour of the `i`-th of `n` equal parts of a colour bar, low values first (at the part's middle).
+    pub fn bar_color(&self, i: usize, n: usize) -> [u8; 3] {
+        let (lo, hi) = self.range;
+        self.color(lo + (hi - lo) * (i as f64 + 0.5) / n as f64)
+    }
+
     /// A horizontal colour bar, `width` × `height` RGBA pixels, low values on the left.
     pub fn colorbar(&self, width: usize, height: usize) -> Vec<u8> {
-        let (lo, hi) = self.range;
-        let row: Vec<[u8; 3]> = (0..width)
-            .map(|i| self.color(lo + (hi - lo) * (i as f64 + 0.5) / width as f64))
-            .collect();
+        let row: Vec<[u8; 3]> = (0..width).map(|i| self.bar_color(i, width)).collect();
         (0..height)
             .flat_map(|_| row.iter().flat_map(|c| [c[0], c[1], c[2], 255]))
             .collect()
@@ -118,9 +121,8 @@ pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8>
             draw_line(&mut rgb, w, h, a, b);
         }
     }
-    let (lo, hi) = scale.range;
     for px in 0..w {
-        let color = scale.color(lo + (hi - lo) * (px as f64 + 0.5) / w as f64);
+        let color = scale.bar_color(px, w);
         let tick = (px * 10) % w < 10 && px > 0;
         for py in h + 2..h + bar {
             let k = 3 * (py * w + px);
