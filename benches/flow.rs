@@ -1,6 +1,7 @@
 //! The flow solver's speed: one time step (three Runge–Kutta stages, each with its pressure solve) on a box with
 //! the boundaries of a takeoff (inflow, outflow, a moving ground, slip sides and top) and the Smagorinsky model,
-//! reported as cell updates per second (cells / time per step). Target: at least 5 million per second on 2 cores.
+//! reported as cell updates per second (cells / time per step). Targets: at least 5 million per second on 2 cores,
+//! and a cost per cell at 256 × 128 × 128 no more than 1.5 times that at 64 × 32 × 32.
 //! And the coupled classic takeoff at the default grid.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -28,7 +29,7 @@ fn takeoff_box(n: [usize; 3]) -> Flow {
 fn step(c: &mut Criterion) {
     let mut group = c.benchmark_group("flow step");
     group.sample_size(10);
-    for n in [[64, 32, 32], [96, 64, 48], [128, 64, 64]] {
+    for n in [[64, 32, 32], [96, 64, 48], [128, 64, 64], [256, 128, 128]] {
         let mut flow = takeoff_box(n);
         let dt = 0.5 * flow.stable_step(0.8);
         group.throughput(Throughput::Elements(flow.grid().cells() as u64));

@@ -1,11 +1,16 @@
-//! The pressure Poisson equation on the cell centres, solved directly: the second-difference operator of each
-//! direction (with its boundary conditions: periodic, zero gradient at a wall, zero pressure at an outflow) is
-//! diagonalized once, so a solve is three transforms, a division by the eigenvalues, and three transforms back.
-//! Each transform is one matrix product over the whole grid (the layout makes every one of them a plain
-//! column-major product, with no transposes), split over the threads.
+//! The pressure Poisson equation on the cell centres, solved directly in O(n log n) per cell, as CaNS does.
+//! Along x and y the second-difference operator with its boundary conditions is diagonalized by a fast
+//! transform: the Hartley transform for periodic ends, the cosine or sine transform of type II (the same condition
+//! at both ends) or of type IV (zero gradient at one end, zero pressure at the other). That leaves, for each pair
+//! of wavenumbers, one tridiagonal system along z, solved by elimination (or, for a periodic z, one more transform
+//! and a division). Every line is independent, so the threads take layers; the result does not depend on their
+//! number.
 
-use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut, SymmetricEigen};
 use rayon::prelude::*;
+use rustdct::rustfft::{Fft, FftPlanner, num_complex::Complex};
+use rustdct::{DctPlanner, TransformType2And3, TransformType4};
+use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// The pressure condition at one end of a direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,68 +28,169 @@ pub enum Ends {
     Bounded(End, End),
 }
 
-/// One direction's operator, diagonalized: L = E diag(λ) Eᵀ.
-struct Diagonalized {
-    vectors: DMatrix<f64>,
-    vectors_t: DMatrix<f64>,
-    values: Vec<f64>,
+/// A fast transform onto the eigenvectors of one direction's second difference.
+enum Kind {
+    /// cas(2π k n / N): its own inverse up to N; computed from a complex FFT.
+    Hartley(Arc<dyn Fft<f64>>),
+    /// Zero gradient at both ends: DCT-II forward, DCT-III back.
+    Cosine(Arc<dyn TransformType2And3<f64>>),
+    /// Zero pressure at both ends: DST-II forward, DST-III back.
+    Sine(Arc<dyn TransformType2And3<f64>>),
+    /// Zero gradient low, zero pressure high: DCT-IV both ways.
+    QuarterCosine(Arc<dyn TransformType4<f64>>),
+    /// Zero pressure low, zero gradient high: DST-IV both ways.
+    QuarterSine(Arc<dyn TransformType4<f64>>),
 }
 
-impl Diagonalized {
-    fn new(n: usize, h: f64, ends: Ends) -> Diagonalized {
-        let mut l = DMatrix::<f64>::zeros(n, n);
+/// One direction's transform and the operator's eigenvalues in its order.
+struct Transform {
+    kind: Kind,
+    values: Vec<f64>,
+    /// Forward then back multiplies by this.
+    norm: f64,
+    /// The scratch it needs, in its own numbers (complex for the Hartley transform, real for the others).
+    scratch: usize,
+}
+
+impl Transform {
+    fn new(n: usize, h: f64, ends: Ends) -> Transform {
         let c = 1.0 / (h * h);
-        for i in 0..n {
-            l[(i, i)] = -2.0 * c;
-            if i > 0 {
-                l[(i, i - 1)] = c;
-            }
-            if i + 1 < n {
-                l[(i, i + 1)] = c;
-            }
-        }
-        match ends {
+        let eigen = |angle: &dyn Fn(usize) -> f64| -> Vec<f64> {
+            (0..n).map(|k| -4.0 * c * angle(k).sin().powi(2)).collect()
+        };
+        let nf = n as f64;
+        let mut dct = DctPlanner::new();
+        let (kind, values) = match ends {
             Ends::Periodic => {
-                // With one cell the cell is its own neighbour both ways: no variation along this direction.
-                l[(0, n - 1)] += c;
-                l[(n - 1, 0)] += c;
+                let fft = FftPlanner::new().plan_fft_forward(n);
+                (Kind::Hartley(fft), eigen(&|k| PI * k as f64 / nf))
             }
-            Ends::Bounded(low, high) => {
-                // The ghost cell mirrors the first cell (p' = 0) or its opposite (p = 0 on the face).
-                let end = |e: End| match e {
-                    End::Neumann => c,
-                    End::Dirichlet => -c,
-                };
-                l[(0, 0)] += end(low);
-                l[(n - 1, n - 1)] += end(high);
-            }
-        }
-        let eig = SymmetricEigen::new(l);
-        Diagonalized {
-            vectors_t: eig.eigenvectors.transpose(),
-            vectors: eig.eigenvectors,
-            values: eig.eigenvalues.iter().copied().collect(),
+            Ends::Bounded(End::Neumann, End::Neumann) => (
+                Kind::Cosine(dct.plan_dct2(n)),
+                eigen(&|k| PI * k as f64 / (2.0 * nf)),
+            ),
+            Ends::Bounded(End::Dirichlet, End::Dirichlet) => (
+                Kind::Sine(dct.plan_dct2(n)),
+                eigen(&|k| PI * (k + 1) as f64 / (2.0 * nf)),
+            ),
+            Ends::Bounded(End::Neumann, End::Dirichlet) => (
+                Kind::QuarterCosine(dct.plan_dct4(n)),
+                eigen(&|k| PI * (2 * k + 1) as f64 / (4.0 * nf)),
+            ),
+            Ends::Bounded(End::Dirichlet, End::Neumann) => (
+                Kind::QuarterSine(dct.plan_dct4(n)),
+                eigen(&|k| PI * (2 * k + 1) as f64 / (4.0 * nf)),
+            ),
+        };
+        let scratch = match &kind {
+            Kind::Hartley(fft) => n + fft.get_inplace_scratch_len(),
+            Kind::Cosine(t) | Kind::Sine(t) => t.get_scratch_len(),
+            Kind::QuarterCosine(t) | Kind::QuarterSine(t) => t.get_scratch_len(),
+        };
+        let norm = match kind {
+            Kind::Hartley(_) => nf,
+            _ => 0.5 * nf,
+        };
+        Transform {
+            kind,
+            values,
+            norm,
+            scratch,
         }
     }
+
+    /// Transforms `line` in place, onto the eigenvectors (`forward`) or back from them.
+    fn apply(&self, line: &mut [f64], forward: bool, scratch: &mut Scratch) {
+        let s = &mut scratch.real;
+        match &self.kind {
+            Kind::Hartley(fft) => {
+                let (buffer, work) = scratch.complex[..self.scratch].split_at_mut(line.len());
+                for (b, &v) in buffer.iter_mut().zip(line.iter()) {
+                    *b = Complex::new(v, 0.0);
+                }
+                fft.process_with_scratch(buffer, &mut work[..fft.get_inplace_scratch_len()]);
+                for (v, b) in line.iter_mut().zip(buffer.iter()) {
+                    *v = b.re - b.im;
+                }
+            }
+            Kind::Cosine(t) if forward => t.process_dct2_with_scratch(line, &mut s[..self.scratch]),
+            Kind::Cosine(t) => t.process_dct3_with_scratch(line, &mut s[..self.scratch]),
+            Kind::Sine(t) if forward => t.process_dst2_with_scratch(line, &mut s[..self.scratch]),
+            Kind::Sine(t) => t.process_dst3_with_scratch(line, &mut s[..self.scratch]),
+            Kind::QuarterCosine(t) => t.process_dct4_with_scratch(line, &mut s[..self.scratch]),
+            Kind::QuarterSine(t) => t.process_dst4_with_scratch(line, &mut s[..self.scratch]),
+        }
+    }
+
+    /// Whether its lowest mode is a constant (eigenvalue zero).
+    fn has_constant_mode(&self) -> bool {
+        matches!(self.kind, Kind::Hartley(_) | Kind::Cosine(_))
+    }
+}
+
+/// A thread's work space: a line and the transforms' scratch.
+#[derive(Clone)]
+struct Scratch {
+    line: Vec<f64>,
+    real: Vec<f64>,
+    complex: Vec<Complex<f64>>,
+}
+
+/// The z direction: a tridiagonal system per wavenumber pair, or one more transform if it is periodic.
+enum Vertical {
+    /// The operator's three diagonals, per cell from the bottom.
+    Tridiagonal {
+        lower: Vec<f64>,
+        diagonal: Vec<f64>,
+        upper: Vec<f64>,
+        /// Zero gradient at both ends: the operator's constant mode is singular.
+        closed: bool,
+    },
+    Transform(Transform),
 }
 
 /// A direct Poisson solver for a grid of `n` cells of size `h`.
 pub struct Poisson {
     n: [usize; 3],
-    axes: [Diagonalized; 3],
+    x: Transform,
+    y: Transform,
+    z: Vertical,
     a: Vec<f64>,
     b: Vec<f64>,
 }
 
-/// Products are split into this many column blocks, for the threads.
-const BLOCKS: usize = 8;
-
 impl Poisson {
     pub fn new(n: [usize; 3], h: f64, ends: [Ends; 3]) -> Poisson {
         let cells = n.iter().product();
+        let z = match ends[2] {
+            Ends::Periodic => Vertical::Transform(Transform::new(n[2], h, ends[2])),
+            Ends::Bounded(low, high) => {
+                let c = 1.0 / (h * h);
+                // The ghost cell mirrors the end cell (p' = 0) or its opposite (p = 0 on the face).
+                let end = |e: End| match e {
+                    End::Neumann => c,
+                    End::Dirichlet => -c,
+                };
+                let mut diagonal = vec![-2.0 * c; n[2]];
+                diagonal[0] += end(low);
+                diagonal[n[2] - 1] += end(high);
+                let mut lower = vec![c; n[2]];
+                lower[0] = 0.0;
+                let mut upper = vec![c; n[2]];
+                upper[n[2] - 1] = 0.0;
+                Vertical::Tridiagonal {
+                    lower,
+                    diagonal,
+                    upper,
+                    closed: low == End::Neumann && high == End::Neumann,
+                }
+            }
+        };
         Poisson {
             n,
-            axes: [0, 1, 2].map(|d| Diagonalized::new(n[d], h, ends[d])),
+            x: Transform::new(n[0], h, ends[0]),
+            y: Transform::new(n[1], h, ends[1]),
+            z,
             a: vec![0.0; cells],
             b: vec![0.0; cells],
         }
@@ -96,87 +202,305 @@ impl Poisson {
     }
 
     /// Solves ∇²p = rhs in place; the solution is then in `solution`. Where the operator is singular (no
-    /// Dirichlet end anywhere), the constant mode is set to zero: the pressure is defined up to a constant and
+    /// Dirichlet end anywhere), the solution's mean is set to zero: the pressure is defined up to a constant and
     /// the right-hand side of a divergence sums to zero.
     pub fn solve(&mut self) {
         let [nx, ny, nz] = self.n;
-        let (ex, ey, ez) = (&self.axes[0], &self.axes[1], &self.axes[2]);
-        // Forward: a ← Exᵀ a (along x), then each z-layer b_k ← a_k Ey (along y), then a ← b Ez (along z).
-        left_multiply(&ex.vectors_t, &self.a, &mut self.b, nx, ny * nz);
-        right_multiply_layers(&self.b, &ey.vectors, &mut self.a, nx, ny, nz);
-        right_multiply_layers(&self.a, &ez.vectors, &mut self.b, nx * ny, nz, 1);
-        let scale = 1e-12
-            * (ex.values.iter().chain(&ey.values).chain(&ez.values))
-                .fold(0.0f64, |m, v| m.max(v.abs()));
-        self.b
+        let (x, y) = (&self.x, &self.y);
+        let work = self.scratch();
+        let scratch = || work.clone();
+        // Along x and y, layer by layer (z fastest below).
+        self.a
             .par_chunks_mut(nx * ny)
-            .enumerate()
-            .for_each(|(k, layer)| {
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let lambda = ex.values[i] + ey.values[j] + ez.values[k];
-                        let v = &mut layer[i + nx * j];
-                        *v = if lambda.abs() > scale {
-                            *v / lambda
-                        } else {
-                            0.0
-                        };
-                    }
-                }
+            .for_each_init(scratch, |s, layer| {
+                rows(layer, nx, x, true, s);
+                columns(layer, nx, y, true, s);
             });
-        // Back: the same products with the transposed eigenvector matrices, in the opposite order.
-        right_multiply_layers(&self.b, &ez.vectors_t, &mut self.a, nx * ny, nz, 1);
-        right_multiply_layers(&self.a, &ey.vectors_t, &mut self.b, nx, ny, nz);
-        left_multiply(&ex.vectors, &self.b, &mut self.a, nx, ny * nz);
+        swap_layers(&self.a, &mut self.b, nx, ny, nz);
+        // Along z, one (nz × nx) block per y-wavenumber.
+        let singular = x.has_constant_mode() && y.has_constant_mode();
+        match &self.z {
+            Vertical::Tridiagonal {
+                lower,
+                diagonal,
+                upper,
+                closed,
+            } => {
+                let work = || (vec![0.0; nz * nx], vec![0.0; nx]);
+                self.b.par_chunks_mut(nz * nx).enumerate().for_each_init(
+                    work,
+                    |(w, shift), (j, block)| {
+                        for (s, lx) in shift.iter_mut().zip(&x.values) {
+                            *s = lx + y.values[j];
+                        }
+                        let pin = j == 0 && singular && *closed;
+                        eliminate(block, w, shift, [lower, diagonal, upper], pin);
+                    },
+                );
+            }
+            Vertical::Transform(z) => {
+                let scale = 1e-12
+                    * (x.values.iter().chain(&y.values).chain(&z.values))
+                        .fold(0.0f64, |m, v| m.max(v.abs()));
+                self.b.par_chunks_mut(nz * nx).enumerate().for_each_init(
+                    scratch,
+                    |s, (j, block)| {
+                        columns(block, nx, z, true, s);
+                        for (k, row) in block.chunks_mut(nx).enumerate() {
+                            for (v, lx) in row.iter_mut().zip(&x.values) {
+                                let lambda = lx + y.values[j] + z.values[k];
+                                *v = if lambda.abs() > scale {
+                                    *v / lambda
+                                } else {
+                                    0.0
+                                };
+                            }
+                        }
+                        columns(block, nx, z, false, s);
+                        let norm = 1.0 / z.norm;
+                        block.iter_mut().for_each(|v| *v *= norm);
+                    },
+                );
+            }
+        }
+        swap_layers_back(&self.b, &mut self.a, nx, ny, nz);
+        let norm = 1.0 / (x.norm * y.norm);
+        self.a
+            .par_chunks_mut(nx * ny)
+            .for_each_init(scratch, |s, layer| {
+                columns(layer, nx, y, false, s);
+                rows(layer, nx, x, false, s);
+                layer.iter_mut().for_each(|v| *v *= norm);
+            });
     }
 
     pub fn solution(&self) -> &[f64] {
         &self.a
     }
-}
 
-/// out = m · a, with a and out column-major (rows × cols), in column blocks over the threads.
-fn left_multiply(m: &DMatrix<f64>, a: &[f64], out: &mut [f64], rows: usize, cols: usize) {
-    let per = cols.div_ceil(BLOCKS).max(1);
-    out.par_chunks_mut(rows * per)
-        .zip(a.par_chunks(rows * per))
-        .for_each(|(o, a)| {
-            let c = a.len() / rows;
-            let av = DMatrixView::from_slice(a, rows, c);
-            let mut ov = DMatrixViewMut::from_slice(o, rows, c);
-            ov.gemm(1.0, m, &av, 0.0);
+    fn scratch(&self) -> Scratch {
+        let transforms = [&self.x, &self.y].into_iter().chain(match &self.z {
+            Vertical::Transform(z) => Some(z),
+            Vertical::Tridiagonal { .. } => None,
         });
-}
-
-/// For each of `layers` consecutive (rows × cols) column-major blocks: out_l = a_l · m (m is cols × cols).
-fn right_multiply_layers(
-    a: &[f64],
-    m: &DMatrix<f64>,
-    out: &mut [f64],
-    rows: usize,
-    cols: usize,
-    layers: usize,
-) {
-    let size = rows * cols;
-    if layers == 1 {
-        // One block: the threads take column blocks of the product (out's columns are contiguous).
-        let per = cols.div_ceil(BLOCKS).max(1);
-        let av = DMatrixView::from_slice(a, rows, cols);
-        out[..size]
-            .par_chunks_mut(rows * per)
-            .enumerate()
-            .for_each(|(block, o)| {
-                let c = o.len() / rows;
-                let mut ov = DMatrixViewMut::from_slice(o, rows, c);
-                ov.gemm(1.0, &av, &m.columns(block * per, c), 0.0);
-            });
-        return;
+        let (mut real, mut complex) = (0, 0);
+        for t in transforms {
+            match t.kind {
+                Kind::Hartley(_) => complex = complex.max(t.scratch),
+                _ => real = real.max(t.scratch),
+            }
+        }
+        Scratch {
+            line: vec![0.0; self.n.iter().copied().max().unwrap_or(0)],
+            real: vec![0.0; real],
+            complex: vec![Complex::default(); complex],
+        }
     }
-    out.par_chunks_mut(size)
-        .zip(a.par_chunks(size))
-        .for_each(|(o, a)| {
-            let av = DMatrixView::from_slice(a, rows, cols);
-            let mut ov = DMatrixViewMut::from_slice(o, rows, cols);
-            ov.gemm(1.0, &av, m, 0.0);
+}
+
+/// Transforms each row (the contiguous lines of `nx` values) of `block`.
+fn rows(block: &mut [f64], nx: usize, t: &Transform, forward: bool, s: &mut Scratch) {
+    for row in block.chunks_mut(nx) {
+        t.apply(row, forward, s);
+    }
+}
+
+/// Transforms each column (stride `nx`) of `block`, through the scratch line.
+fn columns(block: &mut [f64], nx: usize, t: &Transform, forward: bool, s: &mut Scratch) {
+    let m = block.len() / nx;
+    let mut line = std::mem::take(&mut s.line);
+    for i in 0..nx {
+        for (v, row) in line[..m].iter_mut().zip(block.chunks(nx)) {
+            *v = row[i];
+        }
+        t.apply(&mut line[..m], forward, s);
+        for (v, row) in line[..m].iter().zip(block.chunks_mut(nx)) {
+            row[i] = *v;
+        }
+    }
+    s.line = line;
+}
+
+/// From x-y layers (x fastest, then y, then z) to x-z blocks (x fastest, then z, then y).
+fn swap_layers(a: &[f64], b: &mut [f64], nx: usize, ny: usize, nz: usize) {
+    b.par_chunks_mut(nz * nx)
+        .enumerate()
+        .for_each(|(j, block)| {
+            for (k, row) in block.chunks_mut(nx).enumerate() {
+                let from = (k * ny + j) * nx;
+                row.copy_from_slice(&a[from..from + nx]);
+            }
         });
+}
+
+/// From x-z blocks back to x-y layers.
+fn swap_layers_back(b: &[f64], a: &mut [f64], nx: usize, ny: usize, nz: usize) {
+    a.par_chunks_mut(ny * nx)
+        .enumerate()
+        .for_each(|(k, layer)| {
+            for (j, row) in layer.chunks_mut(nx).enumerate() {
+                let from = (j * nz + k) * nx;
+                row.copy_from_slice(&b[from..from + nx]);
+            }
+        });
+}
+
+/// Solves, for each column i of `block` (nz rows of nx), the tridiagonal system (L + shift_i) p = rhs in place by
+/// Thomas elimination, all columns at once so that the inner loops run along the rows. `w` keeps the eliminated
+/// upper diagonal.
+///
+/// `pin`: column 0 is the constant mode of a closed box. Its last equation is the sum of the others, so its
+/// elimination ends in 0/0: its top value is pinned to zero instead, and its mean removed after, which sets the
+/// mean of the whole solution to zero.
+fn eliminate(
+    block: &mut [f64],
+    w: &mut [f64],
+    shift: &[f64],
+    [lower, diagonal, upper]: [&[f64]; 3],
+    pin: bool,
+) {
+    let nx = shift.len();
+    let nz = diagonal.len();
+    for i in 0..nx {
+        let inv = 1.0 / (diagonal[0] + shift[i]);
+        w[i] = upper[0] * inv;
+        block[i] *= inv;
+    }
+    for k in 1..nz {
+        let (done, rest) = block.split_at_mut(k * nx);
+        let (previous, row) = (&done[(k - 1) * nx..], &mut rest[..nx]);
+        let (w_done, w_rest) = w.split_at_mut(k * nx);
+        let (w_previous, w_row) = (&w_done[(k - 1) * nx..], &mut w_rest[..nx]);
+        for i in 0..nx {
+            let inv = 1.0 / (diagonal[k] + shift[i] - lower[k] * w_previous[i]);
+            w_row[i] = upper[k] * inv;
+            row[i] = (row[i] - lower[k] * previous[i]) * inv;
+        }
+    }
+    if pin {
+        block[(nz - 1) * nx] = 0.0;
+    }
+    // Back substitution, p_k ← p_k − w_k p_{k+1}, from the top down.
+    for k in (0..nz - 1).rev() {
+        let (row, above) = block[k * nx..].split_at_mut(nx);
+        for i in 0..nx {
+            row[i] -= w[k * nx + i] * above[i];
+        }
+    }
+    if pin {
+        let mean = (0..nz).map(|k| block[k * nx]).sum::<f64>() / nz as f64;
+        for k in 0..nz {
+            block[k * nx] -= mean;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The discrete operator with the ends' ghost cells, applied to p (x fastest).
+    fn laplacian(p: &[f64], n: [usize; 3], h: f64, ends: [Ends; 3]) -> Vec<f64> {
+        let index = |i: usize, j: usize, k: usize| i + n[0] * (j + n[1] * k);
+        let mut out = vec![0.0; p.len()];
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let at = [i, j, k];
+                    let centre = p[index(i, j, k)];
+                    let mut sum = 0.0;
+                    for d in 0..3 {
+                        let neighbour = |step: isize| -> f64 {
+                            let m = at[d] as isize + step;
+                            let mut q = at;
+                            if m >= 0 && (m as usize) < n[d] {
+                                q[d] = m as usize;
+                                return p[index(q[0], q[1], q[2])];
+                            }
+                            match ends[d] {
+                                Ends::Periodic => {
+                                    q[d] = m.rem_euclid(n[d] as isize) as usize;
+                                    p[index(q[0], q[1], q[2])]
+                                }
+                                Ends::Bounded(low, high) => match if m < 0 { low } else { high } {
+                                    End::Neumann => centre,
+                                    End::Dirichlet => -centre,
+                                },
+                            }
+                        };
+                        sum += neighbour(-1) + neighbour(1) - 2.0 * centre;
+                    }
+                    out[index(i, j, k)] = sum / (h * h);
+                }
+            }
+        }
+        out
+    }
+
+    /// Every combination of ends, on a box with a different odd or even size each way: the solution satisfies the
+    /// discrete equation to round-off, and has zero mean where the operator is singular.
+    #[test]
+    fn solves_the_discrete_equation_for_every_kind_of_end() {
+        use End::{Dirichlet as D, Neumann as N};
+        let kinds = [
+            Ends::Periodic,
+            Ends::Bounded(N, N),
+            Ends::Bounded(D, D),
+            Ends::Bounded(N, D),
+            Ends::Bounded(D, N),
+        ];
+        let n = [6, 5, 7];
+        let h = 0.3;
+        for &ex in &kinds {
+            for &ey in &kinds {
+                for &ez in &kinds {
+                    let ends = [ex, ey, ez];
+                    let cells = n.iter().product::<usize>();
+                    let mut rhs: Vec<f64> = (0..cells)
+                        .map(|m| ((m * 7919) % 101) as f64 / 50.0 - 1.0)
+                        .collect();
+                    let singular = ends
+                        .iter()
+                        .all(|e| matches!(e, Ends::Periodic | Ends::Bounded(N, N)));
+                    if singular {
+                        let mean = rhs.iter().sum::<f64>() / cells as f64;
+                        rhs.iter_mut().for_each(|v| *v -= mean);
+                    }
+                    let mut poisson = Poisson::new(n, h, ends);
+                    poisson.rhs_mut().copy_from_slice(&rhs);
+                    poisson.solve();
+                    let p = poisson.solution().to_vec();
+                    let residual = laplacian(&p, n, h, ends)
+                        .iter()
+                        .zip(&rhs)
+                        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                    assert!(residual < 1e-10, "{ends:?}: residual {residual:e}");
+                    if singular {
+                        let mean = p.iter().sum::<f64>() / cells as f64;
+                        assert!(mean.abs() < 1e-12, "{ends:?}: mean {mean:e}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// A box one cell thick along a periodic direction (a two-dimensional flow) solves as the plane.
+    #[test]
+    fn one_periodic_cell_is_a_plane() {
+        let ends = [
+            Ends::Bounded(End::Neumann, End::Neumann),
+            Ends::Bounded(End::Neumann, End::Dirichlet),
+            Ends::Periodic,
+        ];
+        let n = [8, 6, 1];
+        let rhs: Vec<f64> = (0..48).map(|m| (m as f64 * 0.37).sin()).collect();
+        let mut poisson = Poisson::new(n, 0.1, ends);
+        poisson.rhs_mut().copy_from_slice(&rhs);
+        poisson.solve();
+        let residual = laplacian(poisson.solution(), n, 0.1, ends)
+            .iter()
+            .zip(&rhs)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(residual < 1e-10, "residual {residual:e}");
+    }
 }

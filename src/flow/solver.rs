@@ -50,10 +50,8 @@ impl std::fmt::Debug for Flow {
     }
 }
 
-/// Most cells of a box, and most along one direction (the pressure solve keeps a dense n × n eigenvector
-/// matrix per direction).
+/// Most cells of a box.
 pub const MAX_CELLS: usize = 1 << 24;
-pub const MAX_CELLS_ALONG: usize = 1024;
 /// Memory a cell takes: fourteen arrays of f64 (velocity, force, right-hand sides and their previous stage, the
 /// pressure, the eddy viscosity) and the pressure solve's two work arrays [bytes].
 const BYTES_PER_CELL: usize = 16 * 8;
@@ -67,14 +65,13 @@ impl Flow {
             .iter()
             .try_fold(1usize, |c, &n| c.checked_mul(n))
             .unwrap_or(usize::MAX);
-        let longest = grid.n.iter().copied().max().unwrap_or(0);
-        if cells <= MAX_CELLS && longest <= MAX_CELLS_ALONG {
+        if cells <= MAX_CELLS {
             return Ok(());
         }
         let gib = |c: usize| c as f64 * BYTES_PER_CELL as f64 / (1u64 << 30) as f64;
         Err(format!(
             "the flow's box would have {} × {} × {} = {cells} cells (about {:.1} GiB); the solver takes at most \
-             {MAX_CELLS} cells ({:.1} GiB) and {MAX_CELLS_ALONG} along a direction",
+             {MAX_CELLS} cells ({:.1} GiB)",
             grid.n[0],
             grid.n[1],
             grid.n[2],
