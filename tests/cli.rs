@@ -745,5 +745,13 @@ fn rotor_with_the_flow_solver_carries_the_bet_thrust_and_writes_its_fields() {
         assert!(std::fs::metadata(dir.join(png)).unwrap().len() > 100);
     }
     assert_bad_input(&run(&["--fields", fields]), &["--fields", "cfd"]);
+    // A study's [flow] table sets the held rotor's grid, as it does a flight's.
+    let coarse = coarse_flow_study(&dir, "");
+    let mut args = hover.to_vec();
+    args[2] = coarse.to_str().unwrap();
+    let on_coarse = json(gyrolab(&[&args[..], &["--fidelity", "cfd"]].concat()));
+    let radius = 4.3;
+    let cell = on_coarse["flow"]["cell_size_m"].as_f64().unwrap();
+    assert!((cell - radius / 3.0).abs() < 1e-12, "cell {cell} m");
     std::fs::remove_dir_all(dir).unwrap();
 }

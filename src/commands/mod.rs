@@ -26,6 +26,7 @@ use crate::model::Aircraft;
 use crate::output::{FieldWriter, ResultSet};
 use crate::preset::{Preset, load_any, load_study};
 use crate::study::{Conditions, Evaluation, Executor, Fidelity, FlightId, Study, check_times};
+use crate::vbm::FlowSettings;
 use crate::viz::{Recording, Target};
 use cli::{Command, ConditionArgs, ExecutorArgs, Record, RunArgs};
 use signals::Signals;
@@ -204,12 +205,16 @@ impl RunArgs {
 }
 
 /// The aircraft of a preset (an aircraft preset, or a study's) in the air of its conditions with the
-/// `--condition` overrides (`trim` and `rotor`).
-fn aircraft_with_conditions(preset: &Path, overrides: &[(String, String)]) -> Result<Aircraft> {
+/// `--condition` overrides (`trim` and `rotor`), and the flow settings it gives (a study's `[flow]` table, else
+/// the defaults).
+fn aircraft_with_conditions(
+    preset: &Path,
+    overrides: &[(String, String)],
+) -> Result<(Aircraft, FlowSettings)> {
     match load_any(preset)? {
         Preset::Study(mut study) => {
             study.set_conditions(overrides)?;
-            Ok(study.aircraft)
+            Ok((study.aircraft, study.flow))
         }
         Preset::Aircraft(aircraft) => {
             let mut conditions = Conditions::default();
@@ -218,11 +223,12 @@ fn aircraft_with_conditions(preset: &Path, overrides: &[(String, String)]) -> Re
                     .set(key, value)
                     .map_err(|e| Error::input(format!("--condition {key}={value}: {e}")))?;
             }
-            Ok(if conditions.is_sea_level_standard() {
+            let aircraft = if conditions.is_sea_level_standard() {
                 *aircraft
             } else {
                 aircraft.with_air(conditions.air())
-            })
+            };
+            Ok((aircraft, FlowSettings::default()))
         }
     }
 }

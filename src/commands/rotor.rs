@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::model::rotor::RotorCondition;
 use crate::output::{ResultSet, write_rotor_fields};
 use crate::study::Fidelity;
-use crate::vbm::{FlowSettings, HeldRotor};
+use crate::vbm::HeldRotor;
 use serde_json::{Value, json};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -61,7 +61,7 @@ fn rotor(
             return Err(Error::input(format!("{flag} {v}: outside [{lo}, {hi}]")));
         }
     }
-    let ac = aircraft_with_conditions(preset, conditions)?;
+    let (ac, settings) = aircraft_with_conditions(preset, conditions)?;
     let cond = RotorCondition {
         omega: q.rpm * PI / 30.0,
         collective: q.collective_deg.to_radians(),
@@ -73,7 +73,6 @@ fn rotor(
     let (l, flow) = match fidelity {
         Fidelity::Bet => (bet, Value::Null),
         Fidelity::Cfd => {
-            let settings = FlowSettings::default();
             let mut case =
                 HeldRotor::new(&ac.rotor, &ac.air, &cond, &settings).map_err(Error::input)?;
             let crossing = case.crossing_time(induced);

@@ -17,7 +17,7 @@ pub fn run(
     conditions: &[(String, String)],
     signals: &Signals,
 ) -> Result<()> {
-    let ac = aircraft_with_conditions(preset, conditions)?;
+    let (ac, _) = aircraft_with_conditions(preset, conditions)?;
     let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
     let set = ResultSet::open(out, "trim", &["trim.csv"])?;
     let speeds: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();

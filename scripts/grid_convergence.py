@@ -1,0 +1,188 @@
+#!/usr/bin/env python3
+"""Grid convergence of the flow fidelity (Roache's grid convergence index, as ASME V&V 20 and Celik et al. 2008
+give it), from the program's own output.
+
+On three or more grids (cells per rotor radius, each refinement ratio at least 1.3) it flies both takeoffs, at
+their start procedure and at the BET optimum, in the flow, and holds the rotor in hover and in autorotation. For
+each quantity on the three finest grids: the observed order p, the Richardson-extrapolated value and the fine
+grid's GCI (safety factor 1.25); where the differences change sign the convergence is oscillatory and no order is
+claimed.
+
+    python3 scripts/grid_convergence.py BINARY OUT [--grids 6,8,11] [--figure PNG]
+
+OUT gets one folder per flight and rotor case, and grid_convergence.json with every value.
+"""
+import argparse
+import json
+import math
+import pathlib
+import re
+import subprocess
+
+REPO = pathlib.Path(__file__).resolve().parent.parent
+PRESETS = {"classic": REPO / "presets/classic.toml", "jump": REPO / "presets/jump.toml"}
+# The rotor cases: hover out of ground effect, and the autorotation of the flow validation tests.
+HOVER = dict(rpm=400, collective=4, shaft=0, airspeed=0, height=30)
+AUTOROTATION = dict(collective=2, shaft=8, airspeed=25, height=1000)
+
+
+def preset_on_grid(preset, cells, out):
+    """A copy of `preset` with its aircraft path made absolute and a [flow] table of `cells` per radius."""
+    text = preset.read_text()
+    if re.search(r"^\[flow\]", text, re.M):
+        raise SystemExit(f"{preset} has its own [flow] table")
+    text = re.sub(r'^aircraft = "(.*)"', lambda m: f'aircraft = "{(preset.parent / m.group(1)).resolve()}"',
+                  text, count=1, flags=re.M)
+    path = out / f"{preset.stem}_{cells}.toml"
+    path.write_text(text + f"\n[flow]\ncells_per_radius = {cells}\n")
+    return path
+
+
+def run(cmd):
+    return subprocess.run([str(c) for c in cmd], check=True, capture_output=True, text=True).stdout
+
+
+def bet_optimum(binary, preset, out):
+    run([binary, "--headless", "optimize", preset, "--out", out])
+    result = json.loads((out / "result.json").read_text())
+    return dict(result["optimized"]["params"])
+
+
+def flight(binary, preset, params, out):
+    cmd = [binary, "--headless", "simulate", preset, "--fidelity", "cfd", "--out", out]
+    for k, v in params.items():
+        cmd += ["--set", f"{k}={v!r}"]
+    run(cmd)
+    return json.loads((out / "summary.json").read_text())["objective_m"]
+
+
+def rotor(binary, preset, fidelity, **condition):
+    cmd = [binary, "--headless", "rotor", preset, "--fidelity", fidelity]
+    for k, v in condition.items():
+        cmd += [f"--{k}", v]
+    return json.loads(run(cmd))
+
+
+def autorotation_rpm(binary, preset, fidelity, guess=None):
+    """The rotor speed where the torque vanishes: bisection for the BET, a secant through two flow runs at ±4 %
+    of the BET's speed (the torque is close to linear there)."""
+    torque = lambda rpm: rotor(binary, preset, fidelity, rpm=rpm, **AUTOROTATION)["torque_nm"]
+    if fidelity == "bet":
+        lo, hi = 150.0, 700.0
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if torque(mid) > 0 else (lo, mid)
+        return 0.5 * (lo + hi)
+    a, b = 0.96 * guess, 1.04 * guess
+    qa, qb = torque(a), torque(b)
+    return a - qa * (b - a) / (qb - qa)
+
+
+def gci(values, cells):
+    """Roache's GCI on the three finest grids (values and cells per radius, coarse to fine)."""
+    (f3, f2, f1), (n3, n2, n1) = values[-3:], cells[-3:]
+    r21, r32 = n1 / n2, n2 / n3
+    e21, e32 = f2 - f1, f3 - f2
+    out = {"fine": f1, "ratios": [r32, r21]}
+    if e21 == 0 or e32 == 0 or e32 / e21 < 0:
+        out["convergence"] = "oscillatory" if e21 * e32 < 0 else "exact"
+        out["spread"] = max(values[-3:]) - min(values[-3:])
+        return out
+    s = 1.0
+    p = 2.0
+    for _ in range(100):
+        q = math.log((r21**p - s) / (r32**p - s))
+        p = abs(math.log(abs(e32 / e21)) + q) / math.log(r21)
+    extrapolated = (r21**p * f1 - f2) / (r21**p - 1)
+    relative = abs((f1 - f2) / f1)
+    out.update(convergence="monotone", order=p, extrapolated=extrapolated,
+               gci_fine=1.25 * relative / (r21**p - 1), error_fine=f1 - extrapolated)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("binary", type=pathlib.Path)
+    p.add_argument("out", type=pathlib.Path)
+    p.add_argument("--grids", default="6,8,11", help="cells per rotor radius, coarse to fine")
+    p.add_argument("--figure", type=pathlib.Path)
+    a = p.parse_args()
+    binary = a.binary.resolve()
+    cells = [int(c) for c in a.grids.split(",")]
+    if len(cells) < 3 or any(f / c < 1.3 for c, f in zip(cells, cells[1:])):
+        raise SystemExit("three or more grids, each at least 1.3 times finer than the one before")
+    a.out.mkdir(parents=True, exist_ok=True)
+    quantities = {}
+    for name, preset in PRESETS.items():
+        optimum = bet_optimum(binary, preset, a.out / f"{name}_bet_optimum")
+        for label, params in [("start", {}), ("BET optimum", optimum)]:
+            key = f"{name} H(X), {label}"
+            quantities[key] = []
+            for n in cells:
+                grid_preset = preset_on_grid(preset, n, a.out)
+                tag = "start" if label == "start" else "optimum"
+                h = flight(binary, grid_preset, params, a.out / f"{name}_{tag}_{n}")
+                quantities[key].append(h)
+                print(f"{key}, {n} cells/R: {h:.4f} m", flush=True)
+    classic = PRESETS["classic"]
+    bet_hover = rotor(binary, classic, "bet", **HOVER)["thrust_n"]
+    bet_auto = autorotation_rpm(binary, classic, "bet")
+    quantities["hover thrust [N]"] = []
+    quantities["autorotation rotor speed [rpm]"] = []
+    for n in cells:
+        grid_preset = preset_on_grid(classic, n, a.out)
+        thrust = rotor(binary, grid_preset, "cfd", **HOVER)["thrust_n"]
+        rpm = autorotation_rpm(binary, grid_preset, "cfd", bet_auto)
+        quantities["hover thrust [N]"].append(thrust)
+        quantities["autorotation rotor speed [rpm]"].append(rpm)
+        print(f"rotor, {n} cells/R: hover thrust {thrust:.1f} N, autorotation {rpm:.2f} rpm", flush=True)
+    report = {
+        "cells_per_radius": cells,
+        "bet": {"hover thrust [N]": bet_hover, "autorotation rotor speed [rpm]": bet_auto},
+        "quantities": {k: {"values": v, **gci(v, cells)} for k, v in quantities.items()},
+    }
+    (a.out / "grid_convergence.json").write_text(json.dumps(report, indent=2))
+    print()
+    print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | order | extrapolated | GCI (fine) |")
+    print("|---|" + "---|" * (len(cells) + 3))
+    for k, q in report["quantities"].items():
+        vals = " | ".join(f"{v:.4g}" for v in q["values"])
+        if q["convergence"] == "monotone":
+            tail = f"{q['order']:.2f} | {q['extrapolated']:.4g} | {100 * q['gci_fine']:.1f} %"
+        else:
+            tail = f"{q['convergence']} (spread {q['spread']:.3g}) | | "
+        print(f"| {k} | {vals} | {tail} |")
+    if a.figure:
+        plot(report, a.figure)
+
+
+def plot(report, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cells = report["cells_per_radius"]
+    qs = report["quantities"]
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    for ax, (k, q) in zip(axes.flat, qs.items()):
+        h = [1 / n for n in cells]
+        ax.plot(h, q["values"], "o-", label="flow")
+        if q["convergence"] == "monotone":
+            ax.plot([0], [q["extrapolated"]], "k*", ms=10, label=f"Richardson (p = {q['order']:.2f})")
+        for name, v in report["bet"].items():
+            if name == k:
+                ax.axhline(v, color="gray", ls="--", label="BET")
+        ax.set_xlim(left=0)
+        ax.set_xlabel("cell size / rotor radius")
+        ax.set_title(k, fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    for ax in axes.flat[len(qs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+if __name__ == "__main__":
+    main()
