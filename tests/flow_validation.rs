@@ -32,9 +32,9 @@ fn plane(n: usize, length: f64) -> Grid {
     }
 }
 
-#[test]
-fn taylor_green_vortex_decays_at_the_exact_rate() {
-    let (n, nu) = (32, 0.05);
+/// The 2-D Taylor–Green vortex u = cos x sin y, v = −sin x cos y on an n² periodic box of side 2π, run to `end`:
+/// the flow, its energy's decay rate, and the energy's history against the exact decay e^{−4νt}.
+fn taylor_green(n: usize, nu: f64, end: f64) -> (Flow, f64, Vec<String>) {
     let grid = plane(n, 2.0 * PI);
     let periodic = [Boundary::Periodic; 2];
     let mut flow = Flow::new(grid, Boundaries([periodic; 3]), nu).unwrap();
@@ -42,7 +42,6 @@ fn taylor_green_vortex_decays_at_the_exact_rate() {
     flow.set_velocity(1, |x| -x[0].sin() * x[1].cos());
     let e0 = flow.kinetic_energy();
     let dt = 0.5 * flow.stable_step(0.5);
-    let end = 2.0;
     let mut history = vec![format!("0,1,1")];
     while flow.time() < end - 1e-12 {
         flow.step(dt.min(end - flow.time())).unwrap();
@@ -53,8 +52,28 @@ fn taylor_green_vortex_decays_at_the_exact_rate() {
             (-4.0 * nu * t).exp()
         ));
     }
-    record("taylor_green", "t,energy_ratio,exact", history);
     let rate = -(flow.kinetic_energy() / e0).ln() / flow.time();
+    (flow, rate, history)
+}
+
+/// The decay rate's error on 8², 16² and 32² cells falls at second order (the observed order within 0.1 of 2).
+#[test]
+fn taylor_green_decay_converges_at_second_order() {
+    let nu = 0.05;
+    let errors = [8, 16, 32].map(|n| (taylor_green(n, nu, 0.5).1 / (4.0 * nu) - 1.0).abs());
+    eprintln!("Taylor-Green decay rate, 8², 16², 32²: relative errors {errors:?}");
+    for pair in errors.windows(2) {
+        let order = (pair[0] / pair[1]).log2();
+        assert!((order - 2.0).abs() < 0.1, "errors {errors:?}: order {order}");
+    }
+}
+
+#[test]
+fn taylor_green_vortex_decays_at_the_exact_rate() {
+    let (n, nu) = (32, 0.05);
+    let (flow, rate, history) = taylor_green(n, nu, 2.0);
+    let grid = *flow.grid();
+    record("taylor_green", "t,energy_ratio,exact", history);
     let exact = 4.0 * nu;
     eprintln!(
         "Taylor-Green, {n}²: energy decay rate {rate:.6} against 4ν = {exact:.6} ({:+.3} %)",

@@ -484,6 +484,48 @@ mod tests {
         }
     }
 
+    /// Against a smooth exact solution (zero gradient at both ends of x and z, zero at the top of y), the error
+    /// falls at the scheme's second order: the observed order between 8, 16 and 32 cells along each direction
+    /// lies within 0.1 of 2. The z direction is the tridiagonal elimination, x and y the fast transforms.
+    #[test]
+    fn converges_at_second_order_to_a_smooth_solution() {
+        let ends = [
+            Ends::Bounded(End::Neumann, End::Neumann),
+            Ends::Bounded(End::Neumann, End::Dirichlet),
+            Ends::Bounded(End::Neumann, End::Neumann),
+        ];
+        let length = [2.0, 1.0, 1.5];
+        let k = [PI / length[0], 0.5 * PI / length[1], 2.0 * PI / length[2]];
+        let exact = |x: [f64; 3]| (k[0] * x[0]).cos() * (k[1] * x[1]).cos() * (k[2] * x[2]).cos();
+        let laplacian = -(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
+        let error = |m: usize| {
+            // Cubic cells: the box's sides are 4, 2 and 3 times m/2 cells.
+            let h = length[1] / m as f64;
+            let n = length.map(|l| (l / h).round() as usize);
+            let centre = |i: usize, j: usize, k: usize| {
+                [i, j, k].map(|c| (c as f64 + 0.5) * h)
+            };
+            let mut poisson = Poisson::new(n, h, ends);
+            let cells = (0..n[2])
+                .flat_map(|k| (0..n[1]).flat_map(move |j| (0..n[0]).map(move |i| (i, j, k))));
+            for (v, (i, j, k)) in poisson.rhs_mut().iter_mut().zip(cells.clone()) {
+                *v = laplacian * exact(centre(i, j, k));
+            }
+            poisson.solve();
+            poisson
+                .solution()
+                .iter()
+                .zip(cells)
+                .fold(0.0f64, |m, (p, (i, j, k))| m.max((p - exact(centre(i, j, k))).abs()))
+        };
+        let errors = [8, 16, 32].map(error);
+        eprintln!("Poisson, 8, 16, 32 cells per unit: largest errors {errors:?}");
+        for pair in errors.windows(2) {
+            let order = (pair[0] / pair[1]).log2();
+            assert!((order - 2.0).abs() < 0.1, "errors {errors:?}: order {order}");
+        }
+    }
+
     /// A box one cell thick along a periodic direction (a two-dimensional flow) solves as the plane.
     #[test]
     fn one_periodic_cell_is_a_plane() {
