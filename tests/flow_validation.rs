@@ -64,7 +64,10 @@ fn taylor_green_decay_converges_at_second_order() {
     eprintln!("Taylor-Green decay rate, 8², 16², 32²: relative errors {errors:?}");
     for pair in errors.windows(2) {
         let order = (pair[0] / pair[1]).log2();
-        assert!((order - 2.0).abs() < 0.1, "errors {errors:?}: order {order}");
+        assert!(
+            (order - 2.0).abs() < 0.1,
+            "errors {errors:?}: order {order}"
+        );
     }
 }
 

@@ -379,9 +379,10 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     h.get_by_label("Simulate").click();
     // The window keeps drawing while the coupled flight runs, and shows how far it has got.
     wait_for(&mut h, "the coupled flight to get going", |w| {
-        w.job
-            .as_ref()
-            .is_some_and(|j| j.progress.distance_m > 10.0 && j.progress.flow.len() == 2)
+        w.job.as_ref().is_some_and(|j| {
+            j.progress.distance_m > 10.0
+                && j.progress.flow.as_ref().is_some_and(|(_, p)| p.len() == 2)
+        })
     });
     // The results view shows the flow as the flight goes.
     h.get_by_label("Results").click();
@@ -404,15 +405,21 @@ fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
     else {
         panic!("no result: {:?}", h.state().error);
     };
-    assert_eq!(
-        flow.len(),
-        2,
-        "the flow's last planes are kept with the result"
+    assert!(
+        flow.len() >= 2 && flow.iter().all(|(_, planes)| planes.len() == 2),
+        "the flow's planes over the flight are kept with the result"
     );
     let heading = format!(
         "Simulation (CFD): H(200 m) = {:.3} m",
         evaluation.objective_m
     );
+    let second = flow[1].0;
+    // The results show the planes at the playback's time: the last sent at or before it.
+    h.state_mut().playback.t = second + 0.01;
+    h.run_ok();
+    h.get_by_label(&format!(
+        "Speed in the flow at t = {second:.1} s, the aircraft in white (click to enlarge)"
+    ));
     h.get_by_label(&heading);
     // The flight is kept with its flow over time, which the playback draws behind the aircraft.
     let kept = h.state().results.flights.last().unwrap();
@@ -784,13 +791,13 @@ fn no_two_lines_of_a_plot_share_colour_and_style() {
         study: study.clone(),
         evaluation: evaluation.clone(),
         fidelity: Fidelity::Bet,
-        flow: Vec::new(),
+        flow: Default::default(),
     };
     let flight = |name: &str, evaluation: &gyrolab::study::Evaluation| Flight {
         name: name.into(),
         study: study.clone(),
         evaluation: evaluation.clone(),
-        flow: Vec::new(),
+        flow: Default::default(),
     };
     let (a, b) = (flight("A", &evaluation), flight("B", &second));
     let mut all: Vec<Figure> = figures(&simulation);

@@ -3,6 +3,18 @@
 use crate::flow::{Plane, PlaneField};
 use crate::viz::colormap::{FLOW_SPEED, FieldScale};
 
+/// The flow's planes at each flight time the flow sent them (a flight flown in it).
+pub type FlowHistory = Vec<(f64, Vec<PlaneField>)>;
+
+/// The planes shown at flight time `t`: the last sent at or before it, else the first.
+pub fn planes_at(history: &[(f64, Vec<PlaneField>)], t: f64) -> Option<&(f64, Vec<PlaneField>)> {
+    history
+        .iter()
+        .rev()
+        .find(|(at, _)| *at <= t + 1e-9)
+        .or(history.first())
+}
+
 /// The flow's planes as textures, made again only when the planes change; clicked, they open large in a window
 /// of their own that resizes (and so zooms) them.
 #[derive(Default)]
@@ -13,8 +25,9 @@ pub struct FlowPictures {
 }
 
 impl FlowPictures {
-    /// The pictures side by side, as large as fits the width and `height` [points].
-    pub fn ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField], height: f32) {
+    /// The pictures of the planes at flight time `t` side by side, as large as fits the width and `height`
+    /// [points].
+    pub fn ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField], t: f64, height: f32) {
         if planes.is_empty() {
             return;
         }
@@ -33,12 +46,15 @@ impl FlowPictures {
                 .collect();
             self.shown = planes.to_vec();
         }
-        ui.strong("Speed in the flow, the aircraft in white (click to enlarge)");
+        ui.strong(format!(
+            "Speed in the flow at t = {t:.1} s, the aircraft in white (click to enlarge)"
+        ));
         if pictures(ui, planes, &self.textures, height) {
             self.enlarged = true;
         }
         let mut open = self.enlarged;
-        egui::Window::new("Speed in the flow")
+        egui::Window::new(format!("Speed in the flow at t = {t:.1} s"))
+            .id(egui::Id::unique("flow pictures enlarged"))
             .open(&mut open)
             .resizable(true)
             .default_size([960.0, 640.0])

@@ -1,8 +1,9 @@
 //! Simulate and Optimize on a background thread: the study's run events become updates on a channel that the
 //! window reads each frame, so the window never waits for the physics; Stop raises the optimizer's cancel flag.
 
+use super::flow_pictures::FlowHistory;
 use crate::error::panic_message;
-use crate::flow::{Plane, PlaneField};
+use crate::flow::PlaneField;
 use crate::optim::{Event, IterationRecord};
 use crate::output::{FileJournal, JOURNAL};
 use crate::sim::{Sample, Trajectory};
@@ -61,10 +62,11 @@ pub struct Progress {
     pub iterations: Vec<IterationRecord>,
     /// The optimization's stage under way.
     pub stage: Option<Stage>,
-    /// The newest planes of the flow, for a flight flown in it.
-    pub flow: Vec<PlaneField>,
-    /// The symmetry plane at each flight time the flow sent it, for the playback (a simulation in the flow).
-    pub flow_history: Vec<(f64, PlaneField)>,
+    /// The newest planes of the flow and their flight time, for a flight flown in it.
+    pub flow: Option<(f64, Vec<PlaneField>)>,
+    /// The planes at each flight time the flow sent them, for the playback and the results (a simulation in
+    /// the flow).
+    pub flow_history: FlowHistory,
     /// The simulation under way so far, a sample every `LIVE_SPACING_S` (the playback follows it).
     pub live: Option<Trajectory>,
     /// How each flight of the optimizer's batch under way stands (queued on a cluster, running, done).
@@ -198,12 +200,10 @@ impl Job {
                     live.samples.push(*sample);
                 }
                 Ok(Update::FlowPlanes(t, planes)) => {
-                    if self.kind == Kind::Simulate
-                        && let Some(side) = planes.iter().find(|p| p.plane == Plane::Symmetry)
-                    {
-                        self.progress.flow_history.push((t, side.clone()));
+                    if self.kind == Kind::Simulate {
+                        self.progress.flow_history.push((t, planes.clone()));
                     }
-                    self.progress.flow = planes;
+                    self.progress.flow = Some((t, planes));
                 }
                 Ok(Update::Stage {
                     fidelity,

@@ -1,7 +1,7 @@
 //! What the runs produced: the flights kept for comparison, the latest simulation or optimization with its
 //! plots and table, and the export of the results. The comparison of two flights is in [`super::compare`].
 
-use super::flow_pictures::FlowPictures;
+use super::flow_pictures::{FlowHistory, FlowPictures, planes_at};
 use super::plots::{
     self, COLLECTIVE, Figure, GEAR_REACTION, HEIGHT, OBJECTIVE, PATH, PROPELLER_THRUST,
     ROTOR_SPEED, ROTOR_THRUST, Role, SHAFT_TILT, Series,
@@ -25,8 +25,8 @@ pub struct Flight {
     pub name: String,
     pub study: Arc<Study>,
     pub evaluation: Evaluation,
-    /// The flow's symmetry plane over the flight (a simulation in the flow), for the playback.
-    pub flow: Vec<(f64, PlaneField)>,
+    /// The flow's planes over the flight (a simulation in the flow), for the playback.
+    pub flow: Arc<FlowHistory>,
 }
 
 /// The latest finished run.
@@ -35,8 +35,8 @@ pub enum Latest {
         study: Arc<Study>,
         evaluation: Evaluation,
         fidelity: Fidelity,
-        /// The flow's last planes, for a flight flown in it.
-        flow: Vec<PlaneField>,
+        /// The flow's planes over the flight, for a flight flown in it.
+        flow: Arc<FlowHistory>,
     },
     Optimization {
         study: Arc<Study>,
@@ -57,19 +57,18 @@ pub struct Results {
 }
 
 impl Results {
-    /// A simulation: `flow` is the flow's last planes, `history` its symmetry plane over the flight (both
-    /// empty for a BET flight).
+    /// A simulation: `flow` is the flow's planes over the flight (empty for a BET flight).
     pub fn add_simulation(
         &mut self,
         study: Arc<Study>,
         evaluation: Evaluation,
         fidelity: Fidelity,
-        flow: Vec<PlaneField>,
-        history: Vec<(f64, PlaneField)>,
+        flow: FlowHistory,
     ) {
         self.runs += 1;
         let name = format!("simulation {} ({})", self.runs, fidelity.name());
-        self.keep(name, &study, evaluation.clone(), history);
+        let flow = Arc::new(flow);
+        self.keep(name, &study, evaluation.clone(), flow.clone());
         let last = self.flights.len() - 1;
         self.compare = (last.saturating_sub(1), last);
         self.latest = Some(Latest::Simulation {
@@ -89,7 +88,7 @@ impl Results {
             let fidelity = stage.fidelity.name();
             if k + 1 < stages.len() {
                 let name = format!("optimized {n}, {fidelity} stage");
-                self.keep(name, &study, stage.optimized.clone(), Vec::new());
+                self.keep(name, &study, stage.optimized.clone(), Arc::default());
             }
             let before = history.len();
             history.extend(stage.outcome.iterations.iter().map(|it| IterationRecord {
@@ -99,13 +98,13 @@ impl Results {
         }
         let fidelity = optimization.fidelity.name();
         let start = format!("start {n} ({fidelity})");
-        self.keep(start, &study, optimization.initial.clone(), Vec::new());
+        self.keep(start, &study, optimization.initial.clone(), Arc::default());
         let optimized = format!("optimized {n} ({fidelity})");
         self.keep(
             optimized,
             &study,
             optimization.optimized.clone(),
-            Vec::new(),
+            Arc::default(),
         );
         let last = self.flights.len() - 1;
         self.compare = (last - 1, last);
@@ -152,7 +151,7 @@ impl Results {
         name: String,
         study: &Arc<Study>,
         evaluation: Evaluation,
-        flow: Vec<(f64, PlaneField)>,
+        flow: Arc<FlowHistory>,
     ) {
         if self.flights.len() == KEPT {
             self.flights.remove(0);
@@ -205,7 +204,7 @@ impl Results {
     ) -> Option<f64> {
         let flow = match &self.latest {
             Some(Latest::Simulation { flow, .. }) => flow.clone(),
-            _ => Vec::new(),
+            _ => Arc::default(),
         };
         let Some(latest) = &self.latest else {
             if let Some(history) = live {
@@ -229,10 +228,10 @@ impl Results {
                 clicked = clicked.or(figure.show(&mut cols[k % 2], h, Some(cursor_s)));
             }
             // A simulation has no objective history; one flown in the flow shows the flow there instead.
-            if flow.is_empty() {
-                objective_plot(&mut cols[1], history, h);
-            } else {
-                self.pictures.ui(&mut cols[1], &flow, h);
+            // The flow's planes at the playback's time.
+            match planes_at(&flow, cursor_s) {
+                Some((t, planes)) => self.pictures.ui(&mut cols[1], planes, *t, h),
+                None => objective_plot(&mut cols[1], history, h),
             }
         });
         egui::ScrollArea::vertical()
@@ -241,9 +240,9 @@ impl Results {
         clicked
     }
 
-    /// The speed on the planes through the hub (0 to 40 m/s, viridis), each cell a square.
-    pub fn flow_ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField]) {
-        self.pictures.ui(ui, planes, 300.0);
+    /// The speed on the planes through the hub at flight time `t` (0 to 40 m/s, viridis).
+    pub fn flow_ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField], t: f64) {
+        self.pictures.ui(ui, planes, t, 300.0);
     }
 }
 

@@ -363,9 +363,12 @@ impl Workbench {
         match result {
             Ok(Finished::Simulation(e)) => {
                 self.status = format!("simulated in {:.2} s", job.elapsed().as_secs_f64());
-                let (flow, history) = (job.progress.flow, job.progress.flow_history);
-                self.results
-                    .add_simulation(job.study, e, job.plan.last(), flow, history);
+                self.results.add_simulation(
+                    job.study,
+                    e,
+                    job.plan.last(),
+                    job.progress.flow_history,
+                );
                 self.playback.show_run(self.results.flights.len(), false);
                 self.memory.tab = Tab::Playback;
             }
@@ -431,9 +434,9 @@ impl Workbench {
                 }
                 // A flight in the flow shows the flow as it goes.
                 if let Some(job) = &self.job
-                    && !job.progress.flow.is_empty()
+                    && let Some((t, planes)) = &job.progress.flow
                 {
-                    self.results.flow_ui(ui, &job.progress.flow);
+                    self.results.flow_ui(ui, planes, *t);
                     ui.separator();
                 }
                 actions.extend(self.results.ui(ui, live, self.playback.t).map(Action::Seek));

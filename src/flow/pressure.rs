@@ -502,9 +502,7 @@ mod tests {
             // Cubic cells: the box's sides are 4, 2 and 3 times m/2 cells.
             let h = length[1] / m as f64;
             let n = length.map(|l| (l / h).round() as usize);
-            let centre = |i: usize, j: usize, k: usize| {
-                [i, j, k].map(|c| (c as f64 + 0.5) * h)
-            };
+            let centre = |i: usize, j: usize, k: usize| [i, j, k].map(|c| (c as f64 + 0.5) * h);
             let mut poisson = Poisson::new(n, h, ends);
             let cells = (0..n[2])
                 .flat_map(|k| (0..n[1]).flat_map(move |j| (0..n[0]).map(move |i| (i, j, k))));
@@ -516,13 +514,18 @@ mod tests {
                 .solution()
                 .iter()
                 .zip(cells)
-                .fold(0.0f64, |m, (p, (i, j, k))| m.max((p - exact(centre(i, j, k))).abs()))
+                .fold(0.0f64, |m, (p, (i, j, k))| {
+                    m.max((p - exact(centre(i, j, k))).abs())
+                })
         };
         let errors = [8, 16, 32].map(error);
         eprintln!("Poisson, 8, 16, 32 cells per unit: largest errors {errors:?}");
         for pair in errors.windows(2) {
             let order = (pair[0] / pair[1]).log2();
-            assert!((order - 2.0).abs() < 0.1, "errors {errors:?}: order {order}");
+            assert!(
+                (order - 2.0).abs() < 0.1,
+                "errors {errors:?}: order {order}"
+            );
         }
     }
 

@@ -9,8 +9,9 @@ mod scene;
 
 pub use pose::Pose;
 
+use crate::app::flow_pictures::planes_at;
 use crate::app::results::Flight;
-use crate::flow::PlaneField;
+use crate::flow::{Plane, PlaneField};
 use crate::sim::Trajectory;
 use crate::study::Study;
 use crate::viz::colormap::FLOW_SPEED;
@@ -48,8 +49,8 @@ pub struct Shown<'a> {
     pub trajectory: &'a Trajectory,
     /// H at the target distance, for a flight that got there.
     pub objective_m: Option<f64>,
-    /// The flow's symmetry plane over the flight (flown in the flow), drawn behind the aircraft.
-    pub flow: &'a [(f64, PlaneField)],
+    /// The flow's planes over the flight (flown in the flow): the symmetry plane is drawn behind the aircraft.
+    pub flow: &'a [(f64, Vec<PlaneField>)],
 }
 
 impl<'a> Shown<'a> {
@@ -396,12 +397,8 @@ impl Playback {
         flight: &Shown,
         pose: &Pose,
     ) -> Option<f64> {
-        let (t, plane) = flight
-            .flow
-            .iter()
-            .rev()
-            .find(|(t, _)| *t <= self.t)
-            .or(flight.flow.first())?;
+        let (t, planes) = planes_at(flight.flow, self.t)?;
+        let plane: &PlaneField = planes.iter().find(|p| p.plane == Plane::Symmetry)?;
         let fresh = !matches!(&self.flow_picture, Some((n, at, _)) if n == flight.name && at == t);
         if fresh {
             let pixels: Vec<egui::Color32> = plane
@@ -416,7 +413,7 @@ impl Playback {
             let texture =
                 painter
                     .ctx()
-                    .load_texture("playback flow", image, egui::TextureOptions::NEAREST);
+                    .load_texture("playback flow", image, egui::TextureOptions::LINEAR);
             self.flow_picture = Some((flight.name.to_string(), *t, texture));
         }
         let (_, _, texture) = self.flow_picture.as_ref()?;
