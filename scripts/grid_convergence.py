@@ -5,12 +5,14 @@ give it), from the program's own output.
 On three or more grids (cells per rotor radius, each refinement ratio at least 1.3) it flies both takeoffs, at
 their start procedure and at the BET optimum, in the flow, and holds the rotor in hover and in autorotation. For
 each quantity on the three finest grids: the observed order p, the Richardson-extrapolated value and the fine
-grid's GCI (safety factor 1.25); where the differences change sign the convergence is oscillatory and no order is
-claimed.
+grid's GCI (safety factor 1.25). Where the differences change sign (oscillatory) or grow as the grid is refined
+(divergent), no order is claimed, only the spread.
 
     python3 scripts/grid_convergence.py BINARY OUT [--grids 6,8,11] [--figure PNG]
+    python3 scripts/grid_convergence.py --report OUT/grid_convergence.json [--figure PNG]
 
-OUT gets one folder per flight and rotor case, and grid_convergence.json with every value.
+OUT gets one folder per flight and rotor case, and grid_convergence.json with every value; --report prints the
+table (and draws the figure) again from that file without flying.
 """
 import argparse
 import json
@@ -43,9 +45,11 @@ def run(cmd):
 
 
 def bet_optimum(binary, preset, out):
+    """The BET optimum's parameters, and the BET's H(X) at the start and there."""
     run([binary, "--headless", "optimize", preset, "--out", out])
     result = json.loads((out / "result.json").read_text())
-    return dict(result["optimized"]["params"])
+    heights = [result["initial"]["objective_m"], result["optimized"]["objective_m"]]
+    return dict(result["optimized"]["params"]), heights
 
 
 def flight(binary, preset, params, out):
@@ -84,8 +88,10 @@ def gci(values, cells):
     r21, r32 = n1 / n2, n2 / n3
     e21, e32 = f2 - f1, f3 - f2
     out = {"fine": f1, "ratios": [r32, r21]}
-    if e21 == 0 or e32 == 0 or e32 / e21 < 0:
-        out["convergence"] = "oscillatory" if e21 * e32 < 0 else "exact"
+    if e21 == 0 or e32 == 0 or e21 / e32 < 0 or e21 / e32 >= 1:
+        # The differences change sign (oscillatory), or grow as the grid is refined (divergent): not yet in the
+        # asymptotic range, so no order or extrapolation is claimed, only the spread of the three values.
+        out["convergence"] = ("exact" if e21 == e32 == 0 else "oscillatory" if e21 * e32 < 0 else "divergent")
         out["spread"] = max(values[-3:]) - min(values[-3:])
         return out
     s = 1.0
@@ -102,22 +108,32 @@ def gci(values, cells):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("binary", type=pathlib.Path)
-    p.add_argument("out", type=pathlib.Path)
+    p.add_argument("binary", type=pathlib.Path, nargs="?")
+    p.add_argument("out", type=pathlib.Path, nargs="?")
     p.add_argument("--grids", default="6,8,11", help="cells per rotor radius, coarse to fine")
     p.add_argument("--figure", type=pathlib.Path)
+    p.add_argument("--report", type=pathlib.Path, help="a grid_convergence.json to report again")
     a = p.parse_args()
+    if a.report:
+        saved = json.loads(a.report.read_text())
+        cells = saved["cells_per_radius"]
+        values = {k: q["values"] for k, q in saved["quantities"].items()}
+        report(cells, saved["bet"], values, a.report, a.figure)
+        return
+    if a.binary is None or a.out is None:
+        p.error("BINARY and OUT, or --report")
     binary = a.binary.resolve()
     cells = [int(c) for c in a.grids.split(",")]
     if len(cells) < 3 or any(f / c < 1.3 for c, f in zip(cells, cells[1:])):
         raise SystemExit("three or more grids, each at least 1.3 times finer than the one before")
     a.out.mkdir(parents=True, exist_ok=True)
-    quantities = {}
+    quantities, bet = {}, {}
     for name, preset in PRESETS.items():
-        optimum = bet_optimum(binary, preset, a.out / f"{name}_bet_optimum")
-        for label, params in [("start", {}), ("BET optimum", optimum)]:
+        optimum, heights = bet_optimum(binary, preset, a.out / f"{name}_bet_optimum")
+        for (label, params), height in zip([("start", {}), ("BET optimum", optimum)], heights):
             key = f"{name} H(X), {label}"
             quantities[key] = []
+            bet[key] = height
             for n in cells:
                 grid_preset = preset_on_grid(preset, n, a.out)
                 tag = "start" if label == "start" else "optimum"
@@ -136,24 +152,29 @@ def main():
         quantities["hover thrust [N]"].append(thrust)
         quantities["autorotation rotor speed [rpm]"].append(rpm)
         print(f"rotor, {n} cells/R: hover thrust {thrust:.1f} N, autorotation {rpm:.2f} rpm", flush=True)
+    bet.update({"hover thrust [N]": bet_hover, "autorotation rotor speed [rpm]": bet_auto})
+    report(cells, bet, quantities, a.out / "grid_convergence.json", a.figure)
+
+
+def report(cells, bet, quantities, path, figure):
+    """Writes `path` with every value and its convergence, prints the table, draws the figure."""
     report = {
         "cells_per_radius": cells,
-        "bet": {"hover thrust [N]": bet_hover, "autorotation rotor speed [rpm]": bet_auto},
+        "bet": bet,
         "quantities": {k: {"values": v, **gci(v, cells)} for k, v in quantities.items()},
     }
-    (a.out / "grid_convergence.json").write_text(json.dumps(report, indent=2))
-    print()
-    print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | order | extrapolated | GCI (fine) |")
-    print("|---|" + "---|" * (len(cells) + 3))
+    path.write_text(json.dumps(report, indent=2))
+    print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | convergence | order | extrapolated | GCI (fine) |")
+    print("|---|" + "---|" * (len(cells) + 4))
     for k, q in report["quantities"].items():
         vals = " | ".join(f"{v:.4g}" for v in q["values"])
         if q["convergence"] == "monotone":
-            tail = f"{q['order']:.2f} | {q['extrapolated']:.4g} | {100 * q['gci_fine']:.1f} %"
+            tail = f"monotone | {q['order']:.2f} | {q['extrapolated']:.4g} | {100 * q['gci_fine']:.1f} %"
         else:
-            tail = f"{q['convergence']} (spread {q['spread']:.3g}) | | "
+            tail = f"{q['convergence']}, spread {q['spread']:.3g} | | | "
         print(f"| {k} | {vals} | {tail} |")
-    if a.figure:
-        plot(report, a.figure)
+    if figure:
+        plot(report, figure)
 
 
 def plot(report, path):
