@@ -216,7 +216,7 @@ impl Poisson {
                 rows(layer, nx, x, true, s);
                 columns(layer, nx, y, true, s);
             });
-        swap_layers(&self.a, &mut self.b, nx, ny, nz);
+        swap_slow_axes(&self.a, &mut self.b, nx, ny, nz);
         // Along z, one (nz × nx) block per y-wavenumber.
         let singular = x.has_constant_mode() && y.has_constant_mode();
         match &self.z {
@@ -263,7 +263,7 @@ impl Poisson {
                 );
             }
         }
-        swap_layers_back(&self.b, &mut self.a, nx, ny, nz);
+        swap_slow_axes(&self.b, &mut self.a, nx, nz, ny);
         let norm = 1.0 / (x.norm * y.norm);
         self.a
             .par_chunks_mut(nx * ny)
@@ -321,26 +321,15 @@ fn columns(block: &mut [f64], nx: usize, t: &Transform, forward: bool, s: &mut S
     s.line = line;
 }
 
-/// From x-y layers (x fastest, then y, then z) to x-z blocks (x fastest, then z, then y).
-fn swap_layers(a: &[f64], b: &mut [f64], nx: usize, ny: usize, nz: usize) {
-    b.par_chunks_mut(nz * nx)
+/// Swaps the two slower axes: from `from`, x fastest, then y (`ny`), then z (`nz`), to `to`, x fastest, then z,
+/// then y. With `ny` and `nz` exchanged it is its own inverse.
+fn swap_slow_axes(from: &[f64], to: &mut [f64], nx: usize, ny: usize, nz: usize) {
+    to.par_chunks_mut(nz * nx)
         .enumerate()
         .for_each(|(j, block)| {
             for (k, row) in block.chunks_mut(nx).enumerate() {
-                let from = (k * ny + j) * nx;
-                row.copy_from_slice(&a[from..from + nx]);
-            }
-        });
-}
-
-/// From x-z blocks back to x-y layers.
-fn swap_layers_back(b: &[f64], a: &mut [f64], nx: usize, ny: usize, nz: usize) {
-    a.par_chunks_mut(ny * nx)
-        .enumerate()
-        .for_each(|(k, layer)| {
-            for (j, row) in layer.chunks_mut(nx).enumerate() {
-                let from = (j * nz + k) * nx;
-                row.copy_from_slice(&b[from..from + nx]);
+                let start = (k * ny + j) * nx;
+                row.copy_from_slice(&from[start..start + nx]);
             }
         });
 }
