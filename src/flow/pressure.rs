@@ -209,7 +209,7 @@ impl Poisson {
         let (x, y) = (&self.x, &self.y);
         let work = self.scratch();
         let scratch = || work.clone();
-        // Along x and y, layer by layer (z fastest below).
+        // Along x and y, layer by layer; then along z, in blocks of x and z, one per y-wavenumber.
         self.a
             .par_chunks_mut(nx * ny)
             .for_each_init(scratch, |s, layer| {
@@ -217,7 +217,7 @@ impl Poisson {
                 columns(layer, nx, y, true, s);
             });
         swap_slow_axes(&self.a, &mut self.b, nx, ny, nz);
-        // Along z, one (nz × nx) block per y-wavenumber.
+        // Along z.
         let singular = x.has_constant_mode() && y.has_constant_mode();
         match &self.z {
             Vertical::Tridiagonal {
