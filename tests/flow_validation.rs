@@ -585,6 +585,27 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
     }
 }
 
+/// A box without a cell along some direction, or one cell across a bounded direction, is refused with a reason
+/// before anything is allocated; one periodic cell across is a two-dimensional flow.
+#[test]
+fn a_box_too_thin_is_an_error_not_a_panic() {
+    let still = Boundary::Wall([0.0; 3]);
+    let box_of = |n: [usize; 3], x: [Boundary; 2]| {
+        let grid = Grid {
+            n,
+            h: 0.1,
+            origin: [0.0; 3],
+        };
+        Flow::new(grid, Boundaries([x, [still, still], [still, still]]), 1e-3)
+    };
+    let periodic = [Boundary::Periodic; 2];
+    let e = box_of([0, 4, 4], periodic).unwrap_err();
+    assert!(e.contains("at least one cell"), "{e}");
+    let e = box_of([1, 4, 4], [still, still]).unwrap_err();
+    assert!(e.contains("at least 2 cells"), "{e}");
+    assert!(box_of([1, 4, 4], periodic).is_ok());
+}
+
 /// A time step far past the stable one blows the flow up: the step says so, naming the time, instead of
 /// handing on values that are not numbers.
 #[test]

@@ -227,8 +227,8 @@ impl Results {
             for (k, figure) in figures.iter().enumerate() {
                 clicked = clicked.or(figure.show(&mut cols[k % 2], h, Some(cursor_s)));
             }
-            // A simulation has no objective history; one flown in the flow shows the flow there instead.
-            // The flow's planes at the playback's time.
+            // A simulation has no objective history; one flown in the flow shows its planes there instead, at the
+            // playback's time.
             match planes_at(&flow, cursor_s) {
                 Some((t, planes)) => self.pictures.ui(&mut cols[1], planes, *t, h),
                 None => objective_plot(&mut cols[1], history, h),

@@ -136,6 +136,28 @@ struct Scratch {
     complex: Vec<Complex<f64>>,
 }
 
+impl Scratch {
+    /// Room for a line of the longest direction of `n` and for the largest scratch of the transforms.
+    fn for_transforms(x: &Transform, y: &Transform, z: &Vertical, n: [usize; 3]) -> Scratch {
+        let z = match z {
+            Vertical::Transform(z) => Some(z),
+            Vertical::Tridiagonal { .. } => None,
+        };
+        let (mut real, mut complex) = (0, 0);
+        for t in [x, y].into_iter().chain(z) {
+            match t.kind {
+                Kind::Hartley(_) => complex = complex.max(t.scratch),
+                _ => real = real.max(t.scratch),
+            }
+        }
+        Scratch {
+            line: vec![0.0; n.iter().copied().max().unwrap_or(0)],
+            real: vec![0.0; real],
+            complex: vec![Complex::default(); complex],
+        }
+    }
+}
+
 /// The z direction: a tridiagonal system per wavenumber pair, or one more transform if it is periodic.
 enum Vertical {
     /// The operator's three diagonals, per cell from the bottom.
@@ -157,6 +179,8 @@ pub struct Poisson {
     z: Vertical,
     a: Vec<f64>,
     b: Vec<f64>,
+    /// A thread's work space, sized for these transforms: each task of a solve starts from a copy.
+    work: Scratch,
 }
 
 impl Poisson {
@@ -186,13 +210,19 @@ impl Poisson {
                 }
             }
         };
+        let (x, y) = (
+            Transform::new(n[0], h, ends[0]),
+            Transform::new(n[1], h, ends[1]),
+        );
+        let work = Scratch::for_transforms(&x, &y, &z, n);
         Poisson {
             n,
-            x: Transform::new(n[0], h, ends[0]),
-            y: Transform::new(n[1], h, ends[1]),
+            x,
+            y,
             z,
             a: vec![0.0; cells],
             b: vec![0.0; cells],
+            work,
         }
     }
 
@@ -207,7 +237,7 @@ impl Poisson {
     pub fn solve(&mut self) {
         let [nx, ny, nz] = self.n;
         let (x, y) = (&self.x, &self.y);
-        let work = self.scratch();
+        let work = &self.work;
         let scratch = || work.clone();
         // Along x and y, layer by layer; then along z, in blocks of x and z, one per y-wavenumber.
         self.a
@@ -276,25 +306,6 @@ impl Poisson {
 
     pub fn solution(&self) -> &[f64] {
         &self.a
-    }
-
-    fn scratch(&self) -> Scratch {
-        let transforms = [&self.x, &self.y].into_iter().chain(match &self.z {
-            Vertical::Transform(z) => Some(z),
-            Vertical::Tridiagonal { .. } => None,
-        });
-        let (mut real, mut complex) = (0, 0);
-        for t in transforms {
-            match t.kind {
-                Kind::Hartley(_) => complex = complex.max(t.scratch),
-                _ => real = real.max(t.scratch),
-            }
-        }
-        Scratch {
-            line: vec![0.0; self.n.iter().copied().max().unwrap_or(0)],
-            real: vec![0.0; real],
-            complex: vec![Complex::default(); complex],
-        }
     }
 }
 

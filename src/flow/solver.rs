@@ -83,6 +83,9 @@ impl Flow {
     pub fn new(grid: Grid, boundaries: Boundaries, viscosity: f64) -> Result<Flow, String> {
         Flow::check_size(&grid)?;
         boundaries.check()?;
+        if grid.n.contains(&0) {
+            return Err("every direction of the box needs at least one cell".into());
+        }
         if grid
             .n
             .iter()
