@@ -1,5 +1,6 @@
-//! Speed of the BET flight model: one takeoff of each preset to its target distance, one rotor load evaluation
-//! (cold, and warm as in a flight).
+//! Speed of the BET flight model: one takeoff of each preset to its target distance (and to the safety horizon
+//! past it, plain and with its exact gradient in dual numbers), one rotor load evaluation (cold, and warm as in a
+//! flight).
 //! Run with `cargo bench --bench flight`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -27,6 +28,28 @@ fn takeoffs(c: &mut Criterion) {
                 )
             })
         });
+        // What the optimizer flies: to the safety horizon past X, plain and with the exact gradient.
+        c.bench_function(&format!("{label}, to the safety horizon"), |b| {
+            b.iter(|| {
+                black_box(
+                    study
+                        .value(black_box(&params), Fidelity::Bet, None)
+                        .expect("flies"),
+                )
+            })
+        });
+        c.bench_function(
+            &format!("{label}, to the safety horizon, with its exact gradient"),
+            |b| {
+                b.iter(|| {
+                    black_box(
+                        study
+                            .value_and_gradient(black_box(&params), None)
+                            .expect("flies"),
+                    )
+                })
+            },
+        );
     }
 }
 

@@ -2,7 +2,9 @@
 program as a black box: every objective call is one `gyrolab --headless simulate --set ...` process, H(X) read
 from its summary.json. L-BFGS-B takes boxes only, so both optimize the presets with their safety limits off
 (`[safety] enforce = false`), the single-parameter limits (F1 <= phi_R max, the collectives <= theta0 max) folded
-into scipy's boxes; the rate limits scipy cannot hold are reported as kept or broken at its optimum.
+into scipy's boxes; the rate limits scipy cannot hold are reported as kept or broken at its optimum. gyrolab runs
+twice: with its default gradients (each flight flown in dual numbers carries its own) and with finite
+differences (`[optimizer] gradient = "differences"`, the paper's method).
 
 Prints a Markdown table; run after `cargo build --release` with scipy installed:
     python3 scripts/scipy_flights.py
@@ -21,12 +23,18 @@ ROOT = Path(__file__).resolve().parent.parent
 BIN = ROOT / "target" / "release" / "gyrolab"
 
 
-def unsafe_copy(preset, folder):
-    """The preset with its safety limits reported but not enforced, its aircraft path made absolute."""
+def unsafe_copy(preset, folder, gradient=None):
+    """The preset with its safety limits reported but not enforced, its aircraft path made absolute, and the
+    optimizer's gradients as given (the preset's own when None)."""
     text = (ROOT / "presets" / preset).read_text()
     text = text.replace("[safety]\n", "[safety]\nenforce = false\n", 1)
     text = text.replace('aircraft = "aircraft/', f'aircraft = "{ROOT / "presets" / "aircraft"}/', 1)
-    path = Path(folder) / preset
+    if gradient is not None:
+        if "[optimizer]\n" in text:
+            text = text.replace("[optimizer]\n", f'[optimizer]\ngradient = "{gradient}"\n', 1)
+        else:
+            text += f'\n[optimizer]\ngradient = "{gradient}"\n'
+    path = Path(folder) / f"{gradient or 'default'}_{preset}"
     path.write_text(text)
     return path
 
@@ -114,15 +122,20 @@ def main():
     print("|---|---|---|---|---|---|")
     for preset in ["classic.toml", "jump.toml"]:
         with tempfile.TemporaryDirectory() as folder:
-            path = unsafe_copy(preset, folder)
-            ours = gyrolab_run(path, folder)
-            theirs = scipy_run(path, folder)
-        for who, r in [("gyrolab", ours), ("scipy L-BFGS-B", theirs)]:
+            ours = gyrolab_run(unsafe_copy(preset, folder, "analytic"), folder)
+            differences = gyrolab_run(unsafe_copy(preset, folder, "differences"), folder)
+            theirs = scipy_run(unsafe_copy(preset, folder), folder)
+        rows = [
+            ("gyrolab, gradients from dual-number flights", ours),
+            ("gyrolab, finite differences", differences),
+            ("scipy L-BFGS-B", theirs),
+        ]
+        for who, r in rows:
             print(
                 f"| {preset} | {who} | {r['flights']} | {r['to_95']} | {r['height']:.3f} | "
                 f"{'kept' if r['feasible'] else 'broken'} |"
             )
-        print(f"| {preset} | ratio gyrolab / scipy | {ours['flights'] / theirs['flights']:.2f} | "
+        print(f"| {preset} | ratio gyrolab (dual) / scipy | {ours['flights'] / theirs['flights']:.2f} | "
               f"{ours['to_95'] / theirs['to_95']:.2f} | | |")
 
 

@@ -43,6 +43,7 @@ pub mod model;
 pub mod optim;
 pub mod output;
 pub mod preset;
+pub mod real;
 pub mod sim;
 pub mod slurm;
 pub mod study;

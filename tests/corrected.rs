@@ -197,6 +197,7 @@ fn limited(
                 Ok(Value {
                     objective: f(x),
                     margins: vec![margin(x)],
+                    gradient: None,
                 })
             })
             .collect()

@@ -920,22 +920,28 @@ fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
     let result: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(whole.join("result.json")).unwrap()).unwrap();
     let journal = std::fs::read_to_string(whole.join("journal.gyrolab")).unwrap();
-    // The window's journal as a run killed after 40 flights leaves it.
+    // The window's journal as a run killed halfway through its flights leaves it (a header line, then a line
+    // per flight).
+    let half = result["evaluations_total"].as_u64().unwrap() as usize / 2;
     let mut app = Workbench::new(Memory::default(), &presets());
     app.journals = Some(dir.join("runs"));
     app.open(&preset);
     let kept = app.journal_dir().expect("a journal folder for the study");
     std::fs::create_dir_all(&kept).unwrap();
-    let cut: String = journal.lines().take(41).map(|l| format!("{l}\n")).collect();
+    let cut: String = journal
+        .lines()
+        .take(1 + half)
+        .map(|l| format!("{l}\n"))
+        .collect();
     std::fs::write(kept.join("journal.gyrolab"), cut).unwrap();
     // Reopened, the study offers the run.
     app.open(&preset);
-    assert_eq!(app.interrupted, Some(40));
+    assert_eq!(app.interrupted, Some(half));
     let mut h = Harness::builder()
         .with_size([1440.0, 900.0])
         .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
     h.run_ok();
-    h.get_by_label_contains("cut short after 40 flights");
+    h.get_by_label_contains(&format!("cut short after {half} flights"));
     h.get_by_label("Resume").click();
     h.step();
     wait_for(&mut h, "the resumed optimization", |w| !w.is_running());
@@ -967,7 +973,7 @@ fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
     assert!(
         h.state()
             .status
-            .contains("resumed: 40 finished flights recalled"),
+            .contains(&format!("resumed: {half} finished flights recalled")),
         "{}",
         h.state().status
     );

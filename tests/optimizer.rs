@@ -4,8 +4,8 @@
 
 use gyrolab::optim::noise::{NoiseEstimate, ecnoise};
 use gyrolab::optim::{
-    self, Event, FdStep, LinearConstraint, OptimError, Outcome, Problem, Purpose, Sense, Settings,
-    StateConstraint, StopReason, Value,
+    self, Event, FdStep, Gradient, LinearConstraint, OptimError, Outcome, Problem, Purpose, Sense,
+    Settings, StateConstraint, StopReason, Value,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -452,6 +452,7 @@ fn circle(x: &[f64]) -> Result<Value, String> {
     Ok(Value {
         objective: x[0] + x[1],
         margins: vec![1.0 - x[0] * x[0] - x[1] * x[1]],
+        gradient: None,
     })
 }
 
@@ -501,6 +502,7 @@ fn state_and_linear_constraints_active_together() {
         Ok(Value {
             objective: (x[0] - 2.0).powi(2) + (x[1] - 1.0).powi(2),
             margins: vec![x[1] - x[0] * x[0]],
+            gradient: None,
         })
     };
     for start in [[-1.5, -1.0], [0.0, 1.0]] {
@@ -540,4 +542,57 @@ fn run_state(
         &AtomicBool::new(false),
     )
     .expect("runs")
+}
+
+/// An objective whose values carry their gradients is optimized without a difference: the circle's optimum,
+/// its multiplier and the iteration as with differences, in a fraction of the evaluations; with
+/// `Gradient::Differences` the carried gradients are ignored.
+#[test]
+fn carried_gradients_replace_the_differences() {
+    let with_gradient = |x: &[f64]| -> Result<Value, String> {
+        Ok(Value {
+            gradient: Some(vec![vec![1.0, 1.0], vec![-2.0 * x[0], -2.0 * x[1]]]),
+            ..circle(x)?
+        })
+    };
+    let half = 0.5f64.sqrt();
+    let run = |gradient| {
+        let settings = Settings {
+            gradient,
+            ..Settings::default()
+        };
+        optim::optimize(
+            &with_gradient,
+            &circle_problem(),
+            &[0.0, -0.5],
+            &settings,
+            &mut |_| {},
+            &AtomicBool::new(false),
+        )
+        .expect("runs")
+    };
+    let analytic = run(Gradient::Analytic);
+    let differences = run(Gradient::Differences);
+    report("circle, carried gradients", &analytic, None);
+    report("circle, differences", &differences, None);
+    for o in [&analytic, &differences] {
+        assert!(
+            (o.x[0] - half).abs() < 1e-4 && (o.x[1] - half).abs() < 1e-4,
+            "{:?}",
+            o.x
+        );
+        assert!((o.state[0].multiplier - half).abs() < 1e-3);
+    }
+    assert_eq!(analytic.gradient_source, Gradient::Analytic);
+    assert_eq!(differences.gradient_source, Gradient::Differences);
+    assert!(analytic.fd_steps.is_empty() && analytic.noise == 0.0);
+    // Every evaluation is an iterate or a line-search point: at most one batch of two per iteration, the start
+    // and a last failed search.
+    let iterations = analytic.iterations.len() - 1;
+    assert!(
+        analytic.evaluations <= 1 + 2 * iterations + 8,
+        "{} evaluations over {iterations} iterations",
+        analytic.evaluations
+    );
+    assert!(analytic.evaluations * 2 < differences.evaluations);
 }

@@ -46,7 +46,7 @@ fn a_killed_optimization_resumes_to_the_uninterrupted_result() {
         "a line per flight, after the header"
     );
 
-    for kill_after in [20, 120, 250] {
+    for kill_after in [flights / 4, flights / 2, 3 * flights / 4] {
         let out = dir.join(format!("killed-{kill_after}"));
         kill_at_journal_lines(
             &[
@@ -87,15 +87,16 @@ fn a_torn_line_is_dropped_and_a_damaged_or_foreign_journal_refused() {
     let text = std::fs::read_to_string(whole.join(JOURNAL)).unwrap();
     let lines: Vec<&str> = text.split_inclusive('\n').collect();
 
-    // Killed while writing line 41: half of it on the disc.
+    // Killed while writing a line halfway through the run: half of it on the disc.
     let torn = dir.join("torn");
     std::fs::create_dir_all(&torn).unwrap();
-    let half = &lines[40][..lines[40].len() / 2];
-    std::fs::write(torn.join(JOURNAL), lines[..40].concat() + half).unwrap();
+    let k = lines.len() / 2;
+    let half = &lines[k][..lines[k].len() / 2];
+    std::fs::write(torn.join(JOURNAL), lines[..k].concat() + half).unwrap();
     let o = optimize("classic.toml", &torn, true);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("resuming: 39 finished flights"),
+        stderr(&o).contains(&format!("resuming: {} finished flights", k - 1)),
         "{}",
         stderr(&o)
     );

@@ -70,36 +70,43 @@ fn gyrolab_jobs() -> Vec<String> {
         .collect()
 }
 
+/// Both ways of taking gradients: the flights that carry theirs (asked with `--point gradient`, their gradients
+/// read back from point.json) and the difference points (wide batches).
 #[test]
 fn an_optimization_on_the_cluster_is_the_local_one() {
     if !cluster_on("an_optimization_on_the_cluster_is_the_local_one") {
         return;
     }
     let _turn = CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = scratch("slurm-optimize");
-    let study = short_study(&dir);
-    let base = |out: &str| -> Vec<String> {
-        vec![
-            "--headless".into(),
-            "optimize".into(),
-            study.display().to_string(),
-            "--out".into(),
-            dir.join(out).display().to_string(),
-        ]
-    };
-    let local = run(&base("local"));
-    assert!(local.status.success(), "{}", stderr(&local));
-    let mut args = base("slurm");
-    args.extend(slurm_args(&dir.join("shared")));
-    let on_cluster = run(&args);
-    assert!(on_cluster.status.success(), "{}", stderr(&on_cluster));
-    let (a, b) = (result(&dir.join("local")), result(&dir.join("slurm")));
-    assert!(a["evaluations_total"].as_u64().unwrap() > 10, "{a}");
-    assert_eq!(
-        a, b,
-        "the cluster's optimization differs from the local one"
-    );
-    assert!(gyrolab_jobs().is_empty(), "{:?}", gyrolab_jobs());
+    for (gradient, least) in [("analytic", 5), ("differences", 10)] {
+        let dir = scratch(&format!("slurm-optimize-{gradient}"));
+        let study = write_study(&dir, &aircraft_text(), |t| {
+            t + &format!("\n[optimizer]\nmax_iterations = 3\ngradient = \"{gradient}\"\n")
+        });
+        let base = |out: &str| -> Vec<String> {
+            vec![
+                "--headless".into(),
+                "optimize".into(),
+                study.display().to_string(),
+                "--out".into(),
+                dir.join(out).display().to_string(),
+            ]
+        };
+        let local = run(&base("local"));
+        assert!(local.status.success(), "{}", stderr(&local));
+        let mut args = base("slurm");
+        args.extend(slurm_args(&dir.join("shared")));
+        let on_cluster = run(&args);
+        assert!(on_cluster.status.success(), "{}", stderr(&on_cluster));
+        let (a, b) = (result(&dir.join("local")), result(&dir.join("slurm")));
+        assert!(a["evaluations_total"].as_u64().unwrap() > least, "{a}");
+        assert_eq!(a["gradient_source"], gradient, "{a}");
+        assert_eq!(
+            a, b,
+            "the cluster's optimization differs from the local one ({gradient})"
+        );
+        assert!(gyrolab_jobs().is_empty(), "{:?}", gyrolab_jobs());
+    }
 }
 
 #[test]

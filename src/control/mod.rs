@@ -3,6 +3,7 @@
 
 use crate::bounds::{Bound, Bounded};
 use crate::optim::LinearConstraint;
+use crate::real::Real;
 use serde::{Deserialize, Serialize};
 
 /// The two takeoffs of the paper (§3).
@@ -69,17 +70,17 @@ impl Schedule {
         self.points.iter().map(|p| p.0)
     }
 
-    pub fn value(&self, t: f64) -> f64 {
+    pub fn value<T: Real>(&self, t: T) -> T {
         let p = &self.points;
-        let k = p.partition_point(|q| q.0 <= t);
+        let k = p.partition_point(|q| q.0 <= t.re());
         if k == 0 {
-            p[0].1
+            T::from(p[0].1)
         } else if k == p.len() {
-            p[k - 1].1
+            T::from(p[k - 1].1)
         } else {
             let (t0, v0) = p[k - 1];
             let (t1, v1) = p[k];
-            v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+            (t - t0) * (v1 - v0) / (t1 - t0) + v0
         }
     }
 }
@@ -121,44 +122,58 @@ impl Bounded for Limits {
 
 /// The control settings at one instant [rad].
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Controls {
-    pub phi_r: f64,
-    pub theta0: f64,
-    pub theta_p: f64,
+pub struct Controls<T = f64> {
+    pub phi_r: T,
+    pub theta0: T,
+    pub theta_p: T,
 }
 
 /// A procedure: the takeoff's curves for one parameter vector, and the propeller-pitch schedule [deg].
 #[derive(Debug, Clone)]
-pub struct Procedure {
+pub struct Procedure<T = f64> {
     pub takeoff: Takeoff,
     /// Parameter values in the order of `Takeoff::parameter_names` (D in s, F in deg).
-    pub values: Vec<f64>,
+    pub values: Vec<T>,
     pub prop_pitch: Schedule,
 }
 
-/// Fraction of a linear ramp that starts at `start` and lasts `duration`.
-fn ramp(t: f64, start: f64, duration: f64) -> f64 {
-    ((t - start) / duration).clamp(0.0, 1.0)
+/// Fraction of a linear ramp that starts at `start` and lasts `duration`. Exactly at either end its derivatives
+/// are those of the side where that end comes later (held at the start, ramping at the end), as the
+/// integrator's are at a kink on a step boundary.
+fn ramp<T: Real>(t: T, start: T, duration: T) -> T {
+    let s = (t - start) / duration;
+    if s.re() <= 0.0 {
+        T::from(0.0)
+    } else if s.re() > 1.0 {
+        T::from(1.0)
+    } else {
+        s
+    }
 }
 
-impl Procedure {
+impl<T: Real> Procedure<T> {
     /// The times where a control curve has a kink (the ends of the ramps and the propeller schedule's points),
     /// sorted: the integrator steps exactly onto them so that moving a kink moves the solution smoothly.
-    pub fn kinks(&self) -> Vec<f64> {
-        let v = &self.values;
-        let mut times = match self.takeoff {
-            Takeoff::Classic => vec![v[0]],
-            Takeoff::Jump => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
-        };
-        times.extend(self.prop_pitch.knots());
-        times.sort_by(f64::total_cmp);
+    pub fn kinks(&self) -> Vec<T> {
+        let mut times = self.ramp_ends();
+        times.extend(self.prop_pitch.knots().map(T::from));
+        times.sort_by(|a, b| a.re().total_cmp(&b.re()));
         times
     }
 
-    pub fn controls(&self, t: f64) -> Controls {
+    /// The kinks that the parameters place: the ends of the ramps.
+    pub fn ramp_ends(&self) -> Vec<T> {
+        let v = &self.values;
+        match self.takeoff {
+            Takeoff::Classic => vec![v[0]],
+            Takeoff::Jump => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
+        }
+    }
+
+    pub fn controls(&self, t: T) -> Controls<T> {
         let v = &self.values;
         let (phi_r, theta0) = match self.takeoff {
-            Takeoff::Classic => (v[1] * ramp(t, 0.0, v[0]), v[2]),
+            Takeoff::Classic => (v[1] * ramp(t, T::from(0.0), v[0]), v[2]),
             Takeoff::Jump => (
                 v[4] * ramp(t, v[0], v[1]),
                 v[5] + (v[6] - v[5]) * ramp(t, v[2], v[3]),

@@ -4,38 +4,40 @@
 
 use super::propeller::PropellerLoads;
 use super::rotor::{BetRotor, RotorCondition, RotorLoads};
+use crate::real::Real;
 use std::cell::Cell;
 
 /// Where the flight is at the end of an integration step: what a backend with a state of its own (a flow)
 /// advances to.
 #[derive(Debug, Clone, Copy)]
-pub struct StepEnd {
+pub struct StepEnd<T = f64> {
     /// Flight time at the end of the step [s].
     pub t: f64,
     /// The rotor's condition: its velocity relative to the air.
-    pub condition: RotorCondition,
+    pub condition: RotorCondition<T>,
     /// The air's velocity over the ground at the hub (along the runway, up) [m/s].
-    pub wind: [f64; 2],
+    pub wind: [T; 2],
     /// The aircraft's mean acceleration along the runway over the step [m/s²].
-    pub acceleration: f64,
-    pub propeller: PropellerLoads,
+    pub acceleration: T,
+    pub propeller: PropellerLoads<T>,
 }
 
-/// A source of rotor loads for the flight integrator.
-pub trait Aerodynamics {
+/// A source of rotor loads for the flight integrator, in numbers of type `T` (plain, or dual numbers that carry
+/// derivatives: [`crate::real`]).
+pub trait Aerodynamics<T: Real = f64> {
     /// The rotor's loads at `condition` with the induced-velocity state `inflow` [m/s].
-    fn loads(&self, condition: &RotorCondition, inflow: f64) -> RotorLoads;
+    fn loads(&self, condition: &RotorCondition<T>, inflow: T) -> RotorLoads<T>;
 
     /// The rate of the induced-velocity state with those loads [m/s²]; zero where the induced velocity is the
     /// backend's own (a flow's).
-    fn inflow_rate(&self, condition: &RotorCondition, inflow: f64, loads: &RotorLoads) -> f64;
+    fn inflow_rate(&self, condition: &RotorCondition<T>, inflow: T, loads: &RotorLoads<T>) -> T;
 
     /// The induced-velocity state a flight starts with: in equilibrium, so there is no spurious transient.
-    fn initial_inflow(&self, condition: &RotorCondition) -> f64;
+    fn initial_inflow(&self, condition: &RotorCondition<T>) -> T;
 
     /// Called after each integration step. `end` builds where the flight got to; it is a closure because most
     /// backends need nothing and its propeller loads cost as much as a rotor evaluation.
-    fn after_step(&mut self, end: &dyn Fn() -> StepEnd) -> Result<(), String> {
+    fn after_step(&mut self, end: &dyn Fn() -> StepEnd<T>) -> Result<(), String> {
         let _ = end;
         Ok(())
     }
@@ -44,13 +46,13 @@ pub trait Aerodynamics {
 /// Blade element theory with the Pitt–Peters uniform inflow state, for one flight: each evaluation starts its
 /// flap solve from the evaluation before, whose condition differs by a fraction of an integration step, and so
 /// needs one pass over the disc where a cold start needs two.
-pub struct BetFlight<'a> {
+pub struct BetFlight<'a, T = f64> {
     rotor: &'a BetRotor,
-    flap: Cell<Option<[f64; 2]>>,
+    flap: Cell<Option<[T; 2]>>,
 }
 
-impl<'a> BetFlight<'a> {
-    pub fn new(rotor: &'a BetRotor) -> BetFlight<'a> {
+impl<'a, T: Real> BetFlight<'a, T> {
+    pub fn new(rotor: &'a BetRotor) -> BetFlight<'a, T> {
         BetFlight {
             rotor,
             flap: Cell::new(None),
@@ -58,8 +60,8 @@ impl<'a> BetFlight<'a> {
     }
 }
 
-impl Aerodynamics for BetFlight<'_> {
-    fn loads(&self, condition: &RotorCondition, inflow: f64) -> RotorLoads {
+impl<T: Real> Aerodynamics<T> for BetFlight<'_, T> {
+    fn loads(&self, condition: &RotorCondition<T>, inflow: T) -> RotorLoads<T> {
         let loads = match self.flap.get() {
             Some(flap) => self.rotor.loads_from(condition, inflow, flap),
             None => self.rotor.loads(condition, inflow),
@@ -68,11 +70,11 @@ impl Aerodynamics for BetFlight<'_> {
         loads
     }
 
-    fn inflow_rate(&self, condition: &RotorCondition, inflow: f64, loads: &RotorLoads) -> f64 {
+    fn inflow_rate(&self, condition: &RotorCondition<T>, inflow: T, loads: &RotorLoads<T>) -> T {
         self.rotor.inflow_rate(condition, inflow, loads)
     }
 
-    fn initial_inflow(&self, condition: &RotorCondition) -> f64 {
-        self.rotor.steady(condition).1
+    fn initial_inflow(&self, condition: &RotorCondition<T>) -> T {
+        self.rotor.steady_inflow(condition)
     }
 }

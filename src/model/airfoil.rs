@@ -8,6 +8,7 @@
 
 use crate::error::{Error, Result};
 use crate::files::{MAX_POLAR_BYTES, read_input};
+use crate::real::Real;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -241,10 +242,11 @@ fn node_slopes(values: Vec<(f64, f64)>) -> Vec<[f64; 4]> {
 
 /// Section coefficients at one (α, Re), with their slopes for Newton iterations.
 #[derive(Debug, Clone, Copy)]
-pub struct Coefficients {
-    pub cl: f64,
-    pub cd: f64,
-    /// dc_l/dα, dc_d/dα [1/rad], continuous in α (node slopes interpolated).
+pub struct Coefficients<T = f64> {
+    pub cl: T,
+    pub cd: T,
+    /// dc_l/dα, dc_d/dα [1/rad], continuous in α (node slopes interpolated). Values only: they size Newton
+    /// steps, whose derivatives near a root do not depend on them.
     pub cl_alpha: f64,
     pub cd_alpha: f64,
 }
@@ -326,29 +328,53 @@ impl Airfoil {
 
     /// c_l, c_d at angle of attack `alpha` [rad, any value] and Reynolds number `re` (clamped to the polars' range;
     /// linear in Re between polars: a logarithm per lookup would cost more than the rest of it).
-    #[inline]
-    pub fn coefficients(&self, alpha: f64, re: f64) -> Coefficients {
-        let a = wrap_angle(alpha);
+    #[inline(always)]
+    pub fn coefficients<T: Real>(&self, alpha: T, re: T) -> Coefficients<T> {
+        let wrapped = wrap_angle(alpha.re());
+        // The wrap is a constant shift: the derivatives pass through it.
+        let a = if wrapped == alpha.re() {
+            alpha
+        } else {
+            (alpha - alpha.re()) + wrapped
+        };
         let pos = ((a + PI) * INV_TABLE_STEP).clamp(0.0, (TABLE_LEN - 1) as f64 - 1e-9);
         // Through i32, whose conversions are single instructions (the position is below 1441).
-        let node = pos as i32;
+        let node = pos.re() as i32;
         let s = pos - f64::from(node);
         let k = node as usize;
         let n = self.reynolds.len();
+        let s_value = s.re();
         let sample = |j: usize| lerp(&self.nodes[k * n + j], &self.nodes[(k + 1) * n + j], s);
+        let slopes = |j: usize| {
+            lerp_slopes(
+                &self.nodes[k * n + j],
+                &self.nodes[(k + 1) * n + j],
+                s_value,
+            )
+        };
         // The polars at or below `re`, counted without branches (there are a handful).
+        let re_value = re.re();
         let j = self
             .reynolds
             .iter()
-            .map(|&r| usize::from(r <= re))
+            .map(|&r| usize::from(r <= re_value))
             .sum::<usize>();
-        let [cl, cd, cl_alpha, cd_alpha] = if j == 0 {
-            sample(0)
+        let ([cl, cd], [cl_alpha, cd_alpha]) = if j == 0 {
+            (sample(0), slopes(0))
         } else if j == n {
-            sample(n - 1)
+            (sample(n - 1), slopes(n - 1))
         } else {
             let w = (re - self.reynolds[j - 1]) * self.inv_gap[j - 1];
-            lerp(&sample(j - 1), &sample(j), w)
+            let (lo, hi) = (sample(j - 1), sample(j));
+            let (lo_slope, hi_slope) = (slopes(j - 1), slopes(j));
+            let w_value = w.re();
+            (
+                [lo[0] + (hi[0] - lo[0]) * w, lo[1] + (hi[1] - lo[1]) * w],
+                [
+                    lo_slope[0] + w_value * (hi_slope[0] - lo_slope[0]),
+                    lo_slope[1] + w_value * (hi_slope[1] - lo_slope[1]),
+                ],
+            )
         };
         Coefficients {
             cl,
@@ -359,15 +385,17 @@ impl Airfoil {
     }
 }
 
-/// a + s (b - a), component by component (written out: the compiler keeps it in registers).
+/// a + s (b - a) of the coefficients (c_l, c_d) of two table nodes (written out: the compiler keeps it in
+/// registers).
 #[inline(always)]
-fn lerp(a: &[f64; 4], b: &[f64; 4], s: f64) -> [f64; 4] {
-    [
-        a[0] + s * (b[0] - a[0]),
-        a[1] + s * (b[1] - a[1]),
-        a[2] + s * (b[2] - a[2]),
-        a[3] + s * (b[3] - a[3]),
-    ]
+fn lerp<T: Real>(a: &[f64; 4], b: &[f64; 4], s: T) -> [T; 2] {
+    [s * (b[0] - a[0]) + a[0], s * (b[1] - a[1]) + a[1]]
+}
+
+/// The same of their slopes (dc_l/dα, dc_d/dα), in values.
+#[inline(always)]
+fn lerp_slopes(a: &[f64; 4], b: &[f64; 4], s: f64) -> [f64; 2] {
+    [a[2] + s * (b[2] - a[2]), a[3] + s * (b[3] - a[3])]
 }
 
 /// Wraps an angle into [-π, π).

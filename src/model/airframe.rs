@@ -1,6 +1,7 @@
 //! Fuselage drag, the landing gear and the pre-rotator.
 
 use crate::bounds::{Bound, Bounded};
+use crate::real::Real;
 use serde::Deserialize;
 
 /// Fuselage, tail and gear drag (aircraft preset `[airframe]`).
@@ -55,9 +56,9 @@ impl Bounded for AirframeSpec {
 
 impl AirframeSpec {
     /// Drag force (x, z) for the velocity (x, z) in still air [N].
-    pub fn drag(&self, density: f64, velocity: [f64; 2]) -> [f64; 2] {
+    pub fn drag<T: Real>(&self, density: f64, velocity: [T; 2]) -> [T; 2] {
         let speed = velocity[0].hypot(velocity[1]);
-        let k = -0.5 * density * self.drag_area_m2 * speed;
+        let k = speed * (-0.5 * density * self.drag_area_m2);
         [k * velocity[0], k * velocity[1]]
     }
 }
@@ -89,19 +90,25 @@ const FRICTION_SPEED: f64 = 0.2;
 impl GearSpec {
     /// Vertical ground reaction for the wheels' height `z` and vertical speed `vz` [N]. Never negative: the ground
     /// pushes, it does not pull.
-    pub fn normal_force(&self, z: f64, vz: f64) -> f64 {
-        if z >= 0.0 {
-            return 0.0;
+    pub fn normal_force<T: Real>(&self, z: T, vz: T) -> T {
+        if z.re() >= 0.0 {
+            return T::from(0.0);
         }
-        (-self.stiffness_n_per_m * z - self.damping_ns_per_m * vz).max(0.0)
+        (z * -self.stiffness_n_per_m - vz * self.damping_ns_per_m).max(T::from(0.0))
     }
 
     /// Horizontal friction for the normal force and the ground speed [N], with the runway surface's (rolling,
     /// braking) coefficients where there is one, else the gear's own.
-    pub fn friction(&self, normal: f64, vx: f64, brakes: bool, surface: Option<(f64, f64)>) -> f64 {
+    pub fn friction<T: Real>(
+        &self,
+        normal: T,
+        vx: T,
+        brakes: bool,
+        surface: Option<(f64, f64)>,
+    ) -> T {
         let (rolling, braking) = surface.unwrap_or((self.rolling_friction, self.brake_friction));
         let mu = if brakes { braking } else { rolling };
-        -mu * normal * (vx / FRICTION_SPEED).tanh()
+        normal * -mu * (vx / FRICTION_SPEED).tanh()
     }
 }
 
@@ -127,8 +134,8 @@ impl Bounded for PrerotatorSpec {
 impl PrerotatorSpec {
     /// Drive torque while engaged: a governor that holds `target` [rad/s], saturating at the maximum torque at a
     /// 5 % speed deficit.
-    pub fn torque(&self, omega: f64, target: f64) -> f64 {
+    pub fn torque<T: Real>(&self, omega: T, target: f64) -> T {
         let gain = self.max_torque_nm / (0.05 * target.max(1.0));
-        (gain * (target - omega)).clamp(0.0, self.max_torque_nm)
+        ((-omega + target) * gain).clamp(0.0, self.max_torque_nm)
     }
 }

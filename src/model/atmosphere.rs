@@ -3,6 +3,7 @@
 //! power lapse with density.
 
 use crate::bounds::{Bound, Bounded};
+use crate::real::Real;
 use serde::Deserialize;
 
 /// Standard gravity [m/s²].
@@ -53,12 +54,13 @@ impl Bounded for Air {
 impl Air {
     /// The Prandtl–Glauert factor on lift at `speed` [m/s] in this air, relative to ISA sea level, where the
     /// polars' Mach numbers were taken: √(1 − M₀²) / √(1 − M²) (Mach held below 0.9); `None` in sea-level air.
-    pub fn lift_factor(&self, speed: f64) -> Option<f64> {
+    #[inline(always)]
+    pub fn lift_factor<T: Real>(&self, speed: T) -> Option<T> {
         let sea_level = Air::default().speed_of_sound;
         if self.speed_of_sound == sea_level {
             return None;
         }
-        let beta = |a: f64| (1.0 - (speed / a).min(0.9).powi(2)).sqrt();
+        let beta = |a: f64| (-(speed / a).min(T::from(0.9)).powi(2) + 1.0).sqrt();
         Some(beta(sea_level) / beta(self.speed_of_sound))
     }
 }

@@ -3,6 +3,8 @@
 //! about 2e-16 relative, with no call and no branch inside, so that the elements of a pass overlap in the
 //! processor. Elsewhere (reverse flow, steep inflow) the library's atan2.
 
+use crate::real::Real;
+
 /// Cephes `atan`: atan(x) = x + x z P(z) / Q(z), z = x², for |x| ≤ 0.66.
 const P: [f64; 5] = [
     -8.750_608_600_031_904e-1,
@@ -21,11 +23,11 @@ const Q: [f64; 5] = [
 
 /// atan2(up, ut) [rad].
 #[inline(always)]
-pub fn inflow_angle(up: f64, ut: f64) -> f64 {
-    if ut > 0.0 && up.abs() <= 0.66 * ut {
+pub fn inflow_angle<T: Real>(up: T, ut: T) -> T {
+    if ut.re() > 0.0 && up.re().abs() <= 0.66 * ut.re() {
         let x = up / ut;
         let z = x * x;
-        let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+        let p = (((z * P[0] + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
         let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
         x + x * (z * p / q)
     } else {

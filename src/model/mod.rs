@@ -13,6 +13,7 @@ pub mod quadrature;
 pub mod roots;
 pub mod rotor;
 pub mod runway;
+pub mod section;
 pub mod wind;
 
 use airframe::{AirframeSpec, GearSpec, PrerotatorSpec};

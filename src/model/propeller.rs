@@ -11,6 +11,7 @@ use super::atmosphere::{Air, Atmosphere, engine_power_ratio};
 use super::inflow_angle::inflow_angle;
 use crate::bounds::{Bound, Bounded};
 use crate::error::{Error, Result};
+use crate::real::Real;
 use serde::Deserialize;
 use std::f64::consts::PI;
 
@@ -70,9 +71,9 @@ impl Bounded for PropellerSpec {
 
 /// Propeller thrust and the power it takes.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct PropellerLoads {
-    pub thrust: f64,
-    pub shaft_power: f64,
+pub struct PropellerLoads<T = f64> {
+    pub thrust: T,
+    pub shaft_power: T,
 }
 
 #[derive(Debug, Clone)]
@@ -87,11 +88,11 @@ pub struct Propeller {
 }
 
 /// The blade element's state at one induced velocity.
-struct Element {
-    thrust: f64,
-    /// d(thrust)/d(induced velocity) [N s/m].
+struct Element<T> {
+    thrust: T,
+    /// d(thrust)/d(induced velocity) [N s/m], a value only (it sizes Newton steps).
     thrust_slope: f64,
-    profile_power: f64,
+    profile_power: T,
 }
 
 impl Propeller {
@@ -147,51 +148,51 @@ impl Propeller {
         self.spec.rpm * PI / 30.0
     }
 
-    fn element(&self, pitch: f64, airspeed: f64, induced: f64) -> Element {
+    fn element<T: Real>(&self, pitch: T, airspeed: T, induced: T) -> Element<T> {
         let rho = self.air.density;
         let r = 0.375 * self.spec.diameter_m;
         let ut = self.omega() * r;
         let up = airspeed + induced;
-        let w = (ut * ut + up * up).sqrt();
-        let phi = inflow_angle(up, ut);
-        let re = rho * w * self.spec.chord_m / self.air.viscosity;
+        let w = (up * up + ut * ut).sqrt();
+        let phi = inflow_angle(up, T::from(ut));
+        let re = w * rho * self.spec.chord_m / self.air.viscosity;
         let mut k = self.airfoil.coefficients(pitch - phi, re);
         if let Some(factor) = self.air.lift_factor(w) {
-            k.cl *= factor;
-            k.cl_alpha *= factor;
+            k.cl = k.cl * factor;
+            k.cl_alpha *= factor.re();
         }
         // ½ ρ w² A (c_l cos φ - c_d sin φ) with cos φ = ut / w, sin φ = up / w.
         let half_rho_a = 0.5 * rho * self.blade_area;
-        let thrust = half_rho_a * w * (k.cl * ut - k.cd * up);
+        let thrust = w * half_rho_a * (k.cl * ut - k.cd * up);
         // d/d(up): the speed grows with up and the angle of attack falls (dα/dup = -ut / w²).
-        let inv_w = 1.0 / w.max(1e-9);
+        let (cl, cd, up, w_value) = (k.cl.re(), k.cd.re(), up.re(), w.re());
+        let inv_w = 1.0 / w_value.max(1e-9);
         let thrust_slope = half_rho_a
-            * ((-k.cl_alpha * ut * ut + k.cl * ut * up + k.cd_alpha * ut * up - k.cd * up * up)
+            * ((-k.cl_alpha * ut * ut + cl * ut * up + k.cd_alpha * ut * up - cd * up * up)
                 * inv_w
-                - k.cd * w);
+                - cd * w_value);
         Element {
             thrust,
             thrust_slope,
-            profile_power: half_rho_a * w * k.cd * ut * ut,
+            profile_power: w * half_rho_a * k.cd * ut * ut,
         }
     }
 
     /// Thrust and shaft power at blade pitch `pitch` [rad] and forward airspeed `airspeed` [m/s].
-    pub fn loads(&self, pitch: f64, airspeed: f64) -> PropellerLoads {
+    pub fn loads<T: Real>(&self, pitch: T, airspeed: T) -> PropellerLoads<T> {
         let rho = self.air.density;
         let area = self.disc_area();
-        let v_axial = airspeed.max(0.0);
+        let v_axial = airspeed.max(T::from(0.0));
         let e = self.induced(pitch, v_axial);
         let p_max = self.power_w;
         // Shaft power κ T (V + v(T)) + P₀, with v(T) = -V/2 + sqrt(V²/4 + T / 2ρA) (momentum theory).
         let kappa = self.spec.induced_power_factor;
         let two_rho_a = 2.0 * rho * area;
-        let half_v = 0.5 * v_axial;
-        let induced_power =
-            |t: f64| kappa * t * (half_v + (half_v * half_v + t / two_rho_a).sqrt());
-        let thrust = e.thrust.max(0.0);
+        let half_v = v_axial * 0.5;
+        let induced_power = |t: T| t * kappa * (half_v + (half_v * half_v + t / two_rho_a).sqrt());
+        let thrust = e.thrust.max(T::from(0.0));
         let shaft_power = induced_power(thrust) + e.profile_power;
-        if shaft_power <= p_max {
+        if shaft_power.re() <= p_max {
             return PropellerLoads {
                 thrust: e.thrust,
                 shaft_power,
@@ -200,28 +201,64 @@ impl Propeller {
         // Power cap: the thrust whose shaft power is the engine's. With u = sqrt(V²/4 + T / 2ρA) the induced
         // power is κ 2ρA (u - V/2)(u + V/2)², increasing and convex in u ≥ V/2: Newton from the thrust asked
         // for (above the root) descends to it monotonically.
-        let available = (p_max - e.profile_power).max(0.0) / (kappa * two_rho_a);
-        let mut u = (half_v * half_v + thrust / two_rho_a).sqrt();
+        let available = (-e.profile_power + p_max).max(T::from(0.0)) / (kappa * two_rho_a);
+        let residual = |u: T| (u - half_v) * (u + half_v) * (u + half_v) - available;
+        let slope = |u: T| (u + half_v) * (u * 3.0 - half_v);
+        let (hv, target) = (half_v.re(), available.re());
+        let mut u = (hv * hv + thrust.re() / two_rho_a).sqrt();
         for _ in 0..60 {
-            let f = (u - half_v) * (u + half_v) * (u + half_v) - available;
-            let slope = (u + half_v) * (3.0 * u - half_v);
-            let next = (u - f / slope.max(1e-300)).max(half_v);
+            let f = (u - hv) * (u + hv) * (u + hv) - target;
+            let slope = (u + hv) * (3.0 * u - hv);
+            let next = (u - f / slope.max(1e-300)).max(hv);
             // Stops where Newton no longer descends (round-off), NaN included.
             if next >= u || next.is_nan() {
                 break;
             }
             u = next;
         }
+        // The root's derivatives, by the implicit function theorem.
+        let u = if T::DERIVATIVES == 0 {
+            T::from(u)
+        } else {
+            let root = T::from(u);
+            root - residual(root).perturbation() / slope(root)
+        };
         PropellerLoads {
-            thrust: two_rho_a * (u * u - half_v * half_v),
-            shaft_power: p_max,
+            thrust: (u * u - half_v * half_v) * two_rho_a,
+            shaft_power: T::from(p_max),
         }
     }
 
     /// The element at the induced velocity where its thrust meets momentum theory, 2ρA v (V + v): Newton's
     /// method on the element's own slope from momentum theory's guess, kept inside a bracket that it narrows
-    /// (bisection, or doubling while there is no upper end yet, where a step would leave it).
-    fn induced(&self, pitch: f64, v_axial: f64) -> Element {
+    /// (bisection, or doubling while there is no upper end yet, where a step would leave it). With derivatives,
+    /// the root's follow from the implicit function theorem, the residual's slope in v by central differences
+    /// (the element's own slope interpolates the tables' and is not quite the derivative of their lookup).
+    fn induced<T: Real>(&self, pitch: T, v_axial: T) -> Element<T> {
+        let (v, e) = self.induced_velocity(pitch.re(), v_axial.re());
+        if T::DERIVATIVES == 0 {
+            return Element {
+                thrust: T::from(e.thrust),
+                thrust_slope: e.thrust_slope,
+                profile_power: T::from(e.profile_power),
+            };
+        }
+        if v == 0.0 {
+            return self.element(pitch, v_axial, T::from(0.0));
+        }
+        let two_rho_a = 2.0 * self.air.density * self.disc_area();
+        let residual = |v: f64| {
+            self.element(pitch.re(), v_axial.re(), v).thrust - two_rho_a * v * (v_axial.re() + v)
+        };
+        let h = 1e-6 * (1.0 + v);
+        let slope = (residual(v + h) - residual(v - h)) / (2.0 * h);
+        let at_root =
+            self.element(pitch, v_axial, T::from(v)).thrust - (v_axial + v) * (two_rho_a * v);
+        self.element(pitch, v_axial, T::from(v) - at_root.perturbation() / slope)
+    }
+
+    /// The induced velocity of `induced` and the element there, in plain numbers.
+    fn induced_velocity(&self, pitch: f64, v_axial: f64) -> (f64, Element<f64>) {
         let two_rho_a = 2.0 * self.air.density * self.disc_area();
         let g = |v: f64| {
             let e = self.element(pitch, v_axial, v);
@@ -231,15 +268,17 @@ impl Propeller {
         };
         let (g0, _, e0) = g(0.0);
         if g0 <= 0.0 {
-            return e0;
+            return (0.0, e0);
         }
         // g(0) > 0 and g falls to -∞ with v: the root lies above 0.
         let (mut lo, mut hi) = (0.0, f64::INFINITY);
         let mut v = (g0 / two_rho_a + 0.25 * v_axial * v_axial).sqrt() - 0.5 * v_axial;
         let mut e = e0;
+        let mut at = v;
         for _ in 0..200 {
             let (gv, slope, ev) = g(v);
             e = ev;
+            at = v;
             if gv > 0.0 {
                 lo = v;
             } else {
@@ -258,6 +297,6 @@ impl Propeller {
             }
             v = next;
         }
-        e
+        (at, e)
     }
 }

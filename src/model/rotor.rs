@@ -14,16 +14,17 @@
 //! has x_d forward in the disc plane and z_d along the shaft. Azimuth ψ = 0 points aft, the rotor turns
 //! counter-clockwise seen from above, so the advancing blade is on the right (ψ = 90°).
 //!
-//! One file because it is one model: the section forces, the pass over the disc, the flap solve and the disc
-//! map all walk the same blade elements.
+//! One file because it is one model: the pass over the disc, the flap solve and the disc map all walk the same
+//! blade elements (the section's forces are in [`super::section`], which the virtual blades share).
 
 use super::airfoil::Airfoil;
 use super::atmosphere::Air;
 use super::disc_map::DiscMap;
-use super::inflow_angle::inflow_angle;
 use super::quadrature::gauss_legendre;
 use super::roots;
+use super::section::Section;
 use crate::bounds::{Bound, Bounded};
+use crate::real::Real;
 use serde::Deserialize;
 use std::f64::consts::PI;
 
@@ -86,109 +87,37 @@ impl Bounded for RotorSpec {
 
 /// The flight condition of the rotor at one instant.
 #[derive(Debug, Clone, Copy)]
-pub struct RotorCondition {
+pub struct RotorCondition<T = f64> {
     /// Rotor speed [rad/s].
-    pub omega: f64,
+    pub omega: T,
     /// Blade collective pitch [rad].
-    pub collective: f64,
+    pub collective: T,
     /// Shaft tilt back from the vertical [rad] (the fuselage is level).
-    pub shaft_tilt: f64,
+    pub shaft_tilt: T,
     /// Hub velocity relative to the air, earth frame (x forward, z up) [m/s].
-    pub velocity: [f64; 2],
+    pub velocity: [T; 2],
     /// Hub height above the ground [m].
-    pub height: f64,
+    pub height: T,
 }
 
 /// Time-averaged rotor loads at one instant.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct RotorLoads {
+pub struct RotorLoads<T = f64> {
     /// Along the shaft, up [N].
-    pub thrust: f64,
+    pub thrust: T,
     /// In the disc plane, rearward [N].
-    pub h_force: f64,
+    pub h_force: T,
     /// In the disc plane, to the left [N].
-    pub side_force: f64,
+    pub side_force: T,
     /// Aerodynamic torque about the shaft, positive when it drives the rotor [N m].
-    pub torque: f64,
+    pub torque: T,
     /// Longitudinal flap (positive: disc tilted back) and lateral flap [rad].
-    pub flap_a1: f64,
-    pub flap_b1: f64,
+    pub flap_a1: T,
+    pub flap_b1: T,
     /// Induced velocity at the disc after ground effect [m/s].
-    pub induced_velocity: f64,
+    pub induced_velocity: T,
     /// Rotor force in the earth frame (x, z) [N].
-    pub force: [f64; 2],
-}
-
-/// A blade section in its air: the forces per unit span of a blade element from the velocities it meets. The
-/// BET rotor and the flow solver's virtual blades both use it.
-#[derive(Debug, Clone, Copy)]
-pub struct Section<'a> {
-    pub airfoil: &'a Airfoil,
-    /// ½ ρ c [kg/m²].
-    pub half_rho_c: f64,
-    /// Reynolds number per unit speed, ρ c / μ [s/m].
-    pub re_per_speed: f64,
-    /// The air, for its compressibility where it is not sea level's (`Air::lift_factor`).
-    pub air: Air,
-}
-
-/// What a blade element feels.
-#[derive(Debug, Clone, Copy)]
-pub struct ElementForces {
-    pub alpha: f64,
-    /// Speed of the air over the section in its plane [m/s].
-    pub speed: f64,
-    /// Lift (zero outboard of the tip-loss radius), its slope, and drag coefficients.
-    pub cl: f64,
-    pub cl_alpha: f64,
-    pub cd: f64,
-    /// Force per unit span along the shaft (thrust) and against the rotation [N/m].
-    pub normal: f64,
-    pub retarding: f64,
-    /// dc_d/dα [1/rad].
-    pub cd_alpha: f64,
-}
-
-impl Section<'_> {
-    /// The element at pitch `theta` [rad] in the in-plane velocity `ut` (along the chord, towards the leading
-    /// edge) and `up` (through the disc, down) [m/s]: lift is normal to the local relative wind, drag along it.
-    /// `lifting` is false outboard of the tip-loss radius, where only drag acts.
-    #[inline]
-    pub fn forces(&self, theta: f64, ut: f64, up: f64, lifting: bool) -> ElementForces {
-        let speed = (ut * ut + up * up).sqrt();
-        let alpha = theta - inflow_angle(up, ut);
-        let k = self.airfoil.coefficients(alpha, self.re_per_speed * speed);
-        let compressibility = self.air.lift_factor(speed).unwrap_or(1.0);
-        let (cl, cl_alpha) = if lifting {
-            (k.cl * compressibility, k.cl_alpha * compressibility)
-        } else {
-            (0.0, 0.0)
-        };
-        let q = self.half_rho_c * speed;
-        ElementForces {
-            alpha,
-            speed,
-            cl,
-            cl_alpha,
-            cd: k.cd,
-            normal: q * (cl * ut - k.cd * up),
-            retarding: q * (cl * up + k.cd * ut),
-            cd_alpha: k.cd_alpha,
-        }
-    }
-
-    /// ∂(normal force)/∂up and ∂(retarding force)/∂up of an element: how the flap moment (for the Newton
-    /// iterations of the flap balance) and the loads follow the flap.
-    #[inline]
-    pub fn slopes(&self, e: &ElementForces, ut: f64, up: f64) -> (f64, f64) {
-        let k = self.half_rho_c / e.speed.max(1e-9);
-        let (uu, tu, tt) = (up * up, ut * up, ut * ut);
-        let v2 = e.speed * e.speed;
-        (
-            k * (-e.cl_alpha * tt + (e.cl + e.cd_alpha) * tu - e.cd * (uu + v2)),
-            k * (e.cl * (uu + v2) + (e.cd - e.cl_alpha) * tu - e.cd_alpha * tt),
-        )
-    }
+    pub force: [T; 2],
 }
 
 /// The rotor model: geometry, section tables and the integration stations.
@@ -206,13 +135,13 @@ pub struct BetRotor {
 
 /// Disc-frame kinematics shared by the load pass and the inflow equation.
 #[derive(Debug, Clone, Copy)]
-struct DiscVelocity {
+struct DiscVelocity<T> {
     /// Hub velocity in the disc plane, forward [m/s].
-    u: f64,
+    u: T,
     /// Hub velocity along the shaft, up [m/s] (air flows down through the disc when positive).
-    w: f64,
+    w: T,
     /// Airspeed [m/s].
-    speed: f64,
+    speed: T,
 }
 
 impl BetRotor {
@@ -267,7 +196,7 @@ impl BetRotor {
         PI * self.spec.radius_m * self.spec.radius_m
     }
 
-    fn disc_velocity(c: &RotorCondition) -> DiscVelocity {
+    fn disc_velocity<T: Real>(c: &RotorCondition<T>) -> DiscVelocity<T> {
         let (s, co) = c.shaft_tilt.sin_cos();
         let [vx, vz] = c.velocity;
         DiscVelocity {
@@ -279,18 +208,18 @@ impl BetRotor {
 
     /// Cheeseman & Bennett's ground-effect factor on the induced velocity, forward-flight form:
     /// v_IGE / v_OGE = 1 - (R / 4z)² / (1 + (V / v)²), with z clamped at R / 2 (the formula is singular at R / 4).
-    pub fn ground_factor(&self, height: f64, airspeed: f64, induced: f64) -> f64 {
+    pub fn ground_factor<T: Real>(&self, height: T, airspeed: T, induced: T) -> T {
         let r = self.spec.radius_m;
-        let z = height.max(0.5 * r);
-        let g = (r / (4.0 * z)).powi(2);
+        let z = height.max(T::from(0.5 * r));
+        let g = (T::from(r) / (z * 4.0)).powi(2);
         let v2 = induced * induced;
-        1.0 - g * v2 / (v2 + airspeed * airspeed + 1e-12)
+        -(g * v2 / (v2 + airspeed * airspeed + 1e-12)) + 1.0
     }
 
     /// Glauert's momentum thrust for an (out-of-ground-effect) induced velocity `v`: 2 ρ A v V', with V' the
     /// resultant speed of the flow through the disc.
-    fn momentum_thrust(&self, d: &DiscVelocity, v: f64) -> f64 {
-        2.0 * self.air.density * self.disc_area() * v * d.u.hypot(d.w + v)
+    fn momentum_thrust<T: Real>(&self, d: &DiscVelocity<T>, v: T) -> T {
+        v * (2.0 * self.air.density * self.disc_area()) * d.u.hypot(d.w + v)
     }
 
     /// Apparent mass of the air that the uniform inflow mode accelerates: (8/3) ρ R³ (Pitt & Peters).
@@ -299,33 +228,43 @@ impl BetRotor {
     }
 
     /// Rate of the induced-velocity state: m_a dv/dt = T_BET - T_momentum(v) (Pitt-Peters uniform mode).
-    pub fn inflow_rate(&self, c: &RotorCondition, inflow: f64, loads: &RotorLoads) -> f64 {
+    pub fn inflow_rate<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        inflow: T,
+        loads: &RotorLoads<T>,
+    ) -> T {
         let d = Self::disc_velocity(c);
         (loads.thrust - self.momentum_thrust(&d, inflow)) / self.apparent_mass()
     }
 
     /// Loads for the induced-velocity state `inflow` (out of ground effect; the ground factor is applied here),
     /// the flap solved from linear theory's first guess.
-    pub fn loads(&self, c: &RotorCondition, inflow: f64) -> RotorLoads {
+    pub fn loads<T: Real>(&self, c: &RotorCondition<T>, inflow: T) -> RotorLoads<T> {
         let d = Self::disc_velocity(c);
         let v_disc = inflow * self.ground_factor(c.height, d.speed, inflow);
         // First guess from linear theory, a₁ = 2μ (4/3 θ_eff - λ) / (1 - μ²/2), b₁ = 0 (no coning on a teetering
         // rotor): Newton then converges in two steps.
-        let omega_r = (c.omega * self.spec.radius_m).max(1e-6);
+        let omega_r = (c.omega * self.spec.radius_m).max(T::from(1e-6));
         let (mu, lambda) = (d.u / omega_r, (d.w + v_disc) / omega_r);
-        let guess = 2.0 * mu * (4.0 / 3.0 * (c.collective - self.zero_lift_angle) - lambda)
-            / (1.0 - 0.5 * mu * mu);
+        let guess = mu * 2.0 * ((c.collective - self.zero_lift_angle) * (4.0 / 3.0) - lambda)
+            / (-(mu * 0.5 * mu) + 1.0);
         self.solve_flap(
             c,
             &d,
             v_disc,
-            [guess.clamp(-0.5, 0.5), 0.0],
+            [guess.clamp(-0.5, 0.5), T::from(0.0)],
             COLD_FLAP_STEPS,
         )
     }
 
     /// As `loads`, the flap solved from `flap` (the solution of a nearby condition) in one Newton step.
-    pub fn loads_from(&self, c: &RotorCondition, inflow: f64, flap: [f64; 2]) -> RotorLoads {
+    pub fn loads_from<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        inflow: T,
+        flap: [T; 2],
+    ) -> RotorLoads<T> {
         let d = Self::disc_velocity(c);
         let v_disc = inflow * self.ground_factor(c.height, d.speed, inflow);
         self.solve_flap(c, &d, v_disc, flap, 1)
@@ -345,15 +284,15 @@ impl BetRotor {
 
     /// `steps` Newton steps of the flap balance from `flap`, each one pass; the loads of the last pass carried to
     /// its step's result.
-    fn solve_flap(
+    fn solve_flap<T: Real>(
         &self,
-        c: &RotorCondition,
-        d: &DiscVelocity,
-        v_disc: f64,
-        mut flap: [f64; 2],
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        mut flap: [T; 2],
         steps: usize,
-    ) -> RotorLoads {
-        let mut disc = [0.0; 4];
+    ) -> RotorLoads<T> {
+        let mut disc = [T::from(0.0); 4];
         for _ in 0..steps {
             let pass = self.pass(c, d, v_disc, flap);
             let [[j11, j12], [j21, j22]] = pass.jacobian;
@@ -364,20 +303,21 @@ impl BetRotor {
                 flap
             } else {
                 [
-                    (flap[0] - (j22 * r1 - j12 * r2) / det).clamp(-0.5, 0.5),
-                    (flap[1] - (-j21 * r1 + j11 * r2) / det).clamp(-0.5, 0.5),
+                    (flap[0] - (r1 * j22 - r2 * j12) / det).clamp(-0.5, 0.5),
+                    (flap[1] - (r1 * -j21 + r2 * j11) / det).clamp(-0.5, 0.5),
                 ]
             };
             let step = [next[0] - flap[0], next[1] - flap[1]];
-            for (load, (value, slope)) in disc.iter_mut().zip(pass.loads.iter().zip(&pass.slopes)) {
-                *load = value + slope[0] * step[0] + slope[1] * step[1];
+            for (load, (&value, slope)) in disc.iter_mut().zip(pass.loads.iter().zip(&pass.slopes))
+            {
+                *load = value + step[0] * slope[0] + step[1] * slope[1];
             }
             flap = next;
         }
         let [thrust, forward, side, torque] = disc;
         let (s, co) = c.shaft_tilt.sin_cos();
         // Disc frame → earth frame: shaft axis (-sin φ, cos φ), forward disc axis (cos φ, sin φ).
-        let fx = -thrust * s + forward * co;
+        let fx = -(thrust * s) + forward * co;
         let fz = thrust * co + forward * s;
         RotorLoads {
             thrust,
@@ -413,8 +353,45 @@ impl BetRotor {
         (self.loads(c, v), v)
     }
 
+    /// The out-of-ground-effect induced velocity of `steady`. With derivatives, the root's follow from the
+    /// implicit function theorem (the residual's slope in v by central differences).
+    pub fn steady_inflow<T: Real>(&self, c: &RotorCondition<T>) -> T {
+        let plain = RotorCondition {
+            omega: c.omega.re(),
+            collective: c.collective.re(),
+            shaft_tilt: c.shaft_tilt.re(),
+            velocity: c.velocity.map(Real::re),
+            height: c.height.re(),
+        };
+        let (loads, v) = self.steady(&plain);
+        if T::DERIVATIVES == 0 {
+            return T::from(v);
+        }
+        // The flap solved from its converged harmonics: a step of round-off size, whose derivatives are those
+        // of the solution (`section::Section::slopes`).
+        let flap = [loads.flap_a1, loads.flap_b1];
+        let h = 1e-6 * (1.0 + v.abs());
+        let slope = (self.thrust_excess(&plain, v + h, flap)
+            - self.thrust_excess(&plain, v - h, flap))
+            / (2.0 * h);
+        let flap = flap.map(T::from);
+        T::from(v) - self.thrust_excess(c, T::from(v), flap).perturbation() / slope
+    }
+
+    /// Blade-element thrust less momentum theory's for the induced velocity `v`, the flap solved from `flap`:
+    /// zero in steady inflow.
+    fn thrust_excess<T: Real>(&self, c: &RotorCondition<T>, v: T, flap: [T; 2]) -> T {
+        self.loads_from(c, v, flap).thrust - self.momentum_thrust(&Self::disc_velocity(c), v)
+    }
+
     /// One integration pass over the disc at given flap harmonics.
-    fn pass(&self, c: &RotorCondition, d: &DiscVelocity, v_disc: f64, flap: [f64; 2]) -> Pass {
+    fn pass<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        flap: [T; 2],
+    ) -> Pass<T> {
         self.pass_over(
             c,
             d,
@@ -427,21 +404,22 @@ impl BetRotor {
 
     /// A pass over the given azimuth (sin ψ, cos ψ) and radial (r, weight, lifting) stations; `visit` sees every
     /// element as (azimuth index, station index, element).
-    fn pass_over(
+    fn pass_over<T: Real>(
         &self,
-        c: &RotorCondition,
-        d: &DiscVelocity,
-        v_disc: f64,
-        [a1, b1]: [f64; 2],
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        [a1, b1]: [T; 2],
         (azimuth, stations): (&[Azimuth], &[Station]),
-        mut visit: impl FnMut(usize, usize, &Element),
-    ) -> Pass {
+        mut visit: impl FnMut(usize, usize, &Element<T>),
+    ) -> Pass<T> {
         let section = self.section();
         let omega = c.omega;
         let theta = c.collective;
         let mut p = Pass::default();
+        let zero = T::from(0.0);
         for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
-            let beta = -a1 * c_psi - b1 * s_psi;
+            let beta = -(a1 * c_psi) - b1 * s_psi;
             let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
             let (s_b, c_b) = beta.sin_cos();
             let up_base = (d.w + v_disc) * c_b + d.u * s_b * c_psi;
@@ -452,11 +430,12 @@ impl BetRotor {
             let dbeta_rate = [s_psi, -c_psi];
             // Sums over the span of the normal and retarding forces and their moments, and of their slopes in
             // U_P times 1, r and r²: the flap derivatives follow from these (∂U_P/∂(a₁, b₁) is linear in r).
-            let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (0.0, 0.0, 0.0, 0.0);
+            // The slopes are values only (`section::Section::slopes`).
+            let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (zero, zero, zero, zero);
             let (mut n0, mut n1, mut n2, mut t0, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
             for (j, &(r, w, lifting)) in stations.iter().enumerate() {
                 let ut = omega * r + ut_base;
-                let up = up_base + r * omega * beta_rate;
+                let up = up_base + omega * r * beta_rate;
                 let e = section.forces(theta, ut, up, lifting);
                 let (alpha, f_n, f_ret) = (e.alpha, e.normal, e.retarding);
                 let (dfn_dup, dfret_dup) = section.slopes(&e, ut, up);
@@ -469,11 +448,11 @@ impl BetRotor {
                         normal_force: f_n,
                     },
                 );
-                let (wr, wn, wt) = (w * r, w * dfn_dup, w * dfret_dup);
-                fn_sum += w * f_n;
-                fret_sum += w * f_ret;
-                q_sum += wr * f_ret;
-                m_sum += wr * f_n;
+                let (wr, wn, wt) = (w * r, dfn_dup * w, dfret_dup * w);
+                fn_sum += f_n * w;
+                fret_sum += f_ret * w;
+                q_sum += f_ret * wr;
+                m_sum += f_n * wr;
                 n0 += wn;
                 n1 += wn * r;
                 n2 += wn * r * r;
@@ -482,8 +461,10 @@ impl BetRotor {
                 t2 += wt * r * r;
             }
             // Σ g ∂U_P/∂(a₁, b₁) for a sum Σ g of slopes times 1 (g0) and r (g1).
-            let along =
-                |g0: f64, g1: f64, k: usize| dup_dbeta * dbeta[k] * g0 + omega * dbeta_rate[k] * g1;
+            let (dup_dbeta_value, omega_value) = (dup_dbeta.re(), omega.re());
+            let along = |g0: f64, g1: f64, k: usize| {
+                dup_dbeta_value * dbeta[k] * g0 + omega_value * dbeta_rate[k] * g1
+            };
             let fn_d = [along(n0, n1, 0), along(n0, n1, 1)];
             let fret_d = [along(t0, t1, 0), along(t0, t1, 1)];
             let q_d = [along(t1, t2, 0), along(t1, t2, 1)];
@@ -494,9 +475,10 @@ impl BetRotor {
             p.loads[3] -= q_sum * c_b;
             p.flap_moment[0] += m_sum * c_psi;
             p.flap_moment[1] += m_sum * s_psi;
+            let (s_b, c_b, fn_sum, q_sum) = (s_b.re(), c_b.re(), fn_sum.re(), q_sum.re());
             for k in 0..2 {
                 // d(cos β) = -sin β dβ, d(sin β) = cos β dβ.
-                let (dc_b, ds_b) = (-s_b * dbeta[k], c_b * dbeta[k]);
+                let (dc_b, ds_b) = (-(s_b * dbeta[k]), c_b * dbeta[k]);
                 p.slopes[0][k] += fn_d[k] * c_b + fn_sum * dc_b;
                 p.slopes[1][k] += (fn_d[k] * s_b + fn_sum * ds_b) * c_psi - fret_d[k] * s_psi;
                 p.slopes[2][k] += (fn_d[k] * s_b + fn_sum * ds_b) * s_psi + fret_d[k] * c_psi;
@@ -555,23 +537,23 @@ impl BetRotor {
 
 /// One blade element during a pass.
 #[derive(Debug, Clone, Copy)]
-struct Element {
+struct Element<T> {
     /// Angle of attack [rad].
-    alpha: f64,
+    alpha: T,
     /// Velocity through the disc, down positive [m/s] (U_P).
-    up: f64,
+    up: T,
     /// Force per unit span normal to the disc, up positive [N/m].
-    normal_force: f64,
+    normal_force: T,
 }
 
 /// Sums of one pass over the disc (already multiplied by N_b / N_ψ).
 #[derive(Debug, Default)]
-struct Pass {
+struct Pass<T> {
     /// Thrust, forward force (in the disc plane), side force and aerodynamic torque, in the disc frame.
-    loads: [f64; 4],
+    loads: [T; 4],
     /// Their derivatives in (a₁, b₁).
     slopes: [[f64; 2]; 4],
     /// First-harmonic flap moment (cos ψ, sin ψ components), and its Jacobian in (a₁, b₁).
-    flap_moment: [f64; 2],
+    flap_moment: [T; 2],
     jacobian: [[f64; 2]; 2],
 }

@@ -3,6 +3,7 @@
 //! flies in the runway's vertical plane, so the wind has a component along the runway and a vertical one; the
 //! crosswind is carried for the record only.
 
+use crate::real::Real;
 use std::f64::consts::PI;
 
 /// Height of the reported wind, the anemometer's (WMO) [m].
@@ -32,12 +33,12 @@ pub struct Gust {
 
 impl Gust {
     /// The gust's share of its peak at runway position `x` [m], 0 outside it.
-    fn shape(&self, x: f64) -> f64 {
+    fn shape<T: Real>(&self, x: T) -> T {
         let s = (x - self.onset_m) / self.length_m;
-        if (0.0..=1.0).contains(&s) {
-            0.5 * (1.0 - (2.0 * PI * s).cos())
+        if (0.0..=1.0).contains(&s.re()) {
+            (-(s * (2.0 * PI)).cos() + 1.0) * 0.5
         } else {
-            0.0
+            T::from(0.0)
         }
     }
 }
@@ -58,10 +59,17 @@ fn dryden_scales(h: f64) -> (f64, f64, f64) {
     let h_ft = h.max(TEN_FEET_M) / FEET;
     let factor = 0.177 + 0.000_823 * h_ft;
     (
-        1.0 / factor.powf(0.4),
+        intensity_ratio(h),
         h_ft / factor.powf(1.2) * FEET,
         h_ft * FEET,
     )
+}
+
+/// σ_u / σ_w of Dryden's low-altitude model at height `h` [m].
+fn intensity_ratio<T: Real>(h: T) -> T {
+    let h_ft = h.max(T::from(TEN_FEET_M)) / FEET;
+    let factor = h_ft * 0.000_823 + 0.177;
+    T::from(1.0) / factor.powf(0.4)
 }
 
 impl Turbulence {
@@ -82,12 +90,12 @@ impl Turbulence {
 
     /// The turbulent velocity at runway position `x` and height `h` [m]: (along the runway, up) [m/s]. The field's
     /// shape is that of 10 ft; its intensity follows σ_u(h), σ_w(h).
-    fn at(&self, x: f64, h: f64) -> [f64; 2] {
+    fn at<T: Real>(&self, x: T, h: T) -> [T; 2] {
         let sigma_w = 0.1 * self.w20_mps;
-        let (ratio, _, _) = dryden_scales(h);
+        let ratio = intensity_ratio(h);
         [
-            sigma_w * ratio * catmull_rom(&self.along, x / TURBULENCE_SPACING_M),
-            sigma_w * catmull_rom(&self.vertical, x / TURBULENCE_SPACING_M),
+            ratio * sigma_w * catmull_rom(&self.along, x / TURBULENCE_SPACING_M),
+            catmull_rom(&self.vertical, x / TURBULENCE_SPACING_M) * sigma_w,
         ]
     }
 
@@ -148,18 +156,18 @@ impl Wind {
     }
 
     /// The log law's share of the reported wind at height `h` [m]: ln(h / z₀) / ln(z_ref / z₀), zero below z₀.
-    pub fn profile(&self, h: f64) -> f64 {
+    pub fn profile<T: Real>(&self, h: T) -> T {
         let z0 = self.roughness_m;
-        if h <= z0 {
-            0.0
+        if h.re() <= z0 {
+            T::from(0.0)
         } else {
             (h / z0).ln() / (REFERENCE_HEIGHT_M / z0).ln()
         }
     }
 
     /// The steady headwind at height `h` [m/s].
-    pub fn headwind_at(&self, h: f64) -> f64 {
-        self.headwind_mps * self.profile(h)
+    pub fn headwind_at<T: Real>(&self, h: T) -> T {
+        self.profile(h) * self.headwind_mps
     }
 
     /// W₂₀ of the steady wind: the default intensity of its turbulence [m/s].
@@ -170,15 +178,15 @@ impl Wind {
 
     /// The air's velocity over the ground at runway position `x`, height `h` above it [m]: (along the runway,
     /// up) [m/s]. A headwind blows towards −x.
-    pub fn at(&self, x: f64, h: f64) -> [f64; 2] {
+    pub fn at<T: Real>(&self, x: T, h: T) -> [T; 2] {
         if self.is_calm() {
-            return [0.0; 2];
+            return [T::from(0.0); 2];
         }
-        let mut v = [-self.headwind_at(h), 0.0];
+        let mut v = [-self.headwind_at(h), T::from(0.0)];
         if let Some(g) = &self.gust {
             let s = g.shape(x);
-            v[0] -= g.headwind_mps * s;
-            v[1] += g.updraft_mps * s;
+            v[0] -= s * g.headwind_mps;
+            v[1] += s * g.updraft_mps;
         }
         if let Some(t) = &self.turbulence {
             let [u, w] = t.at(x, h);
@@ -248,20 +256,21 @@ fn second_order(n: usize, l: f64, rng: &mut Normal) -> Vec<f64> {
 }
 
 /// Catmull–Rom interpolation of `v` at fractional index `s` (C¹, through the samples), held at the ends.
-fn catmull_rom(v: &[f64], s: f64) -> f64 {
+fn catmull_rom<T: Real>(v: &[f64], s: T) -> T {
     let last = v.len().saturating_sub(1);
     if last < 3 {
-        return v.first().copied().unwrap_or(0.0);
+        return T::from(v.first().copied().unwrap_or(0.0));
     }
     let s = s.clamp(1.0, (last - 2) as f64);
-    let k = s as usize;
+    let k = s.re() as usize;
     let t = s - k as f64;
     let (p0, p1, p2, p3) = (v[k - 1], v[k], v[k + 1], v[k + 2]);
     let t2 = t * t;
-    0.5 * (2.0 * p1
-        + (p2 - p0) * t
-        + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2
-        + (3.0 * p1 - p0 - 3.0 * p2 + p3) * t2 * t)
+    (t * (p2 - p0)
+        + 2.0 * p1
+        + t2 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3)
+        + t2 * (3.0 * p1 - p0 - 3.0 * p2 + p3) * t)
+        * 0.5
 }
 
 /// Standard normal deviates from a seed: xorshift64* and Box–Muller, the same numbers on every machine.

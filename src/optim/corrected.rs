@@ -30,7 +30,8 @@ use super::merit::{self, Points, WEIGHT_OVER_MULTIPLIER};
 use super::space::{Space, shifted};
 use super::tally::Tally;
 use super::{
-    Batch, Event, OptimError, Outcome, Problem, Purpose, Settings, StateMargin, StopReason, Value,
+    Batch, Event, Gradient, OptimError, Outcome, Problem, Purpose, Settings, StateMargin,
+    StopReason, Value,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -394,6 +395,7 @@ impl Managed<'_> {
         let point = self.points.of(&Value {
             objective: outcome.value,
             margins: outcome.state.iter().map(|s| s.margin).collect(),
+            gradient: None,
         });
         Ok(ModelOptimum {
             z: self.space.to_z(&outcome.x),
@@ -502,6 +504,7 @@ impl Managed<'_> {
             stop,
             noise: 0.0,
             fd_steps: steps.to_vec(),
+            gradient_source: Gradient::Differences,
         })
     }
 }

@@ -39,6 +39,26 @@ impl Points {
             .collect()
     }
 
+    /// The gradients of a value's point in scaled coordinates z = x / width (the minimized objective's, then
+    /// each violation's), where the value carries its gradients and they have the problem's shape.
+    pub fn gradients_of(&self, v: &Value, width: &[f64]) -> Option<Vec<Vec<f64>>> {
+        let rows = v.gradient.as_ref()?;
+        if rows.len() != 1 + self.scales.len() || rows.iter().any(|r| r.len() != width.len()) {
+            return None;
+        }
+        let factors = std::iter::once(self.sign).chain(self.scales.iter().map(|s| -1.0 / s));
+        let scaled: Vec<Vec<f64>> = rows
+            .iter()
+            .zip(factors)
+            .map(|(row, f)| row.iter().zip(width).map(|(g, w)| f * g * w).collect())
+            .collect();
+        scaled
+            .iter()
+            .flatten()
+            .all(|g| g.is_finite())
+            .then_some(scaled)
+    }
+
     /// The margins in the caller's units of a point.
     pub fn margins(&self, p: &[f64]) -> Vec<f64> {
         p[1..]
@@ -53,6 +73,7 @@ impl Points {
         Value {
             objective: self.sign * p[0],
             margins: self.margins(p),
+            gradient: None,
         }
     }
 

@@ -75,6 +75,10 @@ pub struct StateConstraint {
 pub struct Value {
     pub objective: f64,
     pub margins: Vec<f64>,
+    /// Where the objective computes them alongside its value: the gradients of the objective and of each
+    /// margin, in that order, per unit of each parameter. With [`Gradient::Analytic`] they stand in for finite
+    /// differences.
+    pub gradient: Option<Vec<Vec<f64>>>,
 }
 
 impl From<f64> for Value {
@@ -82,8 +86,20 @@ impl From<f64> for Value {
         Value {
             objective,
             margins: Vec::new(),
+            gradient: None,
         }
     }
+}
+
+/// Where the iteration's gradients come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Gradient {
+    /// The gradient a value carries, where it carries one (a flight differentiated as it is flown, forward
+    /// mode); finite differences where it does not.
+    Analytic,
+    /// Always finite differences (the paper's method).
+    Differences,
 }
 
 /// What to optimize over: named parameters with bounds (infinite for none), linear constraints and state
@@ -170,6 +186,7 @@ pub struct Settings {
     /// Step lengths tried at once (in parallel) by the line search.
     pub line_search_batch: usize,
     pub fd_step: FdStep,
+    pub gradient: Gradient,
 }
 
 impl Default for Settings {
@@ -184,6 +201,7 @@ impl Default for Settings {
             line_search_budget: 8,
             line_search_batch: 2,
             fd_step: FdStep::Auto,
+            gradient: Gradient::Analytic,
         }
     }
 }
@@ -324,8 +342,10 @@ pub struct Outcome {
     /// Noise level of the objective: the largest measured, at the start and wherever the line search stalled
     /// (zero when the step was fixed).
     pub noise: f64,
-    /// Forward-difference step per parameter, in the parameters' units.
+    /// Forward-difference step per parameter, in the parameters' units (none where no difference was taken).
     pub fd_steps: Vec<f64>,
+    /// Where the final gradient came from.
+    pub gradient_source: Gradient,
 }
 
 /// A problem that cannot be started.

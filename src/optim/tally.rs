@@ -15,6 +15,8 @@ pub struct Tally<'a> {
     pub iteration: usize,
     /// The iterates, as told.
     pub history: Vec<IterationRecord>,
+    /// The gradients (scaled, of each entry of the point) that the last batch's values carried, by point.
+    pub gradients: Vec<(Vec<f64>, Vec<Vec<f64>>)>,
 }
 
 impl<'a> Tally<'a> {
@@ -24,6 +26,7 @@ impl<'a> Tally<'a> {
             evaluations: 0,
             iteration: 0,
             history: Vec::new(),
+            gradients: Vec::new(),
         }
     }
 
@@ -41,8 +44,16 @@ impl<'a> Tally<'a> {
         let mut values = batch(&xs);
         values.resize_with(xs.len(), || Err("the batch returned no value".into()));
         let mut out = Vec::with_capacity(zs.len());
+        self.gradients.clear();
         for ((z, x), value) in zs.iter().zip(xs).zip(values) {
             let value = points.checked(value);
+            if let Some(g) = value
+                .as_ref()
+                .ok()
+                .and_then(|v| points.gradients_of(v, space.width()))
+            {
+                self.gradients.push((z.clone(), g));
+            }
             out.push(value.as_ref().map(|v| points.of(v)).map_err(Clone::clone));
             let (value, margins) = match value {
                 Ok(v) => (Ok(v.objective), v.margins),
@@ -61,6 +72,14 @@ impl<'a> Tally<'a> {
             (self.observer)(Event::Evaluation(&record));
         }
         out
+    }
+
+    /// The gradients the last batch's values carried for the point z.
+    pub fn gradient_at(&self, z: &[f64]) -> Option<Vec<Vec<f64>>> {
+        self.gradients
+            .iter()
+            .find(|(at, _)| at.as_slice() == z)
+            .map(|(_, g)| g.clone())
     }
 
     /// Tells of an iterate: at `x` with `value` and `margins`, the projected gradient's largest component

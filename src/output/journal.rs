@@ -93,6 +93,15 @@ fn entry(json: &Json) -> Option<(Key, Flown)> {
         None => Ok(Value {
             objective: unhex(json.get("objective")?)?,
             margins: unhex_all(json.get("margins")?)?,
+            gradient: match json.get("gradient") {
+                Some(rows) => Some(
+                    rows.as_array()?
+                        .iter()
+                        .map(unhex_all)
+                        .collect::<Option<_>>()?,
+                ),
+                None => None,
+            },
         }),
     };
     Some(((stage, bits(&x)), value))
@@ -206,6 +215,9 @@ impl Journal for FileJournal {
             Ok(v) => {
                 body["objective"] = json!(hex(v.objective));
                 body["margins"] = json!(all(&v.margins));
+                if let Some(rows) = &v.gradient {
+                    body["gradient"] = json!(rows.iter().map(|r| all(r)).collect::<Vec<_>>());
+                }
             }
             Err(e) => body["error"] = json!(e),
         }

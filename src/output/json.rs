@@ -173,6 +173,7 @@ fn stage_json(study: &Study, r: &Optimization) -> Value {
         "gradient_m_per_unit": o.gradient.as_ref().map(|g| params_json(study, g)),
         "active_constraints": o.active,
         "state_constraints": o.state,
+        "gradient_source": o.gradient_source,
         "noise_m": o.noise,
         "fd_steps": params_json(study, &o.fd_steps),
         "robust": r.robust,

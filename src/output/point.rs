@@ -28,6 +28,9 @@ pub struct Point {
     pub objective_m: Option<f64>,
     #[serde(default)]
     pub margins: Vec<f64>,
+    /// The exact gradients of H(X) and the margins, where the flight was asked for them.
+    #[serde(default)]
+    pub gradient: Option<Vec<Vec<f64>>>,
     pub error: Option<String>,
 }
 
@@ -39,9 +42,14 @@ impl Point {
         params: &[f64],
         value: &FlightValue,
     ) -> Point {
-        let (objective_m, margins, error) = match value {
-            Ok(v) => (Some(v.objective), v.margins.clone(), None),
-            Err(e) => (None, Vec::new(), Some(e.clone())),
+        let (objective_m, margins, gradient, error) = match value {
+            Ok(v) => (
+                Some(v.objective),
+                v.margins.clone(),
+                v.gradient.clone(),
+                None,
+            ),
+            Err(e) => (None, Vec::new(), None, Some(e.clone())),
         };
         Point {
             version: env!("CARGO_PKG_VERSION").into(),
@@ -51,6 +59,7 @@ impl Point {
             params: params.to_vec(),
             objective_m,
             margins,
+            gradient,
             error,
         }
     }
@@ -62,6 +71,7 @@ impl Point {
             (None, Some(objective)) => Ok(Value {
                 objective,
                 margins: self.margins.clone(),
+                gradient: self.gradient.clone(),
             }),
             (None, None) => Err("point.json has neither a value nor an error".into()),
         }

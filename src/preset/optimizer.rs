@@ -2,7 +2,7 @@
 
 use super::text::PresetText;
 use crate::error::Result;
-use crate::optim::{FdStep, Management, Settings};
+use crate::optim::{FdStep, Gradient, Management, Settings};
 use serde::Deserialize;
 
 /// The preset's optional `[optimizer]` table; every key defaults to `Settings::default()`.
@@ -22,6 +22,9 @@ pub(super) struct OptimizerFile {
     line_search_batch: Option<usize>,
     /// `"auto"` (from the measured noise) or a step in the parameters' units.
     fd_step: Option<FdStepFile>,
+    /// `"analytic"` (a BET flight differentiated as it is flown, where the study allows it) or
+    /// `"differences"`.
+    gradient: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -113,6 +116,17 @@ impl OptimizerFile {
                 64,
             )?,
             fd_step,
+            gradient: match self.gradient.as_deref() {
+                None => d.gradient,
+                Some("analytic") => Gradient::Analytic,
+                Some("differences") => Gradient::Differences,
+                Some(other) => {
+                    return Err(text.error(
+                        "optimizer.gradient",
+                        format!("`{other}`: expected \"analytic\" or \"differences\""),
+                    ));
+                }
+            },
         };
         Ok((settings, cfd_max_iterations, multi))
     }

@@ -18,13 +18,14 @@ use crate::model::propeller::PropellerLoads;
 use crate::model::rotor::{RotorCondition, RotorLoads};
 use crate::model::runway::Runway;
 use crate::model::wind::Wind;
+use crate::real::Real;
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The state vector: x, z (wheels' contact point of the unloaded gear) [m], vx, vz [m/s], rotor speed Ω [rad/s],
 /// induced-velocity state v [m/s].
-pub type State = [f64; 6];
+pub type State<T = f64> = [T; 6];
 
 /// Most integration steps of a flight: a bound on a run's time (some 40 s of BET flight).
 pub const MAX_STEPS: usize = 2_000_000;
@@ -55,34 +56,34 @@ pub struct FlightSetup {
 }
 
 /// Integrates one aircraft flying one procedure; the rotor's loads come from an [`Aerodynamics`] backend.
-pub struct Simulator<'a> {
+pub struct Simulator<'a, T = f64> {
     pub aircraft: &'a Aircraft,
     pub setup: &'a FlightSetup,
-    pub procedure: &'a Procedure,
+    pub procedure: &'a Procedure<T>,
     /// When set, the flight ends with an error at the next step (a superseded preview, a stopped run).
     pub stop: Option<&'a AtomicBool>,
 }
 
-impl Simulator<'_> {
-    pub fn initial_state(&self, aero: &impl Aerodynamics) -> State {
+impl<T: Real> Simulator<'_, T> {
+    pub fn initial_state(&self, aero: &impl Aerodynamics<T>) -> State<T> {
         let omega = self.setup.initial_rotor_rpm * PI / 30.0;
         // Resting on the gear: the static compression carries the weight.
         let z0 = -self.aircraft.weight() / self.aircraft.gear.stiffness_n_per_m;
-        let mut state = [0.0, z0, 0.0, 0.0, omega, 0.0];
+        let mut state = [0.0, z0, 0.0, 0.0, omega, 0.0].map(T::from);
         if self.setup.aerodynamics {
             // Start the inflow in equilibrium with the rotor's thrust, so no spurious transient.
-            state[5] = aero.initial_inflow(&self.condition(&state, 0.0));
+            state[5] = aero.initial_inflow(&self.condition(&state, T::from(0.0)));
         }
         state
     }
 
     /// The rotor's condition in state `s` at time `t`.
-    pub fn condition(&self, s: &State, t: f64) -> RotorCondition {
+    pub fn condition(&self, s: &State<T>, t: T) -> RotorCondition<T> {
         self.rotor_condition(s, &self.procedure.controls(t))
     }
 
-    fn rotor_condition(&self, s: &State, c: &Controls) -> RotorCondition {
-        let height = s[1].max(0.0) + self.aircraft.rotor.spec.hub_height_m;
+    fn rotor_condition(&self, s: &State<T>, c: &Controls<T>) -> RotorCondition<T> {
+        let height = s[1].max(T::from(0.0)) + self.aircraft.rotor.spec.hub_height_m;
         let [wx, wz] = self.setup.wind.at(s[0], height);
         RotorCondition {
             omega: s[4],
@@ -94,13 +95,18 @@ impl Simulator<'_> {
     }
 
     /// The air's velocity over the ground at the hub in state `s` [m/s].
-    fn wind_at_hub(&self, s: &State) -> [f64; 2] {
-        let height = s[1].max(0.0) + self.aircraft.rotor.spec.hub_height_m;
+    fn wind_at_hub(&self, s: &State<T>) -> [T; 2] {
+        let height = s[1].max(T::from(0.0)) + self.aircraft.rotor.spec.hub_height_m;
         self.setup.wind.at(s[0], height)
     }
 
     /// State derivative and the sample of everything at (t, s).
-    pub fn derivative(&self, aero: &impl Aerodynamics, t: f64, s: &State) -> (State, Sample) {
+    pub fn derivative(
+        &self,
+        aero: &impl Aerodynamics<T>,
+        t: T,
+        s: &State<T>,
+    ) -> (State<T>, Sample<T>) {
         let ac = self.aircraft;
         let sc = self.setup;
         let controls = self.procedure.controls(t);
@@ -116,19 +122,19 @@ impl Simulator<'_> {
             (
                 RotorLoads::default(),
                 PropellerLoads::default(),
-                [0.0; 2],
-                0.0,
+                [T::from(0.0); 2],
+                T::from(0.0),
             )
         };
         let gear_force = ac.gear.normal_force(s[1], s[3]);
         let surface = sc.runway.surface.map(|s| s.friction());
         let friction = ac
             .gear
-            .friction(gear_force, s[2], t < sc.brakes_off_s, surface);
-        let drive_torque = if t < sc.prerotator_off_s {
+            .friction(gear_force, s[2], t.re() < sc.brakes_off_s, surface);
+        let drive_torque = if t.re() < sc.prerotator_off_s {
             ac.prerotator.torque(s[4], sc.initial_rotor_rpm * PI / 30.0)
         } else {
-            0.0
+            T::from(0.0)
         };
         // x runs along the runway and z normal to it: on a slope the weight has a component along it.
         let (sin_slope, cos_slope) = sc.runway.angle().sin_cos();
@@ -144,7 +150,7 @@ impl Simulator<'_> {
             inflow_rate,
         ];
         let sample = Sample {
-            t,
+            t: t.re(),
             state: *s,
             controls,
             condition: cond,
@@ -156,46 +162,65 @@ impl Simulator<'_> {
         (derivative, sample)
     }
 
-    /// Times where the controls or the forcing have a kink or a jump.
-    fn kinks(&self) -> Vec<f64> {
-        let mut times = self.procedure.kinks();
-        times.extend([self.setup.prerotator_off_s, self.setup.brakes_off_s]);
-        times.sort_by(f64::total_cmp);
+    /// Times where the controls or the forcing have a kink or a jump, each with whether the parameters move it.
+    fn kinks(&self) -> Vec<(T, bool)> {
+        let setup = [self.setup.prerotator_off_s, self.setup.brakes_off_s];
+        let mut times: Vec<(T, bool)> = self
+            .procedure
+            .ramp_ends()
+            .into_iter()
+            .map(|k| (k, true))
+            .collect();
+        times.extend(
+            self.procedure
+                .prop_pitch
+                .knots()
+                .chain(setup)
+                .map(|k| (T::from(k), false)),
+        );
+        times.sort_by(|a, b| a.0.re().total_cmp(&b.0.re()));
         times
     }
 
     /// One classical Runge-Kutta step of length h from (t, y) with y' = f there.
-    fn rk4_step(&self, aero: &impl Aerodynamics, t: f64, y: &State, f: &State, h: f64) -> State {
-        let k2 = self.derivative(aero, t + 0.5 * h, &axpy(y, 0.5 * h, f)).0;
-        let k3 = self.derivative(aero, t + 0.5 * h, &axpy(y, 0.5 * h, &k2)).0;
+    fn rk4_step(
+        &self,
+        aero: &impl Aerodynamics<T>,
+        t: T,
+        y: &State<T>,
+        f: &State<T>,
+        h: T,
+    ) -> State<T> {
+        let k2 = self.derivative(aero, t + h * 0.5, &axpy(y, h * 0.5, f)).0;
+        let k3 = self.derivative(aero, t + h * 0.5, &axpy(y, h * 0.5, &k2)).0;
         let k4 = self.derivative(aero, t + h, &axpy(y, h, &k3)).0;
         let mut y1 = *y;
         for i in 0..6 {
-            y1[i] += h / 6.0 * (f[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            y1[i] += h / 6.0 * (f[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]);
         }
         y1
     }
 
     /// Flies the procedure from the setup's start until the target distance (and beyond, as the setup says) or
     /// the time limit, whichever comes first.
-    pub fn run<A: Aerodynamics>(&self, aero: &mut A) -> Result<Trajectory> {
+    pub fn run<A: Aerodynamics<T>>(&self, aero: &mut A) -> Result<Trajectory<T>> {
         let y0 = self.initial_state(aero);
         self.run_from(aero, y0, |_, _| {})
     }
 
     /// As `run` from the state `y0`, handing every sample to `observe` as it is computed (progress, live plots)
     /// with the aerodynamics as they are after its step.
-    pub fn run_from<A: Aerodynamics>(
+    pub fn run_from<A: Aerodynamics<T>>(
         &self,
         aero: &mut A,
-        y0: State,
-        mut observe: impl FnMut(&Sample, &A),
-    ) -> Result<Trajectory> {
+        y0: State<T>,
+        mut observe: impl FnMut(&Sample<T>, &A),
+    ) -> Result<Trajectory<T>> {
         let sc = self.setup;
         let dt = sc.time_step_s;
         let mut t = 0.0;
         let mut y = y0;
-        let (mut f, mut sample) = self.derivative(aero, t, &y);
+        let (mut f, mut sample) = self.derivative(aero, T::from(t), &y);
         let mut samples = vec![sample];
         observe(&sample, aero);
         let mut liftoff = None;
@@ -210,15 +235,23 @@ impl Simulator<'_> {
             let t1 = step as f64 * dt;
             // A kink of the forcing inside the step would cost RK4 its order and make H(X) wiggle as the kink
             // moves across the step grid: integrate up to the kink and on from it.
-            let (mut ts, mut ys, mut fs) = (t, y, f);
-            while let Some(k) = kinks.next_if(|&k| k < t1) {
-                if k > ts {
+            let (mut ts, mut ys, mut fs) = (T::from(t), y, f);
+            while let Some((k, moving)) = kinks.next_if(|k| k.0.re() < t1) {
+                if k.re() > ts.re() {
                     ys = self.rk4_step(aero, ts, &ys, &fs, k - ts);
+                    ts = k;
+                    fs = self.derivative(aero, ts, &ys).0;
+                } else if moving && k.re() == ts.re() {
+                    // A kink the parameters place on the step's start moves the step after it all the same: a
+                    // substep of zero length (a value of zero, derivatives of the kink's) carries the derivatives,
+                    // those on the side where the kink comes later. The plain flight takes it too, so that the
+                    // two stay equal bit for bit.
+                    ys = axpy(&ys, k - ts, &fs);
                     ts = k;
                     fs = self.derivative(aero, ts, &ys).0;
                 }
             }
-            let y1 = self.rk4_step(aero, ts, &ys, &fs, t1 - ts);
+            let y1 = self.rk4_step(aero, ts, &ys, &fs, -ts + t1);
             if let Some(i) = y1.iter().position(|v| !v.is_finite()) {
                 return Err(Error::run(format!(
                     "the simulation diverged at t = {t1:.3} s (state {} is not finite); reduce \
@@ -226,13 +259,13 @@ impl Simulator<'_> {
                     ["x", "z", "vx", "vz", "rotor speed", "inflow"][i]
                 )));
             }
-            if y1[4] * 30.0 / PI < ROTOR_STOPPED_RPM {
+            if y1[4].re() * 30.0 / PI < ROTOR_STOPPED_RPM {
                 return Err(Error::run(format!(
                     "the rotor stopped at t = {t1:.2} s (below {ROTOR_STOPPED_RPM} rpm)"
                 )));
             }
             aero.after_step(&|| {
-                let controls = self.procedure.controls(t1);
+                let controls = self.procedure.controls(T::from(t1));
                 let condition = self.rotor_condition(&y1, &controls);
                 StepEnd {
                     t: t1,
@@ -246,16 +279,16 @@ impl Simulator<'_> {
                 }
             })
             .map_err(Error::run)?;
-            (f, sample) = self.derivative(aero, t1, &y1);
-            if liftoff.is_none() && y[1] < 0.0 && y1[1] >= 0.0 {
+            (f, sample) = self.derivative(aero, T::from(t1), &y1);
+            if liftoff.is_none() && y[1].re() < 0.0 && y1[1].re() >= 0.0 {
                 // The wheels' height crosses zero upward: locate it with z' = vz.
-                let s = hermite_root(y[1], y[3], y1[1], f[1], dt, 0.0);
+                let s = crossing_fraction(y[1], y[3], y1[1], f[1], dt, 0.0);
                 liftoff = Some(self.crossing(t, dt, &y, &y1, s));
             }
-            if target.is_none() && y1[0] >= sc.target_distance_m {
-                let s = hermite_root(y[0], y[2], y1[0], y1[2], dt, sc.target_distance_m);
+            if target.is_none() && y1[0].re() >= sc.target_distance_m {
+                let s = crossing_fraction(y[0], y[2], y1[0], y1[2], dt, sc.target_distance_m);
                 target = Some(Crossing {
-                    x: sc.target_distance_m,
+                    x: T::from(sc.target_distance_m),
                     ..self.crossing(t, dt, &y, &y1, s)
                 });
             }
@@ -268,7 +301,7 @@ impl Simulator<'_> {
             if let Some(c) = target {
                 match sc.after_target_s {
                     None => break,
-                    Some(extra) if t >= c.t + extra => break,
+                    Some(extra) if t >= c.t.re() + extra => break,
                     _ => {}
                 }
             }
@@ -285,17 +318,17 @@ impl Simulator<'_> {
     }
 }
 
-impl Simulator<'_> {
+impl<T: Real> Simulator<'_, T> {
     /// Where the flight is at fraction `s` of the step of length `dt` from (t, y) to y1: position by cubic
     /// Hermite interpolation, velocity by linear interpolation, airspeed from it.
-    fn crossing(&self, t: f64, dt: f64, y: &State, y1: &State, s: f64) -> Crossing {
+    fn crossing(&self, t: f64, dt: f64, y: &State<T>, y1: &State<T>, s: T) -> Crossing<T> {
         let x = hermite(y[0], y[2], y1[0], y1[2], dt, s);
         let z = hermite(y[1], y[3], y1[1], y1[3], dt, s);
         let v = [y[2] + s * (y1[2] - y[2]), y[3] + s * (y1[3] - y[3])];
-        let height = z.max(0.0) + self.aircraft.rotor.spec.hub_height_m;
+        let height = z.max(T::from(0.0)) + self.aircraft.rotor.spec.hub_height_m;
         let [wx, wz] = self.setup.wind.at(x, height);
         Crossing {
-            t: t + s * dt,
+            t: s * dt + t,
             x,
             z,
             airspeed: (v[0] - wx).hypot(v[1] - wz),
@@ -303,7 +336,7 @@ impl Simulator<'_> {
     }
 }
 
-fn axpy(y: &State, h: f64, k: &State) -> State {
+fn axpy<T: Real>(y: &State<T>, h: T, k: &State<T>) -> State<T> {
     let mut out = *y;
     for i in 0..6 {
         out[i] += h * k[i];
@@ -312,13 +345,32 @@ fn axpy(y: &State, h: f64, k: &State) -> State {
 }
 
 /// Cubic Hermite interpolation on a step of length `dt` at fraction `s`, from values and derivatives at both ends.
-fn hermite(p0: f64, d0: f64, p1: f64, d1: f64, dt: f64, s: f64) -> f64 {
+fn hermite<T: Real>(p0: T, d0: T, p1: T, d1: T, dt: f64, s: T) -> T {
     let s2 = s * s;
     let s3 = s2 * s;
-    (2.0 * s3 - 3.0 * s2 + 1.0) * p0
-        + (s3 - 2.0 * s2 + s) * dt * d0
-        + (-2.0 * s3 + 3.0 * s2) * p1
+    (s3 * 2.0 - s2 * 3.0 + 1.0) * p0
+        + (s3 - s2 * 2.0 + s) * dt * d0
+        + (-(s3 * 2.0) + s2 * 3.0) * p1
         + (s3 - s2) * dt * d1
+}
+
+/// The fraction of the step where the Hermite cubic crosses `level` ([`hermite_root`] on the values). With
+/// derivatives, the crossing's follow from the implicit function theorem.
+fn crossing_fraction<T: Real>(p0: T, d0: T, p1: T, d1: T, dt: f64, level: f64) -> T {
+    let s = hermite_root(p0.re(), d0.re(), p1.re(), d1.re(), dt, level);
+    if T::DERIVATIVES == 0 {
+        return T::from(s);
+    }
+    // d/ds of the cubic at s.
+    let (a, b, c, d) = (p0.re(), d0.re() * dt, p1.re(), d1.re() * dt);
+    let slope = (6.0 * s * s - 6.0 * s) * (a - c)
+        + (3.0 * s * s - 4.0 * s + 1.0) * b
+        + (3.0 * s * s - 2.0 * s) * d;
+    if slope == 0.0 || !slope.is_finite() {
+        return T::from(s);
+    }
+    let at = T::from(s);
+    at - hermite(p0, d0, p1, d1, dt, at).perturbation() / slope
 }
 
 /// The fraction s ∈ [0, 1] of the step where the Hermite cubic takes `level` (bracketed by the end values):

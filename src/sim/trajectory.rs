@@ -6,76 +6,77 @@ use crate::control::Controls;
 use crate::error::{Error, Result};
 use crate::model::propeller::PropellerLoads;
 use crate::model::rotor::{RotorCondition, RotorLoads};
+use crate::real::Real;
 use std::f64::consts::PI;
 
 /// Everything recorded at one instant.
 #[derive(Debug, Clone, Copy)]
-pub struct Sample {
+pub struct Sample<T = f64> {
     pub t: f64,
-    pub state: State,
+    pub state: State<T>,
     /// φ_R, θ₀, θ_P [rad].
-    pub controls: Controls,
+    pub controls: Controls<T>,
     /// The rotor's condition (what its loads were computed at).
-    pub condition: RotorCondition,
-    pub rotor: RotorLoads,
-    pub propeller: PropellerLoads,
-    pub gear_force: f64,
-    pub drive_torque: f64,
+    pub condition: RotorCondition<T>,
+    pub rotor: RotorLoads<T>,
+    pub propeller: PropellerLoads<T>,
+    pub gear_force: T,
+    pub drive_torque: T,
 }
 
-impl Sample {
+impl<T: Real> Sample<T> {
     /// Distance along the runway from the start [m].
-    pub fn distance(&self) -> f64 {
+    pub fn distance(&self) -> T {
         self.state[0]
     }
     /// Height of the wheels' contact point above the runway; negative while the gear is compressed by the weight
     /// that the rotor does not yet carry.
-    pub fn height(&self) -> f64 {
+    pub fn height(&self) -> T {
         self.state[1]
     }
-    pub fn rotor_rpm(&self) -> f64 {
+    pub fn rotor_rpm(&self) -> T {
         self.state[4] * 30.0 / PI
     }
     pub fn on_ground(&self) -> bool {
-        self.gear_force > 0.0
+        self.gear_force.re() > 0.0
     }
     /// Speed relative to the air at the hub [m/s].
-    pub fn airspeed(&self) -> f64 {
+    pub fn airspeed(&self) -> T {
         self.condition.velocity[0].hypot(self.condition.velocity[1])
     }
 }
 
 /// A point located inside a step: time, distance and height.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Crossing {
-    pub t: f64,
-    pub x: f64,
-    pub z: f64,
+pub struct Crossing<T = f64> {
+    pub t: T,
+    pub x: T,
+    pub z: T,
     /// Speed relative to the air there [m/s].
-    pub airspeed: f64,
+    pub airspeed: T,
 }
 
 /// A finished flight.
 #[derive(Debug, Clone)]
-pub struct Trajectory {
-    pub samples: Vec<Sample>,
+pub struct Trajectory<T = f64> {
+    pub samples: Vec<Sample<T>>,
     /// First time the wheels leave the runway.
-    pub liftoff: Option<Crossing>,
+    pub liftoff: Option<Crossing<T>>,
     /// Where x reaches the target distance (`None` if the time limit came first).
-    pub target: Option<Crossing>,
+    pub target: Option<Crossing<T>>,
 }
 
-impl Trajectory {
+impl<T: Real> Trajectory<T> {
     /// H at the target distance [m]: the wheels' height there, negative (minus the gear's compression) if they
     /// are still on the runway. The objective thus keeps a slope towards liftoff instead of a flat zero, and it is
     /// continuous through liftoff, where the gear spring lets go smoothly. A flight that stopped short of the
     /// target (at the time limit `max_time_s`) has none: the error says where it was.
-    pub fn height_at_target(&self, target_m: f64, max_time_s: f64) -> Result<f64> {
+    pub fn height_at_target(&self, target_m: f64, max_time_s: f64) -> Result<T> {
         self.target.map(|c| c.z).ok_or_else(|| {
             let (x, z) = self
                 .samples
                 .last()
-                .map_or((0.0, 0.0), |s| (s.state[0], s.height()));
+                .map_or((0.0, 0.0), |s| (s.state[0].re(), s.height().re()));
             let where_ = if self.liftoff.is_some() {
                 format!("{z:.1} m up")
             } else {
@@ -87,6 +88,9 @@ impl Trajectory {
             ))
         })
     }
+}
+
+impl Trajectory {
     /// The first time the wheels are back on the runway after liftoff (a landing, hard or not).
     pub fn touchdown_time(&self) -> Option<f64> {
         let liftoff = self.liftoff?;

@@ -286,6 +286,7 @@ fn task_args(f: &Flight, fidelity: Fidelity, ask: Ask) -> Result<Vec<String>> {
             match ask {
                 Ask::Objective => "objective",
                 Ask::Value => "value",
+                Ask::Gradient => "gradient",
             }
         ),
     ];

@@ -9,9 +9,13 @@ use super::safety::Margin;
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
+use crate::real::Dual;
 use crate::sim::{FlightSetup, Sample, Simulator, Trajectory};
 use crate::vbm::{CoupledFlow, GridReport};
 use std::sync::atomic::AtomicBool;
+
+/// Most parameters a flight in dual numbers carries derivatives for.
+pub const MAX_DUAL_PARAMETERS: usize = 8;
 
 /// Flight time between the flow planes a coupled flight reports [s].
 const FLOW_PLANE_INTERVAL_S: f64 = 0.5;
@@ -81,6 +85,66 @@ impl Study {
         Ok(Value {
             objective: e.objective_m,
             margins: e.margins.iter().map(|m| m.margin).collect(),
+            gradient: None,
+        })
+    }
+
+    /// `value` with the gradients of H(X) and of the margins in every parameter: one BET flight in dual numbers
+    /// ([`crate::real`]), whose values are the plain flight's bit for bit. For at most
+    /// [`MAX_DUAL_PARAMETERS`] parameters.
+    pub fn value_and_gradient(&self, params: &[f64], stop: Option<&AtomicBool>) -> Result<Value> {
+        match params.len() {
+            1 => self.dual_value::<1>(params, stop),
+            2 => self.dual_value::<2>(params, stop),
+            3 => self.dual_value::<3>(params, stop),
+            4 => self.dual_value::<4>(params, stop),
+            5 => self.dual_value::<5>(params, stop),
+            6 => self.dual_value::<6>(params, stop),
+            7 => self.dual_value::<7>(params, stop),
+            8 => self.dual_value::<8>(params, stop),
+            n => Err(Error::run(format!(
+                "analytic gradients are flown for at most {MAX_DUAL_PARAMETERS} parameters, not {n}"
+            ))),
+        }
+    }
+
+    fn dual_value<const N: usize>(
+        &self,
+        params: &[f64],
+        stop: Option<&AtomicBool>,
+    ) -> Result<Value> {
+        let setup = FlightSetup {
+            after_target_s: self.safety.enforce.then_some(self.safety.horizon_s),
+            ..self.setup.clone()
+        };
+        let values = (0..N).map(|i| Dual::<N>::variable(params[i], i)).collect();
+        let procedure = self.procedure_of(values);
+        let simulator = Simulator {
+            aircraft: &self.aircraft,
+            setup: &setup,
+            procedure: &procedure,
+            stop,
+        };
+        let trajectory = simulator.run(&mut BetFlight::new(&self.aircraft.rotor))?;
+        let objective = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
+        let margins: Vec<Dual<N>> = if self.safety.enforce {
+            self.safety_limits()
+                .margins(&trajectory)
+                .iter()
+                .map(|m| m.margin)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Ok(Value {
+            objective: objective.re,
+            margins: margins.iter().map(|m| m.re).collect(),
+            gradient: Some(
+                std::iter::once(&objective)
+                    .chain(&margins)
+                    .map(|d| d.du.to_vec())
+                    .collect(),
+            ),
         })
     }
 

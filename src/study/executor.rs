@@ -38,6 +38,8 @@ pub enum Ask {
     /// What the optimizer takes: H(X) and, where the study enforces its safety limits, their margins
     /// ([`Study::value`]).
     Value,
+    /// The value and its gradients, from one BET flight in dual numbers ([`Study::value_and_gradient`]).
+    Gradient,
 }
 
 /// How one flight of a batch stands.
@@ -93,6 +95,12 @@ pub fn fly_here(
             .objective(flight.params, fidelity, stop)
             .map(Value::from),
         Ask::Value => flight.study.value(flight.params, fidelity, stop),
+        Ask::Gradient => match fidelity {
+            Fidelity::Bet => flight.study.value_and_gradient(flight.params, stop),
+            Fidelity::Cfd => Err(crate::Error::run(
+                "analytic gradients are flown with the BET model only",
+            )),
+        },
     };
     value.map_err(|e| e.to_string())
 }

@@ -34,6 +34,7 @@ use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::optim::{LinearConstraint, Management, OptimError, Problem, Sense, Settings};
+use crate::real::Real;
 use crate::sim::FlightSetup;
 use crate::vbm::FlowSettings;
 use std::path::PathBuf;
@@ -215,9 +216,14 @@ impl Study {
     }
 
     pub fn procedure(&self, params: &[f64]) -> Procedure {
+        self.procedure_of(params.to_vec())
+    }
+
+    /// The procedure for parameter values of any number type (dual numbers, for its derivatives).
+    pub fn procedure_of<T: Real>(&self, values: Vec<T>) -> Procedure<T> {
         Procedure {
             takeoff: self.takeoff,
-            values: params.to_vec(),
+            values,
             prop_pitch: self.prop_pitch.clone(),
         }
     }

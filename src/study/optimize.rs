@@ -1,6 +1,7 @@
 //! The study as an optimization problem: maximize H(X) over the design parameters, within their boxes and the
 //! paper's constraints, with each fidelity of a plan in turn.
 
+use super::evaluate::MAX_DUAL_PARAMETERS;
 use super::events::{RunEvent, Sink};
 use super::executor::{Ask, Executor, Flight, FlightValue, Local, Progress};
 use super::fidelity::{Fidelity, FidelityPlan};
@@ -9,7 +10,7 @@ use super::journal::Journal;
 use super::robust::{RobustProblem, RobustReport};
 use super::{Cancel, Evaluation, Study};
 use crate::error::{Error, Result};
-use crate::optim::{self, OptimError, Outcome};
+use crate::optim::{self, Gradient, OptimError, Outcome};
 use std::cell::RefCell;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -145,6 +146,7 @@ impl Study {
             ),
             None => (self.problem(), start.to_vec()),
         };
+        let ask = self.ask_of_optimizer(fidelity, robust.is_some() || surrogate.is_some());
         let sink = RefCell::new(sink);
         // The executor's own failure ends the run: later batches fly nothing.
         let failure: RefCell<Option<Error>> = RefCell::new(None);
@@ -181,7 +183,7 @@ impl Study {
                         robust.as_ref(),
                         executor,
                         &points,
-                        fidelity,
+                        (fidelity, ask),
                         stop,
                         &mut progress,
                     )
@@ -220,8 +222,15 @@ impl Study {
                     None => None,
                 };
                 let coarse = |xs: &[Vec<f64>]| -> Vec<FlightValue> {
-                    self.values(robust.as_ref(), &local, xs, cheap, stop, &mut |_| {})
-                        .unwrap_or_else(|e| vec![Err(e.to_string()); xs.len()])
+                    self.values(
+                        robust.as_ref(),
+                        &local,
+                        xs,
+                        (cheap, Ask::Value),
+                        stop,
+                        &mut |_| {},
+                    )
+                    .unwrap_or_else(|e| vec![Err(e.to_string()); xs.len()])
                 };
                 let models = optim::Models {
                     fine: &batch,
@@ -302,26 +311,31 @@ impl Study {
 }
 
 impl Study {
-    /// The values of procedures at `fidelity`: each over the condition set's cases where `robust` is given (it
-    /// flies them on its own executor), else one flight each on `executor`.
+    /// What the optimizer's flights at `fidelity` are asked for: with their gradients where the settings take
+    /// them and the flights can carry them (the BET model, at most `MAX_DUAL_PARAMETERS` parameters, the
+    /// study's own flights rather than a condition set's or a corrected model's).
+    fn ask_of_optimizer(&self, fidelity: Fidelity, composite: bool) -> Ask {
+        let analytic = self.optimizer.gradient == Gradient::Analytic
+            && fidelity == Fidelity::Bet
+            && !composite
+            && self.parameters.len() <= MAX_DUAL_PARAMETERS;
+        if analytic { Ask::Gradient } else { Ask::Value }
+    }
+
+    /// The values of procedures at a fidelity, as asked: each over the condition set's cases where `robust` is
+    /// given (it flies them on its own executor), else one flight each on `executor`.
     fn values(
         &self,
         robust: Option<&RobustProblem>,
         executor: &dyn Executor,
         points: &[Vec<f64>],
-        fidelity: Fidelity,
+        (fidelity, ask): (Fidelity, Ask),
         stop: Option<&AtomicBool>,
         progress: &mut dyn FnMut(Progress),
     ) -> Result<Vec<FlightValue>> {
         match robust {
             Some(r) => r.values(points, progress),
-            None => executor.fly(
-                &Flight::each(self, points),
-                fidelity,
-                Ask::Value,
-                stop,
-                progress,
-            ),
+            None => executor.fly(&Flight::each(self, points), fidelity, ask, stop, progress),
         }
     }
 }

@@ -202,7 +202,11 @@ impl<'a> RobustProblem<'a> {
                 for v in &values {
                     margins.extend(&v.margins);
                 }
-                Ok(Value { objective, margins })
+                Ok(Value {
+                    objective,
+                    margins,
+                    gradient: None,
+                })
             })
             .collect())
     }

@@ -8,6 +8,7 @@
 use crate::bounds::{Bound, Bounded};
 use crate::model::envelope::Envelope;
 use crate::optim::StateConstraint;
+use crate::real::Real;
 use crate::sim::{Sample, Trajectory};
 use serde::{Deserialize, Serialize};
 
@@ -108,14 +109,14 @@ impl Limit {
 
 /// One limit in one flight.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Margin {
+pub struct Margin<T = f64> {
     pub limit: Limit,
     /// The limit's value (the floor, the stop…).
     pub bound: f64,
     /// The flight's worst value of the quantity.
-    pub worst: f64,
+    pub worst: T,
     /// How far inside the limit the worst value stays (negative: broken).
-    pub margin: f64,
+    pub margin: T,
 }
 
 /// A limit holds within this fraction of its scale (0.1 rpm, 1 mm, 0.01 deg): the optimizer meets an active limit
@@ -172,13 +173,13 @@ impl SafetyLimits {
 
     /// Every limit's margin in `flight`, read up to the horizon after its target crossing (to its end if it
     /// has none).
-    pub fn margins(&self, flight: &Trajectory) -> Vec<Margin> {
+    pub fn margins<T: Real>(&self, flight: &Trajectory<T>) -> Vec<Margin<T>> {
         let end = flight
             .target
-            .map_or(f64::INFINITY, |c| c.t + self.safety.horizon_s);
-        let samples: Vec<&Sample> = flight.samples.iter().collect();
-        let liftoff = flight.liftoff.map_or(f64::INFINITY, |c| c.t);
-        let start = f64::NEG_INFINITY;
+            .map_or(T::from(f64::INFINITY), |c| c.t + self.safety.horizon_s);
+        let samples: Vec<&Sample<T>> = flight.samples.iter().collect();
+        let liftoff = flight.liftoff.map_or(T::from(f64::INFINITY), |c| c.t);
+        let start = T::from(f64::NEG_INFINITY);
         let rpm = || Series::of(&samples, Sample::rotor_rpm);
         let height = Series::of(&samples, Sample::height);
         let e = &self.envelope;
@@ -192,22 +193,24 @@ impl SafetyLimits {
                     }
                     // Never off the ground, never back on it: the margin of a flight that just lifts off is
                     // its hop's height, near zero too.
-                    Limit::Touchdown if flight.liftoff.is_none() => (0.0, f64::NAN, 0.0),
+                    Limit::Touchdown if flight.liftoff.is_none() => {
+                        (0.0, T::from(f64::NAN), T::from(0.0))
+                    }
                     Limit::Touchdown => {
                         let w = height.lowest_between(liftoff + CLIMB_OUT_S, end);
                         (0.0, w, w)
                     }
                     Limit::Overspeed => {
                         let w = rpm().highest_between(start, end);
-                        (e.rotor_max_rpm, w, e.rotor_max_rpm - w)
+                        (e.rotor_max_rpm, w, -w + e.rotor_max_rpm)
                     }
                     Limit::Teeter => {
                         let w = Series::of(&samples, teeter_deg).highest_between(start, end);
-                        (e.teeter_stop_deg, w, e.teeter_stop_deg - w)
+                        (e.teeter_stop_deg, w, -w + e.teeter_stop_deg)
                     }
                     Limit::HeightAfterTarget => {
                         let h = self.safety.min_height_m.unwrap_or(0.0);
-                        let from = flight.target.map_or(f64::INFINITY, |c| c.t);
+                        let from = flight.target.map_or(T::from(f64::INFINITY), |c| c.t);
                         let w = height.lowest_between(from, end);
                         (h, w, w - h)
                     }
@@ -224,18 +227,18 @@ impl SafetyLimits {
 }
 
 /// The teeter angle max |β| = √(a₁² + b₁²) [deg].
-fn teeter_deg(s: &Sample) -> f64 {
+fn teeter_deg<T: Real>(s: &Sample<T>) -> T {
     s.rotor.flap_a1.hypot(s.rotor.flap_b1).to_degrees()
 }
 
 /// A quantity over the watched samples, as times and values.
-struct Series {
+struct Series<T> {
     times: Vec<f64>,
-    values: Vec<f64>,
+    values: Vec<T>,
 }
 
-impl Series {
-    fn of(samples: &[&Sample], q: fn(&Sample) -> f64) -> Series {
+impl<T: Real> Series<T> {
+    fn of(samples: &[&Sample<T>], q: fn(&Sample<T>) -> T) -> Series<T> {
         Series {
             times: samples.iter().map(|s| s.t).collect(),
             values: samples.iter().map(|s| q(s)).collect(),
@@ -244,12 +247,12 @@ impl Series {
 
     /// The value at time `t` by linear interpolation between the samples around it (the nearest end's outside
     /// them).
-    fn at(&self, t: f64) -> f64 {
+    fn at(&self, t: T) -> T {
         let (ts, v) = (&self.times, &self.values);
-        match ts.iter().position(|&s| s >= t) {
+        match ts.iter().position(|&s| s >= t.re()) {
             Some(0) => v[0],
             Some(i) => v[i - 1] + (t - ts[i - 1]) / (ts[i] - ts[i - 1]) * (v[i] - v[i - 1]),
-            None => v.last().copied().unwrap_or(f64::NAN),
+            None => v.last().copied().unwrap_or(T::from(f64::NAN)),
         }
     }
 
@@ -259,14 +262,20 @@ impl Series {
     /// the minimum moves from one step to the next). A window that starts after the flight's last sample is
     /// judged by that sample: a flight that never lifted off by where it ended, which joins the flight that
     /// just did.
-    fn lowest_between(&self, from: f64, to: f64) -> f64 {
+    fn lowest_between(&self, from: T, to: T) -> T {
         let (t, v) = (&self.times, &self.values);
-        let inside: Vec<usize> = (0..t.len()).filter(|&i| t[i] > from && t[i] < to).collect();
+        let (from_s, to_s) = (from.re(), to.re());
+        let inside: Vec<usize> = (0..t.len())
+            .filter(|&i| t[i] > from_s && t[i] < to_s)
+            .collect();
         let ends = self.at(from).min(self.at(to));
-        let Some(&i) = inside.iter().min_by(|&&a, &&b| v[a].total_cmp(&v[b])) else {
+        let Some(&i) = inside
+            .iter()
+            .min_by(|&&a, &&b| v[a].re().total_cmp(&v[b].re()))
+        else {
             return ends;
         };
-        let between = if i > 0 && i + 1 < v.len() && t[i - 1] >= from && t[i + 1] <= to {
+        let between = if i > 0 && i + 1 < v.len() && t[i - 1] >= from_s && t[i + 1] <= to_s {
             parabola_vertex(v[i - 1], v[i], v[i + 1])
         } else {
             v[i]
@@ -274,17 +283,17 @@ impl Series {
         ends.min(between)
     }
 
-    fn highest_between(mut self, from: f64, to: f64) -> f64 {
+    fn highest_between(mut self, from: T, to: T) -> T {
         self.values.iter_mut().for_each(|v| *v = -*v);
         -self.lowest_between(from, to)
     }
 }
 
 /// The lowest value of the parabola through three equally spaced values whose middle one is the lowest.
-fn parabola_vertex(before: f64, middle: f64, after: f64) -> f64 {
-    let curvature = before - 2.0 * middle + after;
-    if curvature > 0.0 {
-        middle - (after - before).powi(2) / (8.0 * curvature)
+fn parabola_vertex<T: Real>(before: T, middle: T, after: T) -> T {
+    let curvature = before - middle * 2.0 + after;
+    if curvature.re() > 0.0 {
+        middle - (after - before).powi(2) / (curvature * 8.0)
     } else {
         middle
     }

@@ -7,7 +7,7 @@
 
 use crate::flow::Flow;
 use crate::flow::{Zone, cross, dot};
-use crate::model::rotor::Section;
+use crate::model::section::Section;
 
 /// The blades of a rotor at one instant.
 #[derive(Debug, Clone, Copy)]

@@ -13,8 +13,8 @@ use super::merit::{self, Linearized, Points};
 use super::space::Space;
 use super::tally::Tally;
 use super::{
-    ActiveConstraint, Event, FdStep, OptimError, Outcome, Problem, Purpose, Settings, StateMargin,
-    StopReason, Value,
+    ActiveConstraint, Event, FdStep, Gradient, OptimError, Outcome, Problem, Purpose, Settings,
+    StateMargin, StopReason, Value,
 };
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
@@ -43,7 +43,10 @@ struct Iterate {
     grads: Option<Vec<Vec<f64>>>,
     /// Which side (±1) each gradient component was differenced on.
     sides: Vec<f64>,
+    /// Whether `grads` are the ones its value carried (no differences, nothing to refine).
+    carried: bool,
     noise: f64,
+    /// The difference steps, NaN until the noise is measured (never, where every value carries its gradient).
     steps: Vec<f64>,
 }
 
@@ -146,6 +149,7 @@ pub fn optimize_batches(
         p: p0,
         grads: None,
         sides: vec![1.0; n],
+        carried: false,
         noise: 0.0,
         steps: vec![f64::NAN; n],
     };
@@ -159,7 +163,8 @@ pub fn optimize_batches(
     if !matches!(
         stop,
         StopReason::Cancelled | StopReason::MaxEvaluations | StopReason::GradientFailed
-    ) {
+    ) && !it.carried
+    {
         search.refine_gradient(&mut it);
     }
     let names = problem.state.iter().map(|c| c.name.clone()).collect();
@@ -206,11 +211,30 @@ impl Search<'_> {
         }
     }
 
+    /// The gradients at the iterate: those its value carried where the settings take them, else
+    /// finite differences (the noise measured first, the first time they are needed).
+    fn gradients_at(&mut self, it: &mut Iterate) -> Phase<Vec<Vec<f64>>> {
+        if self.settings.gradient == Gradient::Analytic
+            && let Some(g) = self.tally.gradient_at(&it.z)
+        {
+            it.carried = true;
+            it.sides = vec![1.0; it.z.len()];
+            return Ok(g);
+        }
+        if it.steps.iter().any(|h| h.is_nan()) {
+            let (noise, steps) = self.difference_steps(&it.z, it.f())?;
+            it.noise = it.noise.max(noise);
+            it.steps = steps;
+        }
+        it.carried = false;
+        let g;
+        (g, it.sides) = self.gradient(&it.z, &it.p, &it.steps)?;
+        Ok(g)
+    }
+
     /// The iteration proper; it only ever ends with a stop reason, `it` holding the best iterate.
     fn iterate(&mut self, it: &mut Iterate) -> Phase<Infallible> {
-        (it.noise, it.steps) = self.difference_steps(&it.z, it.f())?;
-        let mut g;
-        (g, it.sides) = self.gradient(&it.z, &it.p, &it.steps)?;
+        let mut g = self.gradients_at(it)?;
         it.grads = Some(g.clone());
         let mut pg = self.record_iteration(it);
         let mut hessian: Option<DMatrix<f64>> = None;
@@ -236,11 +260,17 @@ impl Search<'_> {
             let Some((z1, p1)) = accepted else {
                 // Before giving up: the curvature model may have gone stale (retry from steepest descent), then
                 // the noise may be larger here than where it was measured (measure it again, with new steps).
+                // A gradient the value carried is neither stale nor noisy: the search failing along it is the
+                // plateau, where what is left to gain is below what its small error can point to.
                 self.tally.iteration -= 1;
+                if it.carried {
+                    return Err(StopReason::LineSearch);
+                }
                 if hessian.take().is_some() {
                     continue;
                 }
                 if self.settings.fd_step == FdStep::Auto
+                    && !it.carried
                     && remeasured_at != Some(self.tally.iteration)
                 {
                     remeasured_at = Some(self.tally.iteration);
@@ -263,8 +293,7 @@ impl Search<'_> {
             it.z = z1;
             it.p = p1;
             it.grads = None;
-            let g1;
-            (g1, it.sides) = self.gradient(&it.z, &it.p, &it.steps)?;
+            let g1 = self.gradients_at(it)?;
             let y: Vec<f64> = merit::lagrangian_gradient(&g1, &multipliers)
                 .iter()
                 .zip(merit::lagrangian_gradient(&g, &multipliers))
@@ -361,7 +390,16 @@ impl Search<'_> {
             evaluations: self.tally.evaluations,
             stop,
             noise: it.noise,
-            fd_steps: it.steps.iter().zip(width).map(|(h, w)| h * w).collect(),
+            fd_steps: if it.steps.iter().any(|h| h.is_nan()) {
+                Vec::new()
+            } else {
+                it.steps.iter().zip(width).map(|(h, w)| h * w).collect()
+            },
+            gradient_source: if it.carried {
+                Gradient::Analytic
+            } else {
+                Gradient::Differences
+            },
         }
     }
 }
