@@ -1,5 +1,5 @@
 //! Speed of the BET flight model: one takeoff of each preset to its target distance (and to the safety horizon
-//! past it, plain and with its exact gradient in dual numbers), one rotor load evaluation (cold, and warm as in a
+//! past it, plain and with its gradient in dual numbers), one rotor load evaluation (cold, and warm as in a
 //! flight).
 //! Run with `cargo bench --bench flight`.
 
@@ -28,7 +28,7 @@ fn takeoffs(c: &mut Criterion) {
                 )
             })
         });
-        // What the optimizer flies: to the safety horizon past X, plain and with the exact gradient.
+        // What the optimizer flies: to the safety horizon past X, plain and with its gradient.
         c.bench_function(&format!("{label}, to the safety horizon"), |b| {
             b.iter(|| {
                 black_box(
@@ -39,7 +39,7 @@ fn takeoffs(c: &mut Criterion) {
             })
         });
         c.bench_function(
-            &format!("{label}, to the safety horizon, with its exact gradient"),
+            &format!("{label}, to the safety horizon, with its gradient (dual numbers)"),
             |b| {
                 b.iter(|| {
                     black_box(
