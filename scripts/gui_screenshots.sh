@@ -129,8 +129,8 @@ if [ -n "${CFD:-}" ]; then
     close_window
 fi
 
-# An optimization cut short (the window killed mid-run): its journal, as the headless run keeps it, cut after 40
-# flights, where the window keeps the study's (a folder named for the FNV-1a of the preset's path).
+# An optimization cut short (the window killed mid-run): its journal, as the headless run keeps it, cut after 20
+# flights (of its 35), where the window keeps the study's (a folder named for the FNV-1a of the preset's path).
 PRESET=$(realpath presets/classic.toml)
 KEY=$(python3 -c 'import sys
 h = 0xcbf29ce484222325
@@ -139,7 +139,7 @@ for b in sys.argv[1].encode():
 print(f"{h:016x}")' "$PRESET")
 "$BIN" --headless optimize "$PRESET" --out "$STATE/whole" 2> /dev/null
 mkdir -p "$STATE/gyrolab/runs/$KEY"
-head -41 "$STATE/whole/journal.gyrolab" > "$STATE/gyrolab/runs/$KEY/journal.gyrolab"
+head -21 "$STATE/whole/journal.gyrolab" > "$STATE/gyrolab/runs/$KEY/journal.gyrolab"
 open_window "$PRESET"
 xdotool key ctrl+1
 shot workbench_resume
