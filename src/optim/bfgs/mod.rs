@@ -30,6 +30,8 @@ const PRICE_RAISES: usize = 3;
 /// left (scaled units).
 const UNMET_FRACTION: f64 = 0.1;
 const UNMET_FLOOR: f64 = 1e-12;
+/// An iteration along carried gradients that gains less than this fraction of the run's gain so far ends it.
+const PLATEAU: f64 = 1e-6;
 /// Scaled margin within which a state constraint counts as active at the optimum (a hundredth of its scale).
 const ACTIVE_STATE: f64 = 1e-2;
 
@@ -234,6 +236,7 @@ impl Search<'_> {
 
     /// The iteration proper; it only ever ends with a stop reason, `it` holding the best iterate.
     fn iterate(&mut self, it: &mut Iterate) -> Phase<Infallible> {
+        let start = it.p.clone();
         let mut g = self.gradients_at(it)?;
         it.grads = Some(g.clone());
         let mut pg = self.record_iteration(it);
@@ -304,7 +307,13 @@ impl Search<'_> {
             it.grads = Some(g.clone());
             pg = self.record_iteration(it);
             let scale = after.abs().max(before.abs()).max(1.0);
-            if decrease <= self.settings.objective_tolerance * scale || decrease <= it.noise {
+            // With carried gradients there is no measured noise to judge a gain by: the plateau is an iteration
+            // that gains less than a millionth of what the run has gained.
+            let gained = merit::merit(&start, &self.weights) - after;
+            if decrease <= self.settings.objective_tolerance * scale
+                || decrease <= it.noise
+                || (it.carried && decrease <= PLATEAU * gained)
+            {
                 return Err(StopReason::ObjectiveChange);
             }
         }
