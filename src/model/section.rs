@@ -45,11 +45,12 @@ impl Section<'_> {
         let speed = (ut * ut + up * up).sqrt();
         let alpha = theta - inflow_angle(up, ut);
         let k = self.airfoil.coefficients(alpha, speed * self.re_per_speed);
-        let compressibility = self.air.lift_factor(speed).unwrap_or(T::from(1.0));
-        let (cl, cl_alpha) = if lifting {
-            (k.cl * compressibility, k.cl_alpha * compressibility.re())
-        } else {
-            (T::from(0.0), 0.0)
+        let (cl, cl_alpha) = match (lifting, self.air.lift_factor(speed)) {
+            (false, _) => (T::from(0.0), 0.0),
+            (true, None) => (k.cl, k.cl_alpha),
+            (true, Some(compressibility)) => {
+                (k.cl * compressibility, k.cl_alpha * compressibility.re())
+            }
         };
         let q = speed * self.half_rho_c;
         ElementForces {
