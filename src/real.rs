@@ -48,9 +48,6 @@ pub trait Real:
     /// atan2(self, x).
     fn atan2(self, x: Self) -> Self;
     fn hypot(self, other: Self) -> Self;
-    fn abs(self) -> Self {
-        if self.re() < 0.0 { -self } else { self }
-    }
     /// The larger by value (the other where one is NaN, as `f64::max`).
     fn max(self, other: Self) -> Self {
         if self.re() >= other.re() || other.re().is_nan() {
@@ -131,10 +128,6 @@ impl Real for f64 {
     #[inline(always)]
     fn hypot(self, other: f64) -> f64 {
         f64::hypot(self, other)
-    }
-    #[inline(always)]
-    fn abs(self) -> f64 {
-        f64::abs(self)
     }
     #[inline(always)]
     fn max(self, other: f64) -> f64 {
@@ -360,7 +353,7 @@ mod tests {
         let (s, c) = x.sin_cos();
         (s * y + c.powi(3) / (y + 2.0)).sqrt() * y.powf(0.4) + x.atan2(y) - (x * y).tanh()
             + y.hypot(x).ln() * 0.5
-            - (-x).abs().max(y).clamp(-10.0, 10.0)
+            - (-x).max(y).clamp(-10.0, 10.0)
     }
 
     #[test]

@@ -246,7 +246,7 @@ pub struct Coefficients<T = f64> {
     pub cl: T,
     pub cd: T,
     /// dc_l/dα, dc_d/dα [1/rad], continuous in α (node slopes interpolated). Values only: they size Newton
-    /// steps, whose derivatives near a root do not depend on them.
+    /// steps (`section::Section::slopes`).
     pub cl_alpha: f64,
     pub cd_alpha: f64,
 }

@@ -246,23 +246,25 @@ impl Propeller {
         if v == 0.0 {
             return self.element(pitch, v_axial, T::from(0.0));
         }
-        let two_rho_a = 2.0 * self.air.density * self.disc_area();
-        let residual = |v: f64| {
-            self.element(pitch.re(), v_axial.re(), v).thrust - two_rho_a * v * (v_axial.re() + v)
-        };
+        let residual = |v: f64| self.momentum_excess(pitch.re(), v_axial.re(), v).0;
         let h = 1e-6 * (1.0 + v);
         let slope = (residual(v + h) - residual(v - h)) / (2.0 * h);
-        let at_root =
-            self.element(pitch, v_axial, T::from(v)).thrust - (v_axial + v) * (two_rho_a * v);
+        let (at_root, _) = self.momentum_excess(pitch, v_axial, T::from(v));
         self.element(pitch, v_axial, T::from(v) - at_root.perturbation() / slope)
+    }
+
+    /// The element's thrust less momentum theory's, 2ρA v (V + v), at the induced velocity `v`, and the element.
+    fn momentum_excess<T: Real>(&self, pitch: T, v_axial: T, v: T) -> (T, Element<T>) {
+        let two_rho_a = 2.0 * self.air.density * self.disc_area();
+        let e = self.element(pitch, v_axial, v);
+        (e.thrust - (v_axial + v) * (v * two_rho_a), e)
     }
 
     /// The induced velocity of `induced` and the element there, in plain numbers.
     fn induced_velocity(&self, pitch: f64, v_axial: f64) -> (f64, Element<f64>) {
         let two_rho_a = 2.0 * self.air.density * self.disc_area();
         let g = |v: f64| {
-            let e = self.element(pitch, v_axial, v);
-            let residual = e.thrust - two_rho_a * v * (v_axial + v);
+            let (residual, e) = self.momentum_excess(pitch, v_axial, v);
             let slope = e.thrust_slope - two_rho_a * (v_axial + 2.0 * v);
             (residual, slope, e)
         };

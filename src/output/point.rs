@@ -28,7 +28,7 @@ pub struct Point {
     pub objective_m: Option<f64>,
     #[serde(default)]
     pub margins: Vec<f64>,
-    /// The exact gradients of H(X) and the margins, where the flight was asked for them.
+    /// The gradients of H(X) and the margins, where the flight was asked for them (`--point gradient`).
     #[serde(default)]
     pub gradient: Option<Vec<Vec<f64>>>,
     pub error: Option<String>,

@@ -74,19 +74,26 @@ impl Study {
         fidelity: Fidelity,
         stop: Option<&AtomicBool>,
     ) -> Result<Value> {
-        if !self.safety.enforce {
-            return self.objective(params, fidelity, stop).map(Value::from);
-        }
-        let setup = FlightSetup {
-            after_target_s: Some(self.safety.horizon_s),
-            ..self.setup.clone()
+        let e = self.fly_quietly(params, fidelity, &self.value_setup(), stop)?;
+        let margins = if self.safety.enforce {
+            e.margins.iter().map(|m| m.margin).collect()
+        } else {
+            Vec::new()
         };
-        let e = self.fly_quietly(params, fidelity, &setup, stop)?;
         Ok(Value {
             objective: e.objective_m,
-            margins: e.margins.iter().map(|m| m.margin).collect(),
+            margins,
             gradient: None,
         })
+    }
+
+    /// How the optimizer's flights are flown: to the horizon after the target where the safety limits are
+    /// enforced (their margins are read up to it), else to the target.
+    fn value_setup(&self) -> FlightSetup {
+        FlightSetup {
+            after_target_s: self.safety.enforce.then_some(self.safety.horizon_s),
+            ..self.setup.clone()
+        }
     }
 
     /// `value` with the gradients of H(X) and of the margins in every parameter: one BET flight in dual numbers
@@ -113,10 +120,7 @@ impl Study {
         params: &[f64],
         stop: Option<&AtomicBool>,
     ) -> Result<Value> {
-        let setup = FlightSetup {
-            after_target_s: self.safety.enforce.then_some(self.safety.horizon_s),
-            ..self.setup.clone()
-        };
+        let setup = self.value_setup();
         let values = (0..N).map(|i| Dual::<N>::variable(params[i], i)).collect();
         let procedure = self.procedure_of(values);
         let simulator = Simulator {

@@ -273,7 +273,6 @@ impl Search<'_> {
                     continue;
                 }
                 if self.settings.fd_step == FdStep::Auto
-                    && !it.carried
                     && remeasured_at != Some(self.tally.iteration)
                 {
                     remeasured_at = Some(self.tally.iteration);
