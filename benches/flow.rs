@@ -8,11 +8,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
 
 fn takeoff_box(n: [usize; 3]) -> Flow {
-    let grid = Grid {
-        n,
-        h: 0.5,
-        origin: [0.0; 3],
-    };
+    let grid = Grid::uniform(n, 0.5, [0.0; 3]);
     let wind = [20.0, 0.0, 0.0];
     let boundaries = Boundaries([
         [Boundary::Inflow(wind), Boundary::Outflow],

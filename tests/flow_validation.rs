@@ -3,7 +3,7 @@
 //! actuator disc against momentum theory, the virtual blades against the BET model, the rotor in ground effect
 //! (a longer run) against Cheeseman–Bennett and Hayden, an immersed sphere's drag, and both takeoffs coupled.
 
-use gyrolab::flow::{Boundaries, Boundary, Flow, Grid};
+use gyrolab::flow::{Boundaries, Boundary, Flow, Grid, Line};
 use std::f64::consts::PI;
 
 /// Writes a comparison as `$GYROLAB_VALIDATION_OUT/NAME.csv` when that variable names a folder (for
@@ -24,12 +24,7 @@ fn record(name: &str, header: &str, rows: impl IntoIterator<Item = String>) {
 
 /// A 2-D problem: one cell across z, periodic in z.
 fn plane(n: usize, length: f64) -> Grid {
-    let h = length / n as f64;
-    Grid {
-        n: [n, n, 1],
-        h,
-        origin: [0.0; 3],
-    }
+    Grid::uniform([n, n, 1], length / n as f64, [0.0; 3])
 }
 
 /// The 2-D Taylor–Green vortex u = cos x sin y, v = −sin x cos y on an n² periodic box of side 2π, run to `end`:
@@ -75,7 +70,7 @@ fn taylor_green_decay_converges_at_second_order() {
 fn taylor_green_vortex_decays_at_the_exact_rate() {
     let (n, nu) = (32, 0.05);
     let (flow, rate, history) = taylor_green(n, nu, 2.0);
-    let grid = *flow.grid();
+    let grid = flow.grid().clone();
     record("taylor_green", "t,energy_ratio,exact", history);
     let exact = 4.0 * nu;
     eprintln!(
@@ -110,12 +105,17 @@ const GHIA_RE1000: [f64; 8] = [
 /// The unit cavity, its lid at y = 1 moving at 1 m/s, run until steady; returns u on x = 0.5 at Ghia's points
 /// (and records the whole centreline).
 fn cavity(n: usize, reynolds: f64, until: f64) -> Vec<f64> {
+    cavity_on(plane(n, 1.0), reynolds, until)
+}
+
+/// The cavity on `grid`, whose x faces are symmetric about 0.5.
+fn cavity_on(grid: Grid, reynolds: f64, until: f64) -> Vec<f64> {
+    let n = grid.n[0];
     assert!(n.is_multiple_of(2), "the centreline is a face line");
-    let grid = plane(n, 1.0);
     let still = Boundary::Wall([0.0; 3]);
     let lid = Boundary::Wall([1.0, 0.0, 0.0]);
     let boundaries = Boundaries([[still, still], [still, lid], [Boundary::Periodic; 2]]);
-    let mut flow = Flow::new(grid, boundaries, 1.0 / reynolds).unwrap();
+    let mut flow = Flow::new(grid.clone(), boundaries, 1.0 / reynolds).unwrap();
     flow.set_velocity(0, |_| 0.0);
     let mut before = flow.velocity(0).data.clone();
     let mut check = 1.0;
@@ -194,6 +194,91 @@ fn lid_driven_cavity_at_re_100_matches_ghia() {
     assert!(worst < 0.01, "largest difference from Ghia: {worst}");
 }
 
+/// Cells clustered towards both walls of [0, 1] by a tanh mapping, the end cells 2.4 times finer than the middle
+/// ones.
+fn clustered(n: usize) -> Line {
+    let beta = 1.2f64;
+    let faces = (0..=n)
+        .map(|i| {
+            let s = 2.0 * i as f64 / n as f64 - 1.0;
+            0.5 * (1.0 + (beta * s).tanh() / beta.tanh())
+        })
+        .collect();
+    Line::from_faces(faces).unwrap()
+}
+
+/// The cavity at Re 100 on 40² cells stretched towards the walls (the wall cells 0.014, the middle ones 0.034)
+/// matches Ghia as closely as 64² equal cells do (within 0.01).
+#[test]
+fn lid_driven_cavity_on_stretched_cells_matches_ghia() {
+    let grid = Grid::new([
+        clustered(40),
+        clustered(40),
+        Line::uniform(1, 1.0 / 40.0, 0.0),
+    ]);
+    let u = cavity_on(grid, 100.0, 40.0);
+    let worst = compare("Re 100 stretched", &u, &GHIA_RE100);
+    assert!(worst < 0.01, "largest difference from Ghia: {worst}");
+}
+
+/// The Taylor–Green vortex u = sin x cos y, v = −cos x sin y in a box [0, π]² with slip walls, where it is an
+/// exact solution decaying as e^{−2νt}, on cells that grow threefold from one wall to the other along both x
+/// and y (faces at π s (1 + s) / 2): the error of u at t = 1 falls at second order on 12², 16² and 24² cells (the
+/// observed order within 0.3 of 2; a stretched grid is second order where the stretching is smooth).
+#[test]
+fn flow_on_stretched_cells_converges_at_second_order() {
+    let nu = 0.05;
+    let error = |n: usize| {
+        let line = || {
+            let faces = (0..=n)
+                .map(|i| {
+                    let s = i as f64 / n as f64;
+                    PI * 0.5 * s * (1.0 + s)
+                })
+                .collect();
+            Line::from_faces(faces).unwrap()
+        };
+        let grid = Grid::new([line(), line(), Line::uniform(1, 0.1, 0.0)]);
+        let slip = [Boundary::Slip; 2];
+        let mut flow = Flow::new(
+            grid.clone(),
+            Boundaries([slip, slip, [Boundary::Periodic; 2]]),
+            nu,
+        )
+        .unwrap();
+        flow.set_velocity(0, |x| x[0].sin() * x[1].cos());
+        flow.set_velocity(1, |x| -x[0].cos() * x[1].sin());
+        let end = 1.0;
+        let dt = 0.5 * flow.stable_step(0.5);
+        while flow.time() < end - 1e-12 {
+            flow.step(dt.min(end - flow.time())).unwrap();
+        }
+        let decay = (-2.0 * nu * flow.time()).exp();
+        let mut worst = 0.0f64;
+        for j in 1..=n {
+            for i in 1..n {
+                let x = grid.face(0, i, j, 1);
+                worst = worst
+                    .max((flow.velocity(0).at(i, j, 1) - x[0].sin() * x[1].cos() * decay).abs());
+            }
+        }
+        assert!(flow.max_divergence() < 1e-10, "{}", flow.max_divergence());
+        worst
+    };
+    let sizes = [12, 16, 24];
+    let errors = sizes.map(error);
+    eprintln!(
+        "Taylor-Green in a slip box, stretched 12², 16², 24²: largest errors of u {errors:?}"
+    );
+    for (pair, n) in errors.windows(2).zip(sizes.windows(2)) {
+        let order = (pair[0] / pair[1]).ln() / (n[1] as f64 / n[0] as f64).ln();
+        assert!(
+            (order - 2.0).abs() < 0.3,
+            "errors {errors:?}: order {order}"
+        );
+    }
+}
+
 /// A longer run (about five minutes on 2 cores): `cargo test --release --test flow_validation -- --ignored`.
 #[test]
 #[ignore]
@@ -212,14 +297,10 @@ fn hovering_actuator_disc_follows_momentum_theory() {
     let (radius, density, v_h) = (1.0, 1.0, 1.0);
     let thrust = 2.0 * density * PI * radius * radius * v_h * v_h;
     let h = radius / 6.0;
-    let grid = Grid {
-        n: [30, 30, 48],
-        h,
-        origin: [-2.5, -2.5, -5.5],
-    };
+    let grid = Grid::uniform([30, 30, 48], h, [-2.5, -2.5, -5.5]);
     let open = Boundary::Outflow;
     let boundaries = Boundaries([[open; 2], [open; 2], [open; 2]]);
-    let mut flow = Flow::new(grid, boundaries, 0.01).unwrap();
+    let mut flow = Flow::new(grid.clone(), boundaries, 0.01).unwrap();
     let disc = Disc {
         hub: [0.0; 3],
         axis: [0.0, 0.0, 1.0],
@@ -591,11 +672,7 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
 fn a_box_too_thin_is_an_error_not_a_panic() {
     let still = Boundary::Wall([0.0; 3]);
     let box_of = |n: [usize; 3], x: [Boundary; 2]| {
-        let grid = Grid {
-            n,
-            h: 0.1,
-            origin: [0.0; 3],
-        };
+        let grid = Grid::uniform(n, 0.1, [0.0; 3]);
         Flow::new(grid, Boundaries([x, [still, still], [still, still]]), 1e-3)
     };
     let periodic = [Boundary::Periodic; 2];
@@ -632,11 +709,7 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
     use gyrolab::flow::Solid;
     let (d, speed, re, reference) = (1.0, 1.0, 100.0, 1.087);
     let h = d / 8.0;
-    let grid = Grid {
-        n: [80, 48, 48],
-        h,
-        origin: [-3.0, -3.0, -3.0],
-    };
+    let grid = Grid::uniform([80, 48, 48], h, [-3.0, -3.0, -3.0]);
     let stream = [speed, 0.0, 0.0];
     let slip = Boundary::Slip;
     let boundaries = Boundaries([
@@ -644,10 +717,10 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
         [slip, slip],
         [slip, slip],
     ]);
-    let mut flow = Flow::new(grid, boundaries, speed * d / re).unwrap();
+    let mut flow = Flow::new(grid.clone(), boundaries, speed * d / re).unwrap();
     flow.set_velocity(0, |_| speed);
     let sphere = Solid::ellipsoid(&grid, [0.0; 3], [0.5 * d; 3], [0.0; 3]);
-    let volume = sphere.volume(&grid);
+    let volume = sphere.volume();
     let exact = PI * d.powi(3) / 6.0;
     assert!(
         (volume / exact - 1.0).abs() < 0.02,

@@ -93,11 +93,11 @@ fn rotor(
                 }
                 None => None,
             };
-            let g = *case.flow.grid();
+            let g = case.flow.grid();
             let flow = json!({
                 "picture_speed_range_mps": speed_scale.map(|top| [0.0, top]),
                 "cells": g.n,
-                "cell_size_m": g.h,
+                "cell_size_m": g.smallest_cell(),
                 "settle_time_s": settle,
                 "averaged_over_s": average,
                 "turbulence": format!("Smagorinsky LES, C_s = {}", settings.smagorinsky),

@@ -16,7 +16,7 @@ pub struct Disc {
     pub radius: f64,
     /// Radius where the blades start.
     pub root: f64,
-    /// Axial width over which the momentum is spread (at least about two cells).
+    /// Axial width over which the momentum is spread (at least about two cells across).
     pub thickness: f64,
 }
 
@@ -41,45 +41,72 @@ pub struct Zone {
     pub cells: Vec<ZoneCell>,
 }
 
+/// A cell's extent along the unit vector `e`: Σ |e_d| size_d [m].
+fn extent_along(e: [f64; 3], size: [f64; 3]) -> f64 {
+    (0..3).map(|d| e[d].abs() * size[d]).sum()
+}
+
 impl Zone {
+    /// The cells whose centres lie within the disc's thickness and whose radial extent overlaps [root, radius].
+    /// The thickness must span at least 1.5 of the cells it crosses, so that the kernel is sampled.
     pub fn new(grid: &Grid, disc: Disc) -> Result<Zone, String> {
-        let h = grid.h;
-        if disc.thickness < 1.5 * h {
-            return Err(format!(
-                "the disc zone is {:.3} m thick, under 1.5 cells of {h:.3} m",
-                disc.thickness
-            ));
-        }
         let n = normalize(disc.axis);
         let mut cells = Vec::new();
         let padded = grid.padded();
-        for (i, j, k) in grid.interior() {
-            let x = grid.centre(i, j, k);
-            let rel = sub(x, disc.hub);
-            let a = dot(rel, n);
-            if a.abs() >= 0.5 * disc.thickness {
-                continue;
+        // The cells' size along the grid direction nearest the axis, against which the thickness is checked.
+        let axial = (0..3)
+            .max_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
+            .unwrap_or(2);
+        let mut thickest = 0.0f64;
+        // Only the cells in the disc's bounding box are looked at.
+        let reach = 1.5 * (disc.radius + disc.thickness);
+        let range = |d: usize| {
+            let line = grid.line(d);
+            line.cell_of(disc.hub[d] - reach)..=line.cell_of(disc.hub[d] + reach)
+        };
+        for k in range(2) {
+            for j in range(1) {
+                for i in range(0) {
+                    let x = grid.centre(i, j, k);
+                    let size = grid.sizes(i, j, k);
+                    let rel = sub(x, disc.hub);
+                    let a = dot(rel, n);
+                    if a.abs() >= 0.5 * disc.thickness {
+                        continue;
+                    }
+                    let in_plane = sub(rel, scale(n, a));
+                    let r = dot(in_plane, in_plane).sqrt();
+                    if r < 1e-9 {
+                        continue;
+                    }
+                    let radial = scale(in_plane, 1.0 / r);
+                    // The share of the cell's radial extent inside [root, radius].
+                    let h = extent_along(radial, size);
+                    let coverage = ((disc.radius - (r - 0.5 * h)).min(h)
+                        - (disc.root - (r - 0.5 * h)).max(0.0))
+                    .clamp(0.0, h)
+                        / h;
+                    if coverage <= 0.0 {
+                        continue;
+                    }
+                    thickest = thickest.max(size[axial]);
+                    // A Hann kernel across the disc, integrating to one.
+                    let kernel = (1.0 + (2.0 * PI * a / disc.thickness).cos()) / disc.thickness;
+                    cells.push(ZoneCell {
+                        index: i + padded[0] * (j + padded[1] * k),
+                        radius: r,
+                        radial,
+                        tangential: cross(n, radial),
+                        area: kernel * size.iter().product::<f64>() * coverage,
+                    });
+                }
             }
-            let in_plane = sub(rel, scale(n, a));
-            let r = dot(in_plane, in_plane).sqrt();
-            // The share of the cell's radial extent inside [root, radius].
-            let coverage = ((disc.radius - (r - 0.5 * h)).min(h)
-                - (disc.root - (r - 0.5 * h)).max(0.0))
-            .clamp(0.0, h)
-                / h;
-            if coverage <= 0.0 || r < 1e-9 {
-                continue;
-            }
-            // A Hann kernel across the disc, integrating to one.
-            let kernel = (1.0 + (2.0 * PI * a / disc.thickness).cos()) / disc.thickness;
-            let radial = scale(in_plane, 1.0 / r);
-            cells.push(ZoneCell {
-                index: i + padded[0] * (j + padded[1] * k),
-                radius: r,
-                radial,
-                tangential: cross(n, radial),
-                area: kernel * h.powi(3) * coverage,
-            });
+        }
+        if disc.thickness < 1.5 * thickest {
+            return Err(format!(
+                "the disc zone is {:.3} m thick, under 1.5 cells of {thickest:.3} m",
+                disc.thickness
+            ));
         }
         let total: f64 = cells.iter().map(|c| c.area).sum();
         if cells.is_empty() || total <= 0.0 {
@@ -96,15 +123,26 @@ impl Zone {
     }
 
     /// Adds `force` [N] on the air in each cell (given per cell, in the grid's axes) to the flow's body force,
-    /// as acceleration of the cell's air (mass ρ h³), split between the faces around the cell.
+    /// half of each component on each of the two faces around the cell, as acceleration of the air of the face's
+    /// control volume, so that the momentum given is the force exactly.
     pub fn apply(&self, flow: &mut Flow, density: f64, forces: &[[f64; 3]]) {
-        let mass = density * flow.grid().h.powi(3);
+        let (grid, force) = flow.grid_and_force();
+        let dims = grid.padded();
         for (cell, f) in self.cells.iter().zip(forces) {
-            for (c, field) in flow.force.iter_mut().enumerate() {
-                let a = 0.5 * f[c] / mass;
+            let m = cell.index;
+            let ijk = [
+                m % dims[0],
+                (m / dims[0]) % dims[1],
+                m / (dims[0] * dims[1]),
+            ];
+            for (c, field) in force.iter_mut().enumerate() {
                 let s = field.stride(c);
-                field.data[cell.index] += a;
-                field.data[cell.index - s] += a;
+                let mut below = ijk;
+                below[c] -= 1;
+                let [i, j, k] = ijk;
+                let [bi, bj, bk] = below;
+                field.data[m] += 0.5 * f[c] / (density * grid.face_volume(c, i, j, k));
+                field.data[m - s] += 0.5 * f[c] / (density * grid.face_volume(c, bi, bj, bk));
             }
         }
     }

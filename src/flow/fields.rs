@@ -12,7 +12,7 @@ pub enum Plane {
     Horizontal,
 }
 
-/// The speed on a plane, one value per cell, as rows from the top (largest z, or largest y) down, x increasing
+/// The speed on a plane, one value per pixel, as rows from the top (largest z, or largest y) down, x increasing
 /// to the right [m/s].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlaneField {
@@ -20,18 +20,18 @@ pub struct PlaneField {
     pub width: usize,
     pub height: usize,
     pub speeds: Vec<f64>,
-    /// The cells' size [m].
+    /// The pixels' size [m].
     pub cell_m: f64,
-    /// Where the point the plane was taken through lies on it, in cells from the top-left corner (right, down):
+    /// Where the point the plane was taken through lies on it, in pixels from the top-left corner (right, down):
     /// what a picture of the plane is drawn around.
     pub through: [f64; 2],
     /// Lines to draw over the picture (the bodies in the flow, as whoever put them there sees them), each a
-    /// polyline in the same cells from the top-left corner.
+    /// polyline in the same pixels from the top-left corner.
     pub outline: Vec<Vec<[f64; 2]>>,
 }
 
 impl PlaneField {
-    /// A point of the plane [m, from the point it was taken through: right, up] in cells from the top-left.
+    /// A point of the plane [m, from the point it was taken through: right, up] in pixels from the top-left.
     pub fn cells_at(&self, [right, up]: [f64; 2]) -> [f64; 2] {
         [
             self.through[0] + right / self.cell_m,
@@ -40,49 +40,45 @@ impl PlaneField {
     }
 }
 
-/// The speed |u| on `plane` through the point `hub` [m]. Where the plane falls between two layers of cells,
-/// their speeds are averaged.
+/// Pixels per smallest cell along each side of a plane's picture.
+const PIXELS_PER_CELL: f64 = 2.0;
+/// Most pixels along a side of a plane's picture.
+const MAX_PIXELS: usize = 1024;
+
+/// The speed |u| on `plane` through the point `hub` [m], on square pixels of half the smallest cell, the
+/// velocity interpolated linearly between the cell centres.
 pub fn speed_on(flow: &Flow, plane: Plane, hub: [f64; 3]) -> PlaneField {
     let g = flow.grid();
-    let (normal, across) = match plane {
-        Plane::Symmetry => (1, 2),
-        Plane::Horizontal => (2, 1),
+    let across = match plane {
+        Plane::Symmetry => 2,
+        Plane::Horizontal => 1,
     };
-    // The hub's coordinate in cells from the grid's low face: on a face, the two cells either side; else its
-    // cell.
-    let s = (hub[normal] - g.origin[normal]) / g.h;
-    let n = g.n[normal];
-    let (below, above) = if (s - s.round()).abs() < 1e-9 {
-        let m = s.round() as usize;
-        (m.clamp(1, n), (m + 1).clamp(1, n))
-    } else {
-        let m = (s.floor() as usize + 1).clamp(1, n);
-        (m, m)
-    };
-    let (width, height) = (g.n[0], g.n[across]);
-    let mut values = Vec::with_capacity(width * height);
-    for row in (1..=height).rev() {
-        for i in 1..=width {
-            let speed = |layer: usize| {
-                let mut ijk = [i, 0, 0];
-                ijk[normal] = layer;
-                ijk[across] = row;
-                let v = flow.centre_velocity(ijk[0], ijk[1], ijk[2]);
-                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-            };
-            values.push(0.5 * (speed(below) + speed(above)));
+    let (x, a) = (g.line(0), g.line(across));
+    let pixel = (g.smallest_cell() / PIXELS_PER_CELL)
+        .max(x.length() / MAX_PIXELS as f64)
+        .max(a.length() / MAX_PIXELS as f64);
+    let count = |length: f64| ((length / pixel).round() as usize).clamp(1, MAX_PIXELS);
+    let (width, height) = (count(x.length()), count(a.length()));
+    let top = a.start() + a.length();
+    let (step_x, step_a) = (x.length() / width as f64, a.length() / height as f64);
+    let mut speeds = Vec::with_capacity(width * height);
+    for row in 0..height {
+        let along_a = top - (row as f64 + 0.5) * step_a;
+        for column in 0..width {
+            let mut p = hub;
+            p[0] = x.start() + (column as f64 + 0.5) * step_x;
+            p[across] = along_a;
+            let v = flow.velocity_at(p);
+            speeds.push((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt());
         }
     }
     PlaneField {
         plane,
         width,
         height,
-        speeds: values,
-        cell_m: g.h,
-        through: [
-            (hub[0] - g.origin[0]) / g.h,
-            height as f64 - (hub[across] - g.origin[across]) / g.h,
-        ],
+        speeds,
+        cell_m: step_x,
+        through: [(hub[0] - x.start()) / step_x, (top - hub[across]) / step_a],
         outline: Vec::new(),
     }
 }

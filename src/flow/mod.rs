@@ -13,6 +13,6 @@ mod solver;
 pub use boundary::{Boundaries, Boundary};
 pub use disc::{Disc, Zone, ZoneCell, cross, dot};
 pub use fields::{Plane, PlaneField, speed_on, speed_planes};
-pub use grid::{Field, Grid};
+pub use grid::{Field, Grid, Line};
 pub use solid::Solid;
 pub use solver::Flow;

@@ -1,11 +1,14 @@
-//! The pressure Poisson equation on the cell centres, solved directly in O(n log n) per cell, as CaNS does.
-//! Along x and y the second-difference operator with its boundary conditions is diagonalized by a fast
-//! transform: the Hartley transform for periodic ends, the cosine or sine transform of type II (the same condition
-//! at both ends) or of type IV (zero gradient at one end, zero pressure at the other). That leaves, for each pair
-//! of wavenumbers, one tridiagonal system along z, solved by elimination (or, for a periodic z, one more transform
-//! and a division). Every line is independent, so the threads take layers; the result does not depend on their
-//! number.
+//! The pressure Poisson equation on the cell centres, solved directly, as CaNS does. Along x and y the
+//! second-difference operator with its boundary conditions is diagonalized: on equal cells by a fast transform
+//! (O(n log n) per line): the Hartley transform for periodic ends, the cosine or sine transform of type II (the
+//! same condition at both ends) or of type IV (zero gradient at one end, zero pressure at the other); on
+//! stretched cells by the operator's own eigenvectors, a dense product (O(n²) per line, for the few tens of cells
+//! a stretched direction has). That leaves, for each pair of wavenumbers, one tridiagonal system along z, solved by
+//! elimination on any spacing (or, for a periodic z, one more transform and a division). Every line is
+//! independent, so the threads take layers; the result does not depend on their number.
 
+use super::grid::{Grid, Line};
+use nalgebra::{DMatrix, SymmetricEigen};
 use rayon::prelude::*;
 use rustdct::rustfft::{Fft, FftPlanner, num_complex::Complex};
 use rustdct::{DctPlanner, TransformType2And3, TransformType4};
@@ -40,6 +43,9 @@ enum Kind {
     QuarterCosine(Arc<dyn TransformType4<f64>>),
     /// Zero pressure low, zero gradient high: DST-IV both ways.
     QuarterSine(Arc<dyn TransformType4<f64>>),
+    /// Stretched cells: the operator's eigenvectors, forward and back, each stored by columns (column m at
+    /// m n..(m + 1) n), so that a product is a sum of scaled columns, which vectorizes.
+    Dense { forward: Vec<f64>, back: Vec<f64> },
 }
 
 /// One direction's transform and the operator's eigenvalues in its order.
@@ -86,6 +92,7 @@ impl Transform {
             Kind::Hartley(fft) => n + fft.get_inplace_scratch_len(),
             Kind::Cosine(t) | Kind::Sine(t) => t.get_scratch_len(),
             Kind::QuarterCosine(t) | Kind::QuarterSine(t) => t.get_scratch_len(),
+            Kind::Dense { .. } => n,
         };
         let norm = match kind {
             Kind::Hartley(_) => nf,
@@ -99,10 +106,80 @@ impl Transform {
         }
     }
 
+    /// The transform of a line of cells for its `ends`: fast where the cells are equal, dense where they are
+    /// stretched (a periodic line must have equal cells).
+    fn for_line(line: &Line, ends: Ends) -> Transform {
+        match (line.uniform_size(), ends) {
+            (Some(h), _) => Transform::new(line.cells(), h, ends),
+            (None, Ends::Bounded(low, high)) => Transform::dense(line, low, high),
+            (None, Ends::Periodic) => unreachable!("the flow checks that periodic cells are equal"),
+        }
+    }
+
+    /// The eigenvectors of L = W⁻¹ S, W the cell widths and S the symmetric flux differences: those of the
+    /// symmetric W^-1/2 S W^-1/2 = Q Λ Qᵀ, so that forward is Qᵀ W^1/2 and back W^-1/2 Q, ordered from the
+    /// largest eigenvalue (zero for zero gradient at both ends, set exactly so) down.
+    fn dense(line: &Line, low: End, high: End) -> Transform {
+        let n = line.cells();
+        let s = tridiagonal(line, low, high);
+        let root: Vec<f64> = (1..=n).map(|i| line.width(i).sqrt()).collect();
+        let m = DMatrix::from_fn(n, n, |a, b| {
+            let value = if a == b {
+                s.diagonal[a]
+            } else if b == a + 1 {
+                s.upper[a]
+            } else if a == b + 1 {
+                s.lower[a]
+            } else {
+                0.0
+            };
+            // S is L times the widths; M = W^1/2 L W^-1/2 is symmetric.
+            value * root[a] / root[b]
+        });
+        let m = 0.5 * (&m + m.transpose());
+        let eigen = SymmetricEigen::new(m);
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
+        let mut values: Vec<f64> = order.iter().map(|&m| eigen.eigenvalues[m]).collect();
+        if low == End::Neumann && high == End::Neumann {
+            values[0] = 0.0;
+        }
+        let (mut forward, mut back) = (vec![0.0; n * n], vec![0.0; n * n]);
+        for (mode, &m) in order.iter().enumerate() {
+            for i in 0..n {
+                let q = eigen.eigenvectors[(i, m)];
+                // forward[mode][i] as column i, row mode; back[i][mode] as column mode, row i.
+                forward[i * n + mode] = q * root[i];
+                back[mode * n + i] = q / root[i];
+            }
+        }
+        Transform {
+            kind: Kind::Dense { forward, back },
+            values,
+            norm: 1.0,
+            scratch: n,
+        }
+    }
+
     /// Transforms `line` in place, onto the eigenvectors (`forward`) or back from them.
     fn apply(&self, line: &mut [f64], forward: bool, scratch: &mut Scratch) {
         let s = &mut scratch.real;
         match &self.kind {
+            Kind::Dense {
+                forward: f,
+                back: b,
+            } => {
+                let n = line.len();
+                let matrix = if forward { f } else { b };
+                let out = &mut s[..n];
+                out.fill(0.0);
+                for (column, &v) in matrix.chunks_exact(n).zip(line.iter()) {
+                    for (o, c) in out.iter_mut().zip(column) {
+                        *o += c * v;
+                    }
+                }
+                line.copy_from_slice(out);
+            }
             Kind::Hartley(fft) => {
                 let (buffer, work) = scratch.complex[..self.scratch].split_at_mut(line.len());
                 for (b, &v) in buffer.iter_mut().zip(line.iter()) {
@@ -125,6 +202,7 @@ impl Transform {
     /// Whether its lowest mode is a constant (eigenvalue zero).
     fn has_constant_mode(&self) -> bool {
         matches!(self.kind, Kind::Hartley(_) | Kind::Cosine(_))
+            || matches!(self.kind, Kind::Dense { .. }) && self.values[0] == 0.0
     }
 }
 
@@ -162,16 +240,48 @@ impl Scratch {
 enum Vertical {
     /// The operator's three diagonals, per cell from the bottom.
     Tridiagonal {
-        lower: Vec<f64>,
-        diagonal: Vec<f64>,
-        upper: Vec<f64>,
+        diagonals: Diagonals,
+        /// The cell heights, which weigh the mean of a closed box's constant mode.
+        heights: Vec<f64>,
         /// Zero gradient at both ends: the operator's constant mode is singular.
         closed: bool,
     },
     Transform(Transform),
 }
 
-/// A direct Poisson solver for a grid of `n` cells of size `h`.
+/// The three diagonals of one direction's second difference, per cell from the low end: the flux differences
+/// divided by the cell's width, the ghost cell mirroring the end cell (p' = 0) or its opposite (p = 0 on the
+/// face).
+struct Diagonals {
+    lower: Vec<f64>,
+    diagonal: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+fn tridiagonal(line: &Line, low: End, high: End) -> Diagonals {
+    let n = line.cells();
+    // Padded cell i + 1 is cell i from the low end; its fluxes cross the gaps i (below) and i + 1 (above).
+    let below = |i: usize| 1.0 / (line.gap(i) * line.width(i + 1));
+    let above = |i: usize| 1.0 / (line.gap(i + 1) * line.width(i + 1));
+    let mut lower: Vec<f64> = (0..n).map(below).collect();
+    let mut upper: Vec<f64> = (0..n).map(above).collect();
+    let mut diagonal: Vec<f64> = (0..n).map(|i| -(below(i) + above(i))).collect();
+    let end = |e: End| match e {
+        End::Neumann => 1.0,
+        End::Dirichlet => -1.0,
+    };
+    diagonal[0] += end(low) * lower[0];
+    lower[0] = 0.0;
+    diagonal[n - 1] += end(high) * upper[n - 1];
+    upper[n - 1] = 0.0;
+    Diagonals {
+        lower,
+        diagonal,
+        upper,
+    }
+}
+
+/// A direct Poisson solver for a grid's cells.
 pub struct Poisson {
     n: [usize; 3],
     x: Transform,
@@ -184,35 +294,22 @@ pub struct Poisson {
 }
 
 impl Poisson {
-    pub fn new(n: [usize; 3], h: f64, ends: [Ends; 3]) -> Poisson {
+    /// The solver for `grid` with `ends`; a periodic direction must have equal cells.
+    pub fn new(grid: &Grid, ends: [Ends; 3]) -> Poisson {
+        let n = grid.n;
         let cells = n.iter().product();
+        let line = grid.line(2);
         let z = match ends[2] {
-            Ends::Periodic => Vertical::Transform(Transform::new(n[2], h, ends[2])),
-            Ends::Bounded(low, high) => {
-                let c = 1.0 / (h * h);
-                // The ghost cell mirrors the end cell (p' = 0) or its opposite (p = 0 on the face).
-                let end = |e: End| match e {
-                    End::Neumann => c,
-                    End::Dirichlet => -c,
-                };
-                let mut diagonal = vec![-2.0 * c; n[2]];
-                diagonal[0] += end(low);
-                diagonal[n[2] - 1] += end(high);
-                let mut lower = vec![c; n[2]];
-                lower[0] = 0.0;
-                let mut upper = vec![c; n[2]];
-                upper[n[2] - 1] = 0.0;
-                Vertical::Tridiagonal {
-                    lower,
-                    diagonal,
-                    upper,
-                    closed: low == End::Neumann && high == End::Neumann,
-                }
-            }
+            Ends::Periodic => Vertical::Transform(Transform::for_line(line, ends[2])),
+            Ends::Bounded(low, high) => Vertical::Tridiagonal {
+                diagonals: tridiagonal(line, low, high),
+                heights: line.widths()[1..=n[2]].to_vec(),
+                closed: low == End::Neumann && high == End::Neumann,
+            },
         };
         let (x, y) = (
-            Transform::new(n[0], h, ends[0]),
-            Transform::new(n[1], h, ends[1]),
+            Transform::for_line(grid.line(0), ends[0]),
+            Transform::for_line(grid.line(1), ends[1]),
         );
         let work = Scratch::for_transforms(&x, &y, &z, n);
         Poisson {
@@ -251,9 +348,8 @@ impl Poisson {
         let singular = x.has_constant_mode() && y.has_constant_mode();
         match &self.z {
             Vertical::Tridiagonal {
-                lower,
-                diagonal,
-                upper,
+                diagonals,
+                heights,
                 closed,
             } => {
                 let work = || (vec![0.0; nz * nx], vec![0.0; nx]);
@@ -264,7 +360,7 @@ impl Poisson {
                             *s = lx + y.values[j];
                         }
                         let pin = j == 0 && singular && *closed;
-                        eliminate(block, w, shift, [lower, diagonal, upper], pin);
+                        eliminate(block, w, shift, diagonals, pin.then_some(heights));
                     },
                 );
             }
@@ -349,16 +445,11 @@ fn swap_slow_axes(from: &[f64], to: &mut [f64], nx: usize, ny: usize, nz: usize)
 /// Thomas elimination, all columns at once so that the inner loops run along the rows. `w` keeps the eliminated
 /// upper diagonal.
 ///
-/// `pin`: column 0 is the constant mode of a closed box. Its last equation is the sum of the others, so its
-/// elimination ends in 0/0: its top value is pinned to zero instead, and its mean removed after, which sets the
-/// mean of the whole solution to zero.
-fn eliminate(
-    block: &mut [f64],
-    w: &mut [f64],
-    shift: &[f64],
-    [lower, diagonal, upper]: [&[f64]; 3],
-    pin: bool,
-) {
+/// `pin`: column 0 is the constant mode of a closed box, with these cell heights. Its last equation is the
+/// weighted sum of the others, so its elimination ends in 0/0: its top value is pinned to zero instead, and its
+/// height-weighted mean removed after, which sets the volume-weighted mean of the whole solution to zero.
+fn eliminate(block: &mut [f64], w: &mut [f64], shift: &[f64], d: &Diagonals, pin: Option<&[f64]>) {
+    let (lower, diagonal, upper) = (&d.lower, &d.diagonal, &d.upper);
     let nx = shift.len();
     let nz = diagonal.len();
     for i in 0..nx {
@@ -377,7 +468,7 @@ fn eliminate(
             row[i] = (row[i] - lower[k] * previous[i]) * inv;
         }
     }
-    if pin {
+    if pin.is_some() {
         block[(nz - 1) * nx] = 0.0;
     }
     // Back substitution, p_k ← p_k − w_k p_{k+1}, from the top down.
@@ -387,8 +478,9 @@ fn eliminate(
             row[i] -= w[k * nx + i] * above[i];
         }
     }
-    if pin {
-        let mean = (0..nz).map(|k| block[k * nx]).sum::<f64>() / nz as f64;
+    if let Some(heights) = pin {
+        let total: f64 = heights.iter().sum();
+        let mean = (0..nz).map(|k| block[k * nx] * heights[k]).sum::<f64>() / total;
         for k in 0..nz {
             block[k * nx] -= mean;
         }
@@ -399,8 +491,10 @@ fn eliminate(
 mod tests {
     use super::*;
 
-    /// The discrete operator with the ends' ghost cells, applied to p (x fastest).
-    fn laplacian(p: &[f64], n: [usize; 3], h: f64, ends: [Ends; 3]) -> Vec<f64> {
+    /// The discrete operator with the ends' ghost cells, applied to p (x fastest): the flux differences over
+    /// each direction's gaps, divided by the cell's width.
+    fn laplacian(p: &[f64], grid: &Grid, ends: [Ends; 3]) -> Vec<f64> {
+        let n = grid.n;
         let index = |i: usize, j: usize, k: usize| i + n[0] * (j + n[1] * k);
         let mut out = vec![0.0; p.len()];
         for k in 0..n[2] {
@@ -409,7 +503,8 @@ mod tests {
                     let at = [i, j, k];
                     let centre = p[index(i, j, k)];
                     let mut sum = 0.0;
-                    for d in 0..3 {
+                    for (d, &end) in ends.iter().enumerate() {
+                        let line = grid.line(d);
                         let neighbour = |step: isize| -> f64 {
                             let m = at[d] as isize + step;
                             let mut q = at;
@@ -417,7 +512,7 @@ mod tests {
                                 q[d] = m as usize;
                                 return p[index(q[0], q[1], q[2])];
                             }
-                            match ends[d] {
+                            match end {
                                 Ends::Periodic => {
                                     q[d] = m.rem_euclid(n[d] as isize) as usize;
                                     p[index(q[0], q[1], q[2])]
@@ -428,17 +523,67 @@ mod tests {
                                 },
                             }
                         };
-                        sum += neighbour(-1) + neighbour(1) - 2.0 * centre;
+                        // Padded cell at[d] + 1, its gaps at[d] (below) and at[d] + 1 (above).
+                        let c = at[d] + 1;
+                        let up = (neighbour(1) - centre) / line.gap(c);
+                        let down = (centre - neighbour(-1)) / line.gap(c - 1);
+                        sum += (up - down) / line.width(c);
                     }
-                    out[index(i, j, k)] = sum / (h * h);
+                    out[index(i, j, k)] = sum;
                 }
             }
         }
         out
     }
 
+    /// Cells that grow from 0.2 by 20 % each from the low end, n of them.
+    fn growing(n: usize) -> Line {
+        let mut faces = vec![0.0];
+        let mut size = 0.2;
+        for _ in 0..n {
+            faces.push(faces[faces.len() - 1] + size);
+            size *= 1.2;
+        }
+        Line::from_faces(faces).unwrap()
+    }
+
+    fn check_residual(grid: &Grid, ends: [Ends; 3]) {
+        use End::Neumann as N;
+        let cells = grid.cells();
+        let mut rhs: Vec<f64> = (0..cells)
+            .map(|m| ((m * 7919) % 101) as f64 / 50.0 - 1.0)
+            .collect();
+        let singular = ends
+            .iter()
+            .all(|e| matches!(e, Ends::Periodic | Ends::Bounded(N, N)));
+        let volumes: Vec<f64> = grid
+            .interior()
+            .map(|(i, j, k)| grid.cell_volume(i, j, k))
+            .collect();
+        let total: f64 = volumes.iter().sum();
+        let mean = |v: &[f64]| v.iter().zip(&volumes).map(|(a, w)| a * w).sum::<f64>() / total;
+        if singular {
+            let m = mean(&rhs);
+            rhs.iter_mut().for_each(|v| *v -= m);
+        }
+        let mut poisson = Poisson::new(grid, ends);
+        poisson.rhs_mut().copy_from_slice(&rhs);
+        poisson.solve();
+        let p = poisson.solution().to_vec();
+        let residual = laplacian(&p, grid, ends)
+            .iter()
+            .zip(&rhs)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(residual < 1e-9, "{ends:?}: residual {residual:e}");
+        if singular {
+            assert!(mean(&p).abs() < 1e-12, "{ends:?}: mean {:e}", mean(&p));
+        }
+    }
+
     /// Every combination of ends, on a box with a different odd or even size each way: the solution satisfies the
-    /// discrete equation to round-off, and has zero mean where the operator is singular.
+    /// discrete equation to round-off, and has zero mean where the operator is singular; on equal cells (the
+    /// fast transforms) and on cells that grow along every direction (the dense eigenvectors and the elimination
+    /// on unequal heights).
     #[test]
     fn solves_the_discrete_equation_for_every_kind_of_end() {
         use End::{Dirichlet as D, Neumann as N};
@@ -450,34 +595,15 @@ mod tests {
             Ends::Bounded(D, N),
         ];
         let n = [6, 5, 7];
-        let h = 0.3;
+        let uniform = Grid::uniform(n, 0.3, [0.0; 3]);
+        let stretched = Grid::new(n.map(growing));
         for &ex in &kinds {
             for &ey in &kinds {
                 for &ez in &kinds {
                     let ends = [ex, ey, ez];
-                    let cells = n.iter().product::<usize>();
-                    let mut rhs: Vec<f64> = (0..cells)
-                        .map(|m| ((m * 7919) % 101) as f64 / 50.0 - 1.0)
-                        .collect();
-                    let singular = ends
-                        .iter()
-                        .all(|e| matches!(e, Ends::Periodic | Ends::Bounded(N, N)));
-                    if singular {
-                        let mean = rhs.iter().sum::<f64>() / cells as f64;
-                        rhs.iter_mut().for_each(|v| *v -= mean);
-                    }
-                    let mut poisson = Poisson::new(n, h, ends);
-                    poisson.rhs_mut().copy_from_slice(&rhs);
-                    poisson.solve();
-                    let p = poisson.solution().to_vec();
-                    let residual = laplacian(&p, n, h, ends)
-                        .iter()
-                        .zip(&rhs)
-                        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-                    assert!(residual < 1e-10, "{ends:?}: residual {residual:e}");
-                    if singular {
-                        let mean = p.iter().sum::<f64>() / cells as f64;
-                        assert!(mean.abs() < 1e-12, "{ends:?}: mean {mean:e}");
+                    check_residual(&uniform, ends);
+                    if !ends.contains(&Ends::Periodic) {
+                        check_residual(&stretched, ends);
                     }
                 }
             }
@@ -486,7 +612,8 @@ mod tests {
 
     /// Against a smooth exact solution (zero gradient at both ends of x and z, zero at the top of y), the error
     /// falls at the scheme's second order: the observed order between 8, 16 and 32 cells along each direction
-    /// lies within 0.1 of 2. The z direction is the tridiagonal elimination, x and y the fast transforms.
+    /// lies within 0.1 of 2, on equal cells, and within 0.15 of 2 on cells stretched by a smooth mapping (finer
+    /// at the low end of each direction, 3 times from end to end).
     #[test]
     fn converges_at_second_order_to_a_smooth_solution() {
         let ends = [
@@ -498,34 +625,44 @@ mod tests {
         let k = [PI / length[0], 0.5 * PI / length[1], 2.0 * PI / length[2]];
         let exact = |x: [f64; 3]| (k[0] * x[0]).cos() * (k[1] * x[1]).cos() * (k[2] * x[2]).cos();
         let laplacian = -(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
-        let error = |m: usize| {
-            // Cubic cells: the box's sides are 4, 2 and 3 times m/2 cells.
-            let h = length[1] / m as f64;
-            let n = length.map(|l| (l / h).round() as usize);
-            let centre = |i: usize, j: usize, k: usize| [i, j, k].map(|c| (c as f64 + 0.5) * h);
-            let mut poisson = Poisson::new(n, h, ends);
-            let cells = (0..n[2])
-                .flat_map(|k| (0..n[1]).flat_map(move |j| (0..n[0]).map(move |i| (i, j, k))));
-            for (v, (i, j, k)) in poisson.rhs_mut().iter_mut().zip(cells.clone()) {
-                *v = laplacian * exact(centre(i, j, k));
+        let error = |m: usize, stretch: bool| {
+            // The box's sides are 4, 2 and 3 times m/2 cells; stretched, the faces at L s (1 + s) / 2.
+            let n = length.map(|l| (l * m as f64 / length[1]).round() as usize);
+            let line = |d: usize| {
+                let faces = (0..=n[d])
+                    .map(|i| {
+                        let s = i as f64 / n[d] as f64;
+                        length[d] * if stretch { 0.5 * s * (1.0 + s) } else { s }
+                    })
+                    .collect();
+                Line::from_faces(faces).unwrap()
+            };
+            let grid = Grid::new([0, 1, 2].map(line));
+            let mut poisson = Poisson::new(&grid, ends);
+            let cells: Vec<[f64; 3]> = grid
+                .interior()
+                .map(|(i, j, k)| grid.centre(i, j, k))
+                .collect();
+            for (v, x) in poisson.rhs_mut().iter_mut().zip(&cells) {
+                *v = laplacian * exact(*x);
             }
             poisson.solve();
             poisson
                 .solution()
                 .iter()
-                .zip(cells)
-                .fold(0.0f64, |m, (p, (i, j, k))| {
-                    m.max((p - exact(centre(i, j, k))).abs())
-                })
+                .zip(&cells)
+                .fold(0.0f64, |m, (p, x)| m.max((p - exact(*x)).abs()))
         };
-        let errors = [8, 16, 32].map(error);
-        eprintln!("Poisson, 8, 16, 32 cells per unit: largest errors {errors:?}");
-        for pair in errors.windows(2) {
-            let order = (pair[0] / pair[1]).log2();
-            assert!(
-                (order - 2.0).abs() < 0.1,
-                "errors {errors:?}: order {order}"
-            );
+        for (stretch, band) in [(false, 0.1), (true, 0.15)] {
+            let errors = [8, 16, 32].map(|m| error(m, stretch));
+            eprintln!("Poisson, 8, 16, 32 cells per unit, stretched {stretch}: errors {errors:?}");
+            for pair in errors.windows(2) {
+                let order = (pair[0] / pair[1]).log2();
+                assert!(
+                    (order - 2.0).abs() < band,
+                    "stretched {stretch}: errors {errors:?}: order {order}"
+                );
+            }
         }
     }
 
@@ -537,12 +674,12 @@ mod tests {
             Ends::Bounded(End::Neumann, End::Dirichlet),
             Ends::Periodic,
         ];
-        let n = [8, 6, 1];
+        let grid = Grid::uniform([8, 6, 1], 0.1, [0.0; 3]);
         let rhs: Vec<f64> = (0..48).map(|m| (m as f64 * 0.37).sin()).collect();
-        let mut poisson = Poisson::new(n, 0.1, ends);
+        let mut poisson = Poisson::new(&grid, ends);
         poisson.rhs_mut().copy_from_slice(&rhs);
         poisson.solve();
-        let residual = laplacian(poisson.solution(), n, 0.1, ends)
+        let residual = laplacian(poisson.solution(), &grid, ends)
             .iter()
             .zip(&rhs)
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));

@@ -1,6 +1,6 @@
 //! The incompressible Navier–Stokes equations on the staggered grid: second-order central differences in
-//! divergence form (they conserve momentum and, with the projection, kinetic energy up to the time
-//! integration), the viscous stress of a constant viscosity plus the Smagorinsky eddy viscosity, a body force
+//! divergence form over each face's control volume (they conserve momentum and, with the projection, kinetic
+//! energy up to the time integration, on equal and on stretched cells alike), the viscous stress of a constant viscosity plus the Smagorinsky eddy viscosity, a body force
 //! per unit mass (the rotor's momentum sources), Wray's low-storage third-order Runge–Kutta, and an exact
 //! projection onto divergence-free fields at each stage. One file because it is one algorithm, a time step:
 //! the momentum stencil, the eddy viscosity and the projection that the step runs in turn.
@@ -38,6 +38,30 @@ pub struct Flow {
     previous: [Field; 3],
     eddy: Field,
     poisson: Poisson,
+    /// The inverse widths and gaps of each direction's cells, which the stencils multiply by.
+    inverse: [Inverse; 3],
+}
+
+/// One direction's inverse cell widths and centre gaps, padded as the grid's lines are (the gaps one longer, so
+/// both have n + 2 values).
+struct Inverse {
+    width: Vec<f64>,
+    gap: Vec<f64>,
+    /// The widths to the power 2/3: their product over the directions is the square of the filter width Δ.
+    width_two_thirds: Vec<f64>,
+}
+
+impl Inverse {
+    fn of(grid: &Grid, d: usize) -> Inverse {
+        let line = grid.line(d);
+        let mut gap: Vec<f64> = line.gaps().iter().map(|g| 1.0 / g).collect();
+        gap.push(gap[gap.len() - 1]);
+        Inverse {
+            width: line.widths().iter().map(|w| 1.0 / w).collect(),
+            gap,
+            width_two_thirds: line.widths().iter().map(|w| w.powf(2.0 / 3.0)).collect(),
+        }
+    }
 }
 
 /// The box and the time, not the millions of values.
@@ -94,22 +118,27 @@ impl Flow {
         {
             return Err("a bounded direction needs at least 2 cells".into());
         }
+        if (0..3).any(|d| boundaries.is_periodic(d) && grid.line(d).uniform_size().is_none()) {
+            return Err("a periodic direction needs equal cells".into());
+        }
         let zeros = || [0, 1, 2].map(|_| Field::zeros(&grid));
+        let (u, force, rhs, previous) = (zeros(), zeros(), zeros(), zeros());
         Ok(Flow {
-            poisson: Poisson::new(grid.n, grid.h, boundaries.pressure_ends()),
+            poisson: Poisson::new(&grid, boundaries.pressure_ends()),
+            inverse: [0, 1, 2].map(|d| Inverse::of(&grid, d)),
+            p: Field::zeros(&grid),
+            eddy: Field::zeros(&grid),
             grid,
             boundaries,
             viscosity,
             smagorinsky: None,
-            u: zeros(),
-            p: Field::zeros(&grid),
-            force: zeros(),
+            u,
+            force,
             solid: None,
             inflow_shear: Vec::new(),
             time: 0.0,
-            rhs: zeros(),
-            previous: zeros(),
-            eddy: Field::zeros(&grid),
+            rhs,
+            previous,
         })
     }
 
@@ -151,9 +180,9 @@ impl Flow {
     /// Makes the inflow through a face normal to x vary with height: `shear(z)` added to its normal velocity,
     /// z the height of each layer of cells [m] (a wind's profile over the ground).
     pub fn set_inflow_shear(&mut self, shear: impl Fn(f64) -> f64) {
-        let g = self.grid;
-        self.inflow_shear = (0..g.n[2] + 2)
-            .map(|k| shear(g.origin[2] + (k as f64 - 0.5) * g.h))
+        let line = self.grid.line(2);
+        self.inflow_shear = (0..line.cells() + 2)
+            .map(|k| shear(line.centre(k)))
             .collect();
     }
 
@@ -168,7 +197,7 @@ impl Flow {
 
     /// Sets every face value of component `c` from `velocity(position)`, then applies the boundary conditions.
     pub fn set_velocity(&mut self, c: usize, velocity: impl Fn([f64; 3]) -> f64) {
-        let g = self.grid;
+        let g = &self.grid;
         let f = &mut self.u[c];
         for k in 0..f.dims[2] {
             for j in 0..f.dims[1] {
@@ -179,7 +208,7 @@ impl Flow {
             }
         }
         self.boundaries
-            .fill_velocity(&g, c, &mut self.u[c], &self.inflow_shear);
+            .fill_velocity(g, c, &mut self.u[c], &self.inflow_shear);
     }
 
     /// Sets the body force to zero (before the zones add theirs for a step).
@@ -197,14 +226,16 @@ impl Flow {
 
     /// The largest time step that keeps the explicit scheme stable: an advective Courant number `cfl` (RK3 is
     /// stable to about 1.7), the viscous limit, and no more than `cfl` cells travelled from rest under the
-    /// body force (which sets the step while a rotor starts a still flow).
+    /// body force (which sets the step while a rotor starts a still flow). Each direction's fastest speed counts
+    /// against its smallest cell.
     pub fn stable_step(&self, cfl: f64) -> f64 {
-        let h = self.grid.h;
-        let speed: f64 = (0..3).map(|c| max_abs(&self.u[c].data)).sum();
+        let smallest = |d: usize| self.grid.line(d).smallest();
+        let h = self.grid.smallest_cell();
+        let rate: f64 = (0..3).map(|c| max_abs(&self.u[c].data) / smallest(c)).sum();
         let nu = self.viscosity + max_abs(&self.eddy.data);
         let push: f64 = (0..3).map(|c| max_abs(&self.force[c].data)).sum();
         let limit = |rate: f64, step: f64| if rate > 0.0 { step } else { f64::INFINITY };
-        limit(speed, cfl * h / speed)
+        limit(rate, cfl / rate)
             .min(limit(nu, 0.2 * h * h / nu))
             .min(limit(push, (2.0 * cfl * h / push).sqrt()))
     }
@@ -236,7 +267,7 @@ impl Flow {
                         *prev = *r;
                     });
                 if let Some(solid) = &mut self.solid {
-                    solid.penalize(c, &mut self.u[c], self.grid.h.powi(3));
+                    solid.penalize(c, &mut self.u[c]);
                 }
                 self.boundaries
                     .fill_velocity(&self.grid, c, &mut self.u[c], &self.inflow_shear);
@@ -265,20 +296,18 @@ impl Flow {
             .fold(0.0, f64::max)
     }
 
-    /// Kinetic energy per unit mass summed over the cells, ½ Σ |u|² h³ (face values averaged to the centres)
+    /// Kinetic energy per unit mass summed over the cells, ½ Σ |u|² V (face values averaged to the centres)
     /// [m⁵/s²].
     pub fn kinetic_energy(&self) -> f64 {
         let e: f64 = self
             .grid
             .interior()
             .map(|(i, j, k)| {
-                self.centre_velocity(i, j, k)
-                    .iter()
-                    .map(|v| v * v)
-                    .sum::<f64>()
+                let v = self.centre_velocity(i, j, k);
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * self.grid.cell_volume(i, j, k)
             })
             .sum();
-        0.5 * e * self.grid.h.powi(3)
+        0.5 * e
     }
 
     /// The velocity at the centre of cell (i, j, k), averaged from its faces [m/s].
@@ -290,34 +319,72 @@ impl Flow {
         })
     }
 
+    /// The velocity at point `p` [m], interpolated linearly between the cell centres (held at the outermost
+    /// centres' values beyond them) [m/s].
+    pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
+        let [(i, fi), (j, fj), (k, fk)] =
+            [0, 1, 2].map(|d| self.grid.line(d).between_centres(p[d]));
+        let mut v = [0.0; 3];
+        for (dk, wk) in [(0, 1.0 - fk), (1, fk)] {
+            for (dj, wj) in [(0, 1.0 - fj), (1, fj)] {
+                for (di, wi) in [(0, 1.0 - fi), (1, fi)] {
+                    let w = wi * wj * wk;
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let c = self.centre_velocity(i + di, j + dj, k + dk);
+                    for (v, c) in v.iter_mut().zip(c) {
+                        *v += w * c;
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    /// The grid and the body force, for a zone to add its forces to.
+    pub(super) fn grid_and_force(&mut self) -> (&Grid, &mut [Field; 3]) {
+        (&self.grid, &mut self.force)
+    }
+
     fn divergence(&self, i: usize, j: usize, k: usize) -> f64 {
         let n = self.u[0].index(i, j, k);
+        let ijk = [i, j, k];
         (0..3)
-            .map(|c| self.u[c].data[n] - self.u[c].data[n - self.u[c].stride(c)])
+            .map(|c| {
+                (self.u[c].data[n] - self.u[c].data[n - self.u[c].stride(c)])
+                    * self.inverse[c].width[ijk[c]]
+            })
             .sum::<f64>()
-            / self.grid.h
     }
 
     /// Makes u divergence-free: ∇²φ = ∇·u / τ, u ← u − τ ∇φ, where τ = α dt of the stage; φ is the stage's
     /// pressure.
     fn project(&mut self, tau: f64) {
-        let g = self.grid;
+        let g = &self.grid;
         let [nx, ny, _] = g.n;
-        let h = g.h;
+        let inverse = &self.inverse;
         {
             let u = &self.u;
-            let scale = 1.0 / (h * tau);
+            let scale = 1.0 / tau;
             let rhs = self.poisson.rhs_mut();
             rhs.par_chunks_mut(nx * ny)
                 .enumerate()
                 .for_each(|(k, layer)| {
+                    let iz = inverse[2].width[k + 1];
                     for j in 0..ny {
-                        for i in 0..nx {
-                            let n = u[0].index(i + 1, j + 1, k + 1);
-                            let div: f64 = (0..3)
-                                .map(|c| u[c].data[n] - u[c].data[n - u[c].stride(c)])
-                                .sum();
-                            layer[i + nx * j] = div * scale;
+                        let iy = inverse[1].width[j + 1];
+                        let start = u[0].index(1, j + 1, k + 1);
+                        let ix = &inverse[0].width[1..=nx];
+                        let (sy, sz) = (u[1].stride(1), u[2].stride(2));
+                        for (i, (out, ix)) in
+                            layer[nx * j..nx * (j + 1)].iter_mut().zip(ix).enumerate()
+                        {
+                            let n = start + i;
+                            let div = (u[0].data[n] - u[0].data[n - 1]) * ix
+                                + (u[1].data[n] - u[1].data[n - sy]) * iy
+                                + (u[2].data[n] - u[2].data[n - sz]) * iz;
+                            *out = div * scale;
                         }
                     }
                 });
@@ -336,9 +403,10 @@ impl Flow {
                     layer[start..start + nx].copy_from_slice(row);
                 }
             });
-        self.boundaries.fill_pressure(&g, &mut self.p);
+        self.boundaries.fill_pressure(g, &mut self.p);
         for c in 0..3 {
-            let (first, last) = self.boundaries.projected_faces(&g, c);
+            let (first, last) = self.boundaries.projected_faces(g, c);
+            let gaps = &inverse[c].gap;
             let p = &self.p;
             let s = p.stride(c);
             let f = &mut self.u[c];
@@ -351,29 +419,28 @@ impl Flow {
                     if !range(2).contains(&k) {
                         return;
                     }
-                    let factor = tau / h;
                     for j in range(1) {
                         let row = dims[0] * j;
                         let base = p.index(0, j, k);
                         for i in range(0) {
                             let n = base + i;
+                            let factor = tau * gaps[[i, j, k][c]];
                             layer[row + i] -= factor * (p.data[n + s] - p.data[n]);
                         }
                     }
                 });
             self.boundaries
-                .fill_velocity(&g, c, &mut self.u[c], &self.inflow_shear);
+                .fill_velocity(g, c, &mut self.u[c], &self.inflow_shear);
         }
     }
 
-    /// The Smagorinsky eddy viscosity (C_s h)² |S| at the cell centres, |S| = √(2 S_ij S_ij).
+    /// The Smagorinsky eddy viscosity (C_s Δ)² |S| at the cell centres, |S| = √(2 S_ij S_ij), Δ the cube root
+    /// of the cell's volume.
     fn update_eddy_viscosity(&mut self, cs: f64) {
-        let g = self.grid;
-        let h = g.h;
+        let g = &self.grid;
         let u = &self.u;
+        let inverse = &self.inverse;
         let dims = self.eddy.dims;
-        // (C_s h)² |S|, with the gradients below taken times h.
-        let scale = cs * cs * h;
         self.eddy
             .data
             .par_chunks_mut(dims[0] * dims[1])
@@ -385,15 +452,21 @@ impl Flow {
                 for j in 1..=g.n[1] {
                     for i in 1..=g.n[0] {
                         let n = u[0].index(i, j, k);
-                        // h ∂u_c/∂x_d at the centre: the face difference for c = d, else the average of the four
+                        let ijk = [i, j, k];
+                        // ∂u_c/∂x_d at the centre: the face difference for c = d, else the average of the four
                         // edge differences around the centre.
                         let grad = |c: usize, d: usize| {
                             let f = &u[c].data;
                             let (sc, sd) = (u[c].stride(c), u[c].stride(d));
+                            let at = ijk[d];
                             if c == d {
-                                return f[n] - f[n - sc];
+                                return (f[n] - f[n - sc]) * inverse[d].width[at];
                             }
-                            0.25 * ((f[n + sd] - f[n - sd]) + (f[n - sc + sd] - f[n - sc - sd]))
+                            let (up, down) = (inverse[d].gap[at], inverse[d].gap[at - 1]);
+                            0.25 * ((f[n + sd] - f[n]) * up
+                                + (f[n] - f[n - sd]) * down
+                                + (f[n - sc + sd] - f[n - sc]) * up
+                                + (f[n - sc] - f[n - sc - sd]) * down)
                         };
                         let shear = |c: usize, d: usize| 0.5 * (grad(c, d) + grad(d, c));
                         let (s00, s11, s22) = (grad(0, 0), grad(1, 1), grad(2, 2));
@@ -402,23 +475,28 @@ impl Flow {
                             + s11 * s11
                             + s22 * s22
                             + 2.0 * (s01 * s01 + s02 * s02 + s12 * s12);
-                        layer[i + dims[0] * j] = scale * (2.0 * s2).sqrt();
+                        let delta2 = inverse[0].width_two_thirds[i]
+                            * inverse[1].width_two_thirds[j]
+                            * inverse[2].width_two_thirds[k];
+                        layer[i + dims[0] * j] = cs * cs * delta2 * (2.0 * s2).sqrt();
                     }
                 }
             });
-        self.boundaries.fill_mirrored(&g, &mut self.eddy);
+        self.boundaries.fill_mirrored(g, &mut self.eddy);
     }
 
     /// The right-hand side of the momentum equation of component `c` at its unknown faces: −∇·(u u_c), the
-    /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force.
+    /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force, each flux difference
+    /// over the face's control volume.
     /// `TURBULENT` adds the eddy viscosity (a constant, so that the laminar loop does not test it).
-    /// Each row of faces is summed in one pass per direction: simple loops that the compiler vectorizes.
+    /// Each row of faces is summed in one pass per direction: simple loops that the compiler vectorizes. Along a
+    /// row (x) the spacings of x vary; those of y and z are one value per row.
     fn momentum_rhs<const TURBULENT: bool>(&mut self, c: usize) {
-        let g = self.grid;
-        let (first, last) = self.boundaries.interior_faces(&g, c);
+        let g = &self.grid;
+        let (first, last) = self.boundaries.interior_faces(g, c);
         let (u, force, eddy) = (&self.u, &self.force[c], &self.eddy);
+        let inverse = &self.inverse;
         let stencil = Stencil::<TURBULENT> {
-            inv_h: 1.0 / g.h,
             nu: self.viscosity,
             eddy: &eddy.data,
         };
@@ -427,6 +505,12 @@ impl Flow {
         let sc = fc.stride(c);
         assert!(first >= 1 && last <= g.n[c]);
         assert!(u.iter().chain([force, eddy]).all(|f| f.dims == g.padded()));
+        assert!(
+            inverse
+                .iter()
+                .zip(g.padded())
+                .all(|(v, n)| v.width.len() == n && v.gap.len() == n)
+        );
         let range = |d: usize| {
             if d == c {
                 first..last + 1
@@ -443,26 +527,70 @@ impl Flow {
                     return;
                 }
                 let columns = range(0);
+                let i0 = columns.start;
                 for j in range(1) {
-                    let start = fc.index(columns.start, j, k);
+                    let start = fc.index(i0, j, k);
                     let row = &mut layer[dims[0] * j..][columns.clone()];
                     row.copy_from_slice(&force.data[start..start + row.len()]);
-                    // SAFETY: the row's faces are interior (checked above: `first` >= 1, `last` <= n), and every
-                    // read is at most one stride from them along each direction, inside the padded arrays, which
-                    // all have the grid's padded dimensions.
+                    let at = [i0, j, k];
+                    // One direction's spacings at the row's faces: varying along x, else one value.
+                    // SAFETY (for every stencil call below): the row's faces are interior (checked above: `first`
+                    // >= 1, `last` <= n), and every read is at most one stride from them along each direction,
+                    // inside the padded arrays, which all have the grid's padded dimensions; the spacings are read
+                    // at the row's padded indices, at most one either way, inside the n + 2 values of each.
                     unsafe {
                         for (d, fd) in u.iter().enumerate() {
+                            let v = &inverse[d];
                             if d == c {
-                                stencil.add_along(row, &fc.data, start, sc);
+                                if d == 0 {
+                                    let along = Along {
+                                        gap: Varying(&v.gap[i0..]),
+                                        width_above: Varying(&v.width[i0 + 1..]),
+                                        width: Varying(&v.width[i0..]),
+                                    };
+                                    stencil.add_along(row, &fc.data, start, sc, along);
+                                } else {
+                                    let along = Along {
+                                        gap: Even(v.gap[at[d]]),
+                                        width_above: Even(v.width[at[d] + 1]),
+                                        width: Even(v.width[at[d]]),
+                                    };
+                                    stencil.add_along(row, &fc.data, start, sc, along);
+                                }
                             } else {
-                                stencil.add_across(
-                                    row,
-                                    &fc.data,
-                                    &fd.data,
-                                    start,
-                                    sc,
-                                    fd.stride(d),
-                                );
+                                let strides = (sc, fd.stride(d));
+                                let vc = &inverse[c];
+                                if d == 0 {
+                                    let across = Across {
+                                        width: Varying(&v.width[i0..]),
+                                        gap_above: Varying(&v.gap[i0..]),
+                                        gap_below: Varying(&v.gap[i0 - 1..]),
+                                        gap_along: Even(vc.gap[at[c]]),
+                                    };
+                                    stencil.add_across(
+                                        row, &fc.data, &fd.data, start, strides, across,
+                                    );
+                                } else if c == 0 {
+                                    let across = Across {
+                                        width: Even(v.width[at[d]]),
+                                        gap_above: Even(v.gap[at[d]]),
+                                        gap_below: Even(v.gap[at[d] - 1]),
+                                        gap_along: Varying(&vc.gap[i0..]),
+                                    };
+                                    stencil.add_across(
+                                        row, &fc.data, &fd.data, start, strides, across,
+                                    );
+                                } else {
+                                    let across = Across {
+                                        width: Even(v.width[at[d]]),
+                                        gap_above: Even(v.gap[at[d]]),
+                                        gap_below: Even(v.gap[at[d] - 1]),
+                                        gap_along: Even(vc.gap[at[c]]),
+                                    };
+                                    stencil.add_across(
+                                        row, &fc.data, &fd.data, start, strides, across,
+                                    );
+                                }
                             }
                         }
                     }
@@ -471,10 +599,58 @@ impl Flow {
     }
 }
 
+/// An inverse spacing at the faces of a row, by the face's place in it.
+trait Spacing: Copy {
+    /// # Safety
+    /// `i` is within the values given.
+    unsafe fn at(self, i: usize) -> f64;
+}
+
+/// One spacing for the whole row (y and z do not change along it).
+#[derive(Clone, Copy)]
+struct Even(f64);
+
+impl Spacing for Even {
+    #[inline(always)]
+    unsafe fn at(self, _: usize) -> f64 {
+        self.0
+    }
+}
+
+/// A spacing per face of the row (x changes along it), from the row's first face on.
+#[derive(Clone, Copy)]
+struct Varying<'a>(&'a [f64]);
+
+impl Spacing for Varying<'_> {
+    #[inline(always)]
+    unsafe fn at(self, i: usize) -> f64 {
+        // SAFETY: the caller's contract.
+        unsafe { at(self.0, i) }
+    }
+}
+
+/// The inverse spacings of a face's own direction: its control volume's width (the gap between the centres
+/// either side) and the widths of the cells above and below it.
+#[derive(Clone, Copy)]
+struct Along<S> {
+    gap: S,
+    width_above: S,
+    width: S,
+}
+
+/// The inverse spacings across direction d: the control volume's width along d (a cell's), the gaps to the
+/// neighbours above and below along d, and the gap along the face's own direction (between the two u_d that
+/// meet at each edge).
+#[derive(Clone, Copy)]
+struct Across<D, C> {
+    width: D,
+    gap_above: D,
+    gap_below: D,
+    gap_along: C,
+}
+
 /// The momentum stencil's constants.
 struct Stencil<'a, const TURBULENT: bool> {
-    /// 1/h: the loop multiplies, because division is several times slower.
-    inv_h: f64,
     /// The molecular viscosity [m²/s].
     nu: f64,
     /// The eddy viscosity at the cell centres (read only when `TURBULENT`).
@@ -497,10 +673,17 @@ impl<const TURBULENT: bool> Stencil<'_, TURBULENT> {
     /// its own direction, whose stride is `sc`.
     ///
     /// # Safety
-    /// Every face of the row, one stride `sc` either way, is inside `fc` and the eddy viscosity.
+    /// Every face of the row, one stride `sc` either way, is inside `fc` and the eddy viscosity; the spacings
+    /// hold a value for every face of the row.
     #[inline(always)]
-    unsafe fn add_along(&self, row: &mut [f64], fc: &[f64], start: usize, sc: usize) {
-        let inv_h = self.inv_h;
+    unsafe fn add_along<S: Spacing>(
+        &self,
+        row: &mut [f64],
+        fc: &[f64],
+        start: usize,
+        sc: usize,
+        s: Along<S>,
+    ) {
         for (i, total) in row.iter_mut().enumerate() {
             let n = start + i;
             // SAFETY: the caller's contract.
@@ -510,29 +693,29 @@ impl<const TURBULENT: bool> Stencil<'_, TURBULENT> {
                 let centre_minus = 0.5 * (centre + minus);
                 let advection = centre_plus * centre_plus - centre_minus * centre_minus;
                 let stress = 2.0
-                    * (self.nu_cell(n + sc) * (plus - centre) - self.nu_cell(n) * (centre - minus));
-                *total += (stress * inv_h - advection) * inv_h;
+                    * (self.nu_cell(n + sc) * (plus - centre) * s.width_above.at(i)
+                        - self.nu_cell(n) * (centre - minus) * s.width.at(i));
+                *total += (stress - advection) * s.gap.at(i);
             }
         }
     }
 
-    /// Adds to each face of `row` the advection of u_c by u_d and the shear stress across direction d (stride
-    /// `sd`), the stress on the edges between the c-face and its neighbours along d.
+    /// Adds to each face of `row` the advection of u_c by u_d and the shear stress across direction d (strides
+    /// `sc`, `sd`), the stress on the edges between the c-face and its neighbours along d.
     ///
     /// # Safety
     /// Every face of the row, one stride `sc` and one `sd` either way, is inside `fc`, `fd` and the eddy
-    /// viscosity.
+    /// viscosity; the spacings hold a value for every face of the row.
     #[inline(always)]
-    unsafe fn add_across(
+    unsafe fn add_across<D: Spacing, C: Spacing>(
         &self,
         row: &mut [f64],
         fc: &[f64],
         fd: &[f64],
         start: usize,
-        sc: usize,
-        sd: usize,
+        (sc, sd): (usize, usize),
+        s: Across<D, C>,
     ) {
-        let inv_h = self.inv_h;
         // The viscosity on the edge whose four cells start at centre m.
         // SAFETY: the caller's contract.
         let edge = |m: usize| unsafe {
@@ -554,9 +737,11 @@ impl<const TURBULENT: bool> Stencil<'_, TURBULENT> {
                 let (ud_down, ud_down_next) = (at(fd, n - sd), at(fd, n - sd + sc));
                 let advection = 0.25
                     * ((ud + ud_next) * (uc + uc_up) - (ud_down + ud_down_next) * (uc + uc_down));
-                let stress = edge(n) * ((uc_up - uc) + (ud_next - ud))
-                    - edge(n - sd) * ((uc - uc_down) + (ud_down_next - ud_down));
-                *total += (stress * inv_h - advection) * inv_h;
+                let along = s.gap_along.at(i);
+                let stress = edge(n) * ((uc_up - uc) * s.gap_above.at(i) + (ud_next - ud) * along)
+                    - edge(n - sd)
+                        * ((uc - uc_down) * s.gap_below.at(i) + (ud_down_next - ud_down) * along);
+                *total += (stress - advection) * s.width.at(i);
             }
         }
     }

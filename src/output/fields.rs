@@ -2,7 +2,7 @@
 //! the hub as PNG.
 
 use super::set::ResultSet;
-use super::vti::write_vti;
+use super::vti::{vtk_extension, write_vtk};
 use crate::error::{Error, Result};
 use crate::files::{prepare_dir, write_atomic};
 use crate::flow::speed_planes;
@@ -62,7 +62,7 @@ impl Sink for FieldWriter {
     }
 }
 
-/// flow{stem}.vti and the speed on the two `planes` as speed_symmetry_plane{stem}.png and
+/// flow{stem}.vti (.vtr on stretched cells) and the speed on the two `planes` as speed_symmetry_plane{stem}.png and
 /// speed_horizontal_plane{stem}.png, in `dir`, on `scale`.
 fn write_flow_files(
     dir: &Path,
@@ -72,7 +72,8 @@ fn write_flow_files(
     scale: &FieldScale,
 ) -> Result<()> {
     prepare_dir(dir)?;
-    write_vti(flow, &dir.join(format!("flow{stem}.vti")))?;
+    let extension = vtk_extension(flow.grid());
+    write_vtk(flow, &dir.join(format!("flow{stem}.{extension}")))?;
     for p in planes {
         let name = match p.plane {
             Plane::Symmetry => "symmetry",

@@ -21,4 +21,4 @@ pub use results::{SIMULATION_FILES, optimization_files, write_optimization, writ
 pub use set::{MANIFEST, ResultSet};
 pub use tables::{sweep_csv, trim_csv};
 pub use trajectory::{TRAJECTORY_COLUMNS, trajectory_csv};
-pub use vti::write_vti;
+pub use vti::{vtk_extension, write_vtk};

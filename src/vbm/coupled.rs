@@ -9,7 +9,7 @@
 
 use super::blades::Blades;
 use super::rotor_box::{
-    DISC_CELLS_ACROSS, GridReport, Sizing, disc_forward, rotor_blades, rotor_loads, rotor_zone,
+    GridReport, Sizing, disc_forward, disc_thickness, rotor_blades, rotor_loads, rotor_zone,
 };
 use super::settings::FlowSettings;
 use crate::flow::{Boundaries, Boundary, Flow, Grid, Solid};
@@ -63,7 +63,7 @@ impl<'a> CoupledFlow<'a> {
             [Boundary::Outflow, Boundary::Outflow],
             [still, Boundary::Outflow],
         ]);
-        let mut flow = Flow::new(grid, boundaries, air.viscosity / air.density)?;
+        let mut flow = Flow::new(grid.clone(), boundaries, air.viscosity / air.density)?;
         flow.set_smagorinsky(Some(settings.smagorinsky));
         let zone = rotor_zone(&grid, rotor, [0.0, 0.0, height], 0.0)?;
         let propeller = settings
@@ -109,7 +109,7 @@ impl<'a> CoupledFlow<'a> {
                 axis: [1.0, 0.0, 0.0],
                 radius: 0.5 * spec.diameter_m,
                 root: 0.0,
-                thickness: DISC_CELLS_ACROSS * grid.h,
+                thickness: disc_thickness(grid, [0.0, 0.0, height]),
             },
         )
         .map_err(|e| format!("the propeller: {e}"))
@@ -175,7 +175,11 @@ impl<'a> CoupledFlow<'a> {
 
     /// How finely the box resolves the rotor.
     pub fn grid_report(&self) -> GridReport {
-        GridReport::new(self.flow.grid(), self.rotor.spec.radius_m)
+        GridReport::new(
+            self.flow.grid(),
+            self.rotor.spec.radius_m,
+            self.zone.disc.hub,
+        )
     }
 
     /// The flow as it is.
@@ -223,7 +227,7 @@ impl<'a> CoupledFlow<'a> {
                 "the rotor climbed out of the flow's box (hub {height:.1} m above the ground)"
             ));
         }
-        let grid = *self.flow.grid();
+        let grid = self.flow.grid().clone();
         self.zone = rotor_zone(&grid, self.rotor, [0.0, 0.0, height], condition.shaft_tilt)?;
         self.forces.resize(self.zone.cells.len(), [0.0; 3]);
         if self.propeller.is_some() {

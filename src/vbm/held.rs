@@ -82,7 +82,7 @@ impl<'a> HeldRotor<'a> {
             [Boundary::Outflow, Boundary::Outflow],
             [bottom, top],
         ]);
-        let mut flow = Flow::new(grid, boundaries, air.viscosity / air.density)?;
+        let mut flow = Flow::new(grid.clone(), boundaries, air.viscosity / air.density)?;
         flow.set_smagorinsky(Some(settings.smagorinsky));
         for (c, w) in wind.iter().enumerate() {
             flow.set_velocity(c, |_| *w);

@@ -38,11 +38,11 @@ impl Sizing {
     /// The box with `nz` cells in height, its floor at `floor` [m].
     pub fn grid(&self, nz: usize, floor: f64) -> Grid {
         let h = self.h;
-        Grid {
-            n: [self.behind + self.ahead, 2 * self.side, nz],
+        Grid::uniform(
+            [self.behind + self.ahead, 2 * self.side, nz],
             h,
-            origin: [-(self.behind as f64) * h, -(self.side as f64) * h, floor],
-        }
+            [-(self.behind as f64) * h, -(self.side as f64) * h, floor],
+        )
     }
 }
 
@@ -57,14 +57,23 @@ pub struct GridReport {
 }
 
 impl GridReport {
-    pub fn new(grid: &Grid, radius: f64) -> GridReport {
+    /// The report for a disc of `radius` about `hub` in `grid`, measured by the cell at the hub.
+    pub fn new(grid: &Grid, radius: f64, hub: [f64; 3]) -> GridReport {
+        let [i, j, k] = grid.cell_of(hub);
+        let [dx, dy, _] = grid.sizes(i, j, k);
         GridReport {
             cells: grid.cells(),
-            disc_cells_per_radius: radius / grid.h,
+            disc_cells_per_radius: radius / dx.max(dy),
             disc_cells_across: DISC_CELLS_ACROSS,
-            smallest_cell_m: grid.h,
+            smallest_cell_m: grid.smallest_cell(),
         }
     }
+}
+
+/// The thickness of a disc zone about `hub`: `DISC_CELLS_ACROSS` of the height of the cell there [m].
+pub fn disc_thickness(grid: &Grid, hub: [f64; 3]) -> f64 {
+    let [i, j, k] = grid.cell_of(hub);
+    DISC_CELLS_ACROSS * grid.sizes(i, j, k)[2]
 }
 
 /// The virtual blades' zones are this many cells thick.
@@ -90,7 +99,7 @@ pub fn rotor_zone(
             axis: [-s, 0.0, c],
             radius: rotor.spec.radius_m,
             root: rotor.spec.root_cutout_m,
-            thickness: DISC_CELLS_ACROSS * grid.h,
+            thickness: disc_thickness(grid, hub),
         },
     )
 }
