@@ -14,8 +14,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from figures import FIG, plt, read_csv, run
 
 SCENARIOS = [("classic", "Classic takeoff"), ("jump", "Jump takeoff")]
@@ -61,35 +59,46 @@ def plot_flights(name, title, out):
     plt.close(fig)
 
 
-def box(vti):
-    """(nx, ny, nz), origin and cell size from a .vti file's header."""
-    with open(vti) as f:
-        head = f.read(600)
-    extent = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', head).group(1).split()]
-    origin = [float(v) for v in re.search(r'Origin="([^"]+)"', head).group(1).split()]
-    h = float(re.search(r'Spacing="([^"]+)"', head).group(1).split()[0])
-    return extent[1::2], origin, h
+def box(path):
+    """The box's x and z ranges [m from the hub] from a flow file's header: .vti (equal cells) or .vtr (the face
+    coordinates of each direction)."""
+    text = path.read_text()
+    extent = [int(v) for v in re.search(r'WholeExtent="([^"]+)"', text).group(1).split()]
+    n = extent[1::2]
+    if path.suffix == ".vti":
+        origin = [float(v) for v in re.search(r'Origin="([^"]+)"', text).group(1).split()]
+        h = float(re.search(r'Spacing="([^"]+)"', text).group(1).split()[0])
+        return [origin[0], origin[0] + n[0] * h], [origin[2], origin[2] + n[2] * h]
+    coords = re.search(r"<Coordinates>(.*?)</Coordinates>", text, re.S).group(1)
+    arrays = [[float(v) for v in a.split()] for a in re.findall(r">\s*([^<]+?)\s*</DataArray>", coords)]
+    return [arrays[0][0], arrays[0][-1]], [arrays[2][0], arrays[2][-1]]
+
+
+def flow_file(folder, stem):
+    for suffix in (".vtr", ".vti"):
+        path = folder / f"flow{stem}{suffix}"
+        if path.exists():
+            return path
+    raise FileNotFoundError(folder / f"flow{stem}.vt?")
 
 
 def plot_snapshots(name, title, out):
     fields = out / "fields"
-    stems = sorted(p.name[len("flow"):-len(".vti")] for p in (fields / "initial").glob("flow_t*.vti"))
+    stems = sorted({p.stem[len("flow"):] for p in (fields / "initial").glob("flow_t*.vt?")})
     result = json.loads((out / "result.json").read_text())
     fig, ax = plt.subplots(len(stems), 2, figsize=(12, 3.2 * len(stems)), squeeze=False)
     for row, stem in enumerate(stems):
         for col, flight in enumerate(["initial", "optimized"]):
-            (nx, ny, nz), origin, h = box(fields / flight / f"flow{stem}.vti")
+            (x0, x1), (z0, z1) = box(flow_file(fields / flight, stem))
             image = plt.imread(fields / flight / f"speed_symmetry_plane{stem}.png")
             a = ax[row, col]
-            a.imshow(image, extent=[origin[0], origin[0] + nx * h, 0.0, nz * h], interpolation="nearest")
-            # The flight's height at that time, to keep the picture on the rotor and the ground.
-            d = read_csv(out / f"trajectory_{flight}.csv")
+            a.imshow(image, extent=[x0, x1, z0, z1], interpolation="bilinear")
+            # Around the rotor (the box follows the hub; the ground is drawn where it is).
+            a.set_ylim(max(z0, -12.0), min(z1, 6.0))
             t = float(stem[2:])
-            z = float(np.interp(t, d["t_s"], d["z_m"]))
-            a.set_ylim(0.0, min(nz * h, max(z, 0.0) + 14.0))
             h_x = result[flight]["objective_m"]
             a.set(title=f"{flight} (H(X) = {h_x:.2f} m), t = {t:g} s", xlabel="x from the hub [m]",
-                  ylabel="z [m]")
+                  ylabel="z from the hub [m]")
     sm = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(0, 40))
     fig.colorbar(sm, ax=ax, label="|u| [m/s] (frame of the aircraft)", shrink=0.8)
     fig.suptitle(f"{title}: speed on the symmetry plane (flow solver)")

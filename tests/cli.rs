@@ -313,12 +313,17 @@ fn unwritable_output_folder_is_bad_input() {
     assert_bad_input(&o, &["output folder cannot be written"]);
 }
 
-/// The classic study on a coarse flow grid (3 cells per radius: about 1.5 s a flight), so that tests can fly
-/// and optimize in the flow solver, without the preset's [fields] table, with `extra` tables.
+/// The classic study on a coarse flow grid (3 equal cells per radius, the rotor alone: about 1.5 s a flight), so
+/// that tests can fly and optimize in the flow solver, without the preset's [fields] table, with `extra` tables.
 fn coarse_flow_study(dir: &Path, extra: &str) -> PathBuf {
+    dressed_coarse_flow_study(dir, "fuselage = false\npropeller = false\n", extra)
+}
+
+/// The coarse study with `dress`, the [flow] keys of the airframe and the propeller.
+fn dressed_coarse_flow_study(dir: &Path, dress: &str, extra: &str) -> PathBuf {
     write_study(dir, &aircraft_text(), |s| {
         let without_fields = s.split("\n[fields]").next().unwrap().to_string();
-        format!("{without_fields}\n[flow]\ncells_per_radius = 3\n{extra}")
+        format!("{without_fields}\n[flow]\ncells_per_radius = 3\nstretch = 1.0\n{dress}{extra}")
     })
 }
 
@@ -350,7 +355,8 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
     }
     let summary = read_json(&dir.join("one/summary.json"));
     assert_eq!(summary["fidelity"], "cfd");
-    // The grid it flew on: 3 cells per radius of the 4.3 m rotor, the disc 2 cells thick, a box of 10^4 cells.
+    // The grid it flew on: 3 cells per radius of the 4.3 m rotor, the disc 2 cells thick (a quarter of its
+    // radius is less than that), a box of 10^4 cells.
     let grid = &summary["flow_grid"];
     assert_eq!(grid["disc_cells_per_radius"], 3.0, "{grid}");
     assert_eq!(grid["disc_cells_across"], 2.0, "{grid}");
@@ -361,7 +367,7 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
     // With the fuselage a solid in the flow and the propeller's slipstream in it, the flight differs.
     let dressed = dir.join("dressed");
     std::fs::create_dir_all(&dressed).unwrap();
-    let dressed_study = coarse_flow_study(&dressed, "fuselage = true\npropeller = true\n");
+    let dressed_study = dressed_coarse_flow_study(&dressed, "", "");
     let o = simulate(&dressed_study, &dressed.join("out"), &["--fidelity", "cfd"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let with_both = read_json(&dressed.join("out/summary.json"))["objective_m"]
@@ -733,14 +739,19 @@ fn rotor_with_the_flow_solver_carries_the_bet_thrust_and_writes_its_fields() {
     let bet = json(run(&[]));
     let cfd = json(run(&["--fidelity", "cfd", "--fields", fields]));
     assert_eq!(cfd["fidelity"], "cfd");
+    // The hover thrust itself is validated in tests/flow_validation.rs (at the default grid the virtual blades
+    // carry 10.6 % less than the BET's uniform inflow gives, 8 % less than annular momentum theory); here the
+    // command reports the flow's loads, near the BET's.
     let ratio = cfd["thrust_n"].as_f64().unwrap() / bet["thrust_n"].as_f64().unwrap();
-    assert!((ratio - 1.0).abs() < 0.06, "thrust ratio {ratio}");
-    let vti = std::fs::read_to_string(dir.join("flow.vti")).unwrap();
-    assert!(
-        vti.contains("<ImageData WholeExtent=\"0 48 0 30 0 48\""),
-        "{}",
-        &vti[..300]
+    assert!((ratio - 1.0).abs() < 0.15, "thrust ratio {ratio}");
+    // The default box is stretched: a rectilinear grid, as large as the run reports.
+    let n = &cfd["flow"]["cells"];
+    let vtr = std::fs::read_to_string(dir.join("flow.vtr")).unwrap();
+    let extent = format!(
+        "<RectilinearGrid WholeExtent=\"0 {} 0 {} 0 {}\"",
+        n[0], n[1], n[2]
     );
+    assert!(vtr.contains(&extent), "{extent}: {}", &vtr[..300]);
     for png in ["speed_symmetry_plane.png", "speed_horizontal_plane.png"] {
         assert!(std::fs::metadata(dir.join(png)).unwrap().len() > 100);
     }

@@ -457,7 +457,7 @@ fn held_in_flow(
     (cfd, bet)
 }
 
-/// The G600 rotor as virtual blades in the flow (default grid: 6 cells per radius) and the BET model at the same
+/// The G600 rotor as virtual blades in the flow (default grid: 16 cells per radius) and the BET model at the same
 /// condition: the same section tables and flap balance, but the flow solver's own induced velocity instead of
 /// uniform momentum inflow.
 fn virtual_blades_and_bet(
@@ -529,12 +529,64 @@ fn virtual_blades_and_bet(
     (cfd, bet)
 }
 
+/// Blade-element momentum theory in hover, annulus by annulus (the induced velocity of each annulus from its own
+/// momentum, dT = 4πρ r v² dr, against the blade elements' N_b f_n dr with the BET model's section and tip-loss
+/// radius): the non-uniform inflow the flow resolves, without the flow. Thrust and driving torque.
+fn annular_momentum_hover(
+    ac: &gyrolab::model::Aircraft,
+    omega: f64,
+    collective: f64,
+) -> (f64, f64) {
+    let spec = &ac.rotor.spec;
+    let section = ac.rotor.section();
+    let lifting = spec.tip_loss_factor * spec.radius_m;
+    let blades = spec.blades as f64;
+    let annuli = 400;
+    let dr = (spec.radius_m - spec.root_cutout_m) / annuli as f64;
+    let (mut thrust, mut torque) = (0.0, 0.0);
+    for m in 0..annuli {
+        let r = spec.root_cutout_m + (m as f64 + 0.5) * dr;
+        let element = |v: f64| section.forces(collective, omega * r, v, r <= lifting);
+        let excess = |v: f64| blades * element(v).normal - 4.0 * PI * ac.air.density * r * v * v;
+        // The blade thrust falls and the momentum thrust rises with v: one root in [0, 50] m/s.
+        let (mut low, mut high) = (0.0, 50.0);
+        for _ in 0..100 {
+            let mid = 0.5 * (low + high);
+            if excess(mid) > 0.0 {
+                low = mid;
+            } else {
+                high = mid;
+            }
+        }
+        let e = element(0.5 * (low + high));
+        thrust += blades * e.normal * dr;
+        torque -= blades * e.retarding * r * dr;
+    }
+    (thrust, torque)
+}
+
+/// The virtual blades in hover against annular blade-element momentum theory, the independent reference for a
+/// resolved inflow (the BET model's uniform inflow gives 3 % more thrust at a collective, reported alongside). At
+/// the default grid the flow gives 8.0 % less thrust and 6.9 % less torque than the annular theory (at 6, 8 and 11
+/// equal cells per radius it gave 3661, 3322 and 3358 N: the coarse grid's agreement with the BET was its own
+/// error). The gap is open (README, "Validation"); the bound, 10 %, guards the coupling until it is explained.
 #[test]
 fn virtual_blades_in_hover_carry_the_bet_thrust_and_torque() {
     let (cfd, bet) = virtual_blades_and_bet("vbm_hover", 400.0, 4.0, 0.0, 0.0);
-    // The flow's induced velocity is not uniform (it is highest near the tip): a few per cent either way.
-    assert!((cfd.thrust / bet.thrust - 1.0).abs() < 0.06);
-    assert!((cfd.torque / bet.torque - 1.0).abs() < 0.06);
+    let ac = gyrolab::load_aircraft(std::path::Path::new("presets/aircraft/g600.toml")).unwrap();
+    let (thrust, torque) = annular_momentum_hover(&ac, 400.0 * PI / 30.0, 4f64.to_radians());
+    eprintln!(
+        "hover: virtual blades {:.0} N, {:.0} N m; annular momentum {thrust:.0} N ({:+.1} %), {torque:.0} N m \
+         ({:+.1} %); BET (uniform inflow) {:.0} N, {:.0} N m",
+        cfd.thrust,
+        cfd.torque,
+        100.0 * (cfd.thrust / thrust - 1.0),
+        100.0 * (cfd.torque / torque - 1.0),
+        bet.thrust,
+        bet.torque
+    );
+    assert!((cfd.thrust / thrust - 1.0).abs() < 0.1);
+    assert!((cfd.torque / torque - 1.0).abs() < 0.1);
     assert!(
         cfd.flap_a1.abs() < 0.2f64.to_radians(),
         "no flapping in hover"
@@ -614,7 +666,7 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
     assert!((cfd_rpm / bet_rpm - 1.0).abs() < 0.1);
 }
 
-/// The two takeoffs flown coupled to the flow (default grid), against the same flights with the BET model's
+/// The two takeoffs flown coupled to the flow (default grid: some 2.5 minutes each), against the same flights with the BET model's
 /// momentum inflow. The flow's induced velocity is its own (lower near the ground than Cheeseman-Bennett's
 /// correction gives, and spread unevenly over the disc), so the flights differ; the bounds catch a coupling
 /// that goes wrong, not the model difference, which the note reports.
@@ -662,7 +714,10 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
             lb.t
         );
         assert!((cfd.objective_m - bet.objective_m).abs() < 2.0);
-        assert!((tc.max_rotor_rpm() / tb.max_rotor_rpm() - 1.0).abs() < 0.05);
+        // The rotor runs up faster on the ground run in the flow, whose ground effect lowers the induced
+        // velocity more than Cheeseman-Bennett's (docs/validation.md): the classic's peak is 413 rpm against
+        // the BET's 385 at the default grid (+7 %), where both autorotate within 1 % of each other at 25 m/s.
+        assert!((tc.max_rotor_rpm() / tb.max_rotor_rpm() - 1.0).abs() < 0.1);
     }
 }
 
@@ -726,13 +781,13 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
         (volume / exact - 1.0).abs() < 0.02,
         "volume {volume} of {exact}"
     );
-    flow.set_solid(Some(sphere));
+    flow.set_solids(vec![sphere]);
     let (settle, end) = (25.0, 40.0);
     let (mut impulse, mut span) = (0.0, 0.0);
     while flow.time() < end {
         let dt = flow.stable_step(0.8).min(end - flow.time());
         flow.step(dt).unwrap();
-        let taken = flow.solid_mut().unwrap().take_impulse()[0];
+        let taken = flow.solids_mut()[0].take_impulse()[0];
         if flow.time() > settle {
             impulse += taken;
             span += dt;
@@ -825,4 +880,72 @@ fn a_rotor_in_ground_effect_falls_between_cheeseman_bennett_and_hayden() {
             "the thrust rises toward the ground"
         );
     }
+}
+
+/// At rest before a takeoff the pre-rotated rotor blows its wake down onto the runway. Without a hub, the pressure
+/// under the loaded disc drives a jet up through the unloaded root cutout (the column of air the paper's Figure
+/// 11 shows at t = 0); with the airframe in the flow the hub fills the cutout, and over it the air rises at less
+/// than a fifth of the disc's own downwash at 0.7 R. 2 s of spin-up at 8 cells per radius, the classic's aircraft.
+#[test]
+fn the_hub_leaves_no_jet_through_the_root_cutout_at_rest() {
+    use gyrolab::model::rotor::RotorCondition;
+    use gyrolab::model::wind::Wind;
+    use gyrolab::vbm::CoupledFlow;
+    let study = gyrolab::load_study(std::path::Path::new("presets/classic.toml")).unwrap();
+    let ac = &study.aircraft;
+    let (radius, root) = (ac.rotor.spec.radius_m, ac.rotor.spec.root_cutout_m);
+    let condition = RotorCondition {
+        omega: study.setup.initial_rotor_rpm * PI / 30.0,
+        collective: 4f64.to_radians(),
+        shaft_tilt: 0.0,
+        velocity: [0.0; 2],
+        height: ac.rotor.spec.hub_height_m,
+    };
+    let propeller = ac.propeller.loads(0.0, 0.0);
+    let run = |airframe: bool| {
+        let settings = gyrolab::vbm::FlowSettings {
+            cells_per_radius: 8,
+            fuselage: airframe,
+            propeller: false,
+            ..study.flow
+        };
+        let mut flow = CoupledFlow::new(
+            ac,
+            condition.height,
+            &settings,
+            std::sync::Arc::new(Wind::calm()),
+        )
+        .unwrap();
+        flow.spin_up(2.0, &condition, &propeller).unwrap();
+        let f = flow.flow();
+        // The fastest rise over the hub, up to half a radius above it.
+        let rise = (1..=10)
+            .map(|m| f.velocity_at([0.0, 0.0, 0.05 * radius * m as f64])[2])
+            .fold(f64::NEG_INFINITY, f64::max);
+        // The downwash just under the disc at 0.7 R, round the azimuth.
+        let down = -(0..16)
+            .map(|m| {
+                let a = std::f64::consts::TAU * m as f64 / 16.0;
+                let r = 0.7 * radius;
+                f.velocity_at([r * a.cos(), r * a.sin(), -0.1 * radius])[2]
+            })
+            .sum::<f64>()
+            / 16.0;
+        (rise, down)
+    };
+    let (open_rise, open_down) = run(false);
+    let (rise, down) = run(true);
+    eprintln!(
+        "at rest, root cutout {root} m: air over the hub rises at {open_rise:.2} m/s without the hub \
+         (downwash {open_down:.2} m/s at 0.7 R), {rise:.2} m/s with it (downwash {down:.2} m/s)"
+    );
+    assert!(down > 1.0, "the rotor blows down: {down} m/s");
+    assert!(
+        open_rise > 0.2 * open_down,
+        "without a hub there is a jet: {open_rise} m/s"
+    );
+    assert!(
+        rise < 0.2 * down,
+        "the hub stops the jet: {rise} m/s against {down} m/s"
+    );
 }

@@ -373,7 +373,18 @@ fn a_typed_value_past_a_limit_is_shown_broken_and_ctrl_s_saves_it() {
 
 #[test]
 fn the_cfd_fidelity_flies_in_the_flow_on_the_background_thread() {
+    // The classic study on a coarse grid of equal cells (6 per radius): a flight of some 20 s.
+    let dir = scratch("cfd");
+    let path = copy_of_classic(&dir);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(
+        &path,
+        format!("{text}\n[flow]\ncells_per_radius = 6\nstretch = 1.0\n"),
+    )
+    .unwrap();
     let mut h = workbench();
+    h.state_mut().open(&path);
+    h.run_ok();
     h.get_by_label("CFD").click();
     h.run_ok();
     h.get_by_label("Simulate").click();
@@ -437,8 +448,8 @@ fn a_multi_fidelity_optimization_goes_on_with_cfd_and_shows_both_stages() {
     // A coarse flow grid and one iteration in it, with a fixed difference step: some 15 flights of 1.5 s.
     let text = std::fs::read_to_string(&path).unwrap();
     let without_fields = text.split("\n[fields]").next().unwrap();
-    let coarse =
-        "[flow]\ncells_per_radius = 3\n\n[optimizer]\ncfd_max_iterations = 1\nfd_step = 0.01\n";
+    let coarse = "[flow]\ncells_per_radius = 3\nstretch = 1.0\nfuselage = false\npropeller = false\n\n\
+         [optimizer]\ncfd_max_iterations = 1\nfd_step = 0.01\n";
     std::fs::write(&path, format!("{without_fields}\n{coarse}")).unwrap();
     let mut h = workbench();
     h.state_mut().open(&path);

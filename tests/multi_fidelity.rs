@@ -1,8 +1,9 @@
-//! The multi-fidelity plan against the plan before it, on a coarse flow grid (3 cells per radius, about 1.5 s a
-//! flight): `--fidelity multi` (BET, then the flow through BET corrected to match it) must reach within 2 cm of
+//! The multi-fidelity plan against the plan before it, on a coarse flow grid (6 cells per radius in the fine band,
+//! stretched outside it, the rotor alone: about 4.5 s a flight; at 3 the ground, a cell and a half under the
+//! hub, is not resolved and the BET optimum does not lift off by the target): `--fidelity multi` (BET, then the flow through BET corrected to match it) must reach within 2 cm of
 //! the optimum that `--fidelity bet-then-cfd` (BET, then BFGS with every flight in the flow) finds, with at most
-//! twelve flights in the flow and fewer than it. The classic takeoff runs in the suite (some 80 flights of the
-//! old plan); the jump with `--ignored`. A `multi` run killed in its flow stage resumes to the same result.
+//! twelve flights in the flow and fewer than it. The classic takeoff runs in the suite (some 60 flights of the
+//! two plans, about four minutes); the jump with `--ignored`. A `multi` run killed in its flow stage resumes to the same result.
 
 mod common;
 
@@ -24,7 +25,9 @@ fn coarse_study(dir: &Path, preset: &str) -> PathBuf {
     let study = dir.join(preset);
     std::fs::write(
         &study,
-        format!("{without_fields}\n[flow]\ncells_per_radius = 3\n"),
+        format!(
+            "{without_fields}\n[flow]\ncells_per_radius = 6\nfuselage = false\npropeller = false\n"
+        ),
     )
     .unwrap();
     study

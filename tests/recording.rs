@@ -366,10 +366,26 @@ fn without_a_viewer_the_run_says_so_and_goes_on() {
 fn a_flight_in_the_flow_records_its_speed_planes() {
     let dir = scratch("cfd");
     let rrd = dir.join("cfd.rrd");
+    // The classic study on a coarse grid of equal cells (6 per radius), its aircraft where the preset has it.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let preset = std::fs::read_to_string(repo.join("presets/classic.toml")).unwrap();
+    let aircraft = repo.join("presets/aircraft/g600.toml");
+    let study = dir.join("classic.toml");
+    std::fs::write(
+        &study,
+        format!(
+            "{}\n[flow]\ncells_per_radius = 6\nstretch = 1.0\n",
+            preset.replace(
+                "\"aircraft/g600.toml\"",
+                &format!("{:?}", aircraft.to_str().unwrap())
+            )
+        ),
+    )
+    .unwrap();
     let o = gyrolab(&[
         "--headless",
         "simulate",
-        "presets/classic.toml",
+        study.to_str().unwrap(),
         "--out",
         dir.to_str().unwrap(),
         "--fidelity",

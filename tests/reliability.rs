@@ -206,7 +206,9 @@ fn counts_and_files_from_input_are_checked_before_anything_is_allocated() {
     );
     // A flow grid inside the documented ranges but too large for memory, and a flight of too many steps.
     let big = write_study(&dir, &aircraft_text(), |s| {
-        format!("{s}\n[flow]\ncells_per_radius = 32\nabove_radii = 15.6\nbelow_radii = 25\n")
+        format!(
+            "{s}\n[flow]\ncells_per_radius = 32\nstretch = 1.0\nabove_radii = 15.6\nbelow_radii = 25\n"
+        )
     });
     refused(
         &[

@@ -79,7 +79,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub record: Record,
     /// With the flow solver: write the flow of each flight into DIR/FLIGHT at the flight times of the preset's
-    /// [fields] table or --field-times (flow_tT.vti for ParaView; the speed on the symmetry and the horizontal
+    /// [fields] table or --field-times (flow_tT.vtr for ParaView; the speed on the symmetry and the horizontal
     /// plane through the hub as PNG, 0-40 m/s).
     #[arg(long, value_name = "DIR")]
     pub fields: Option<PathBuf>,
@@ -170,7 +170,7 @@ pub enum Command {
         height: f64,
         #[arg(long, value_enum, default_value = "bet")]
         fidelity: Fidelity,
-        /// With --fidelity cfd: write the flow into DIR (flow.vti for ParaView; the speed on the symmetry and
+        /// With --fidelity cfd: write the flow into DIR (flow.vtr for ParaView; the speed on the symmetry and
         /// the horizontal plane through the hub as PNG).
         #[arg(long, value_name = "DIR")]
         fields: Option<PathBuf>,

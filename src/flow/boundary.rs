@@ -2,7 +2,7 @@
 //! stencils see it.
 
 use super::grid::{Field, Grid};
-use super::pressure::{End, Ends};
+use super::transform::{End, Ends};
 
 /// One face of the box.
 #[derive(Debug, Clone, Copy, PartialEq)]

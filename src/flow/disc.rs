@@ -50,6 +50,12 @@ impl Zone {
     /// The cells whose centres lie within the disc's thickness and whose radial extent overlaps [root, radius].
     /// The thickness must span at least 1.5 of the cells it crosses, so that the kernel is sampled.
     pub fn new(grid: &Grid, disc: Disc) -> Result<Zone, String> {
+        Zone::above(grid, disc, f64::NEG_INFINITY)
+    }
+
+    /// The zone's cells whose centres lie above `floor` [m] (a disc near an immersed ground puts no force into
+    /// it: the share of the cells below goes to those above).
+    pub fn above(grid: &Grid, disc: Disc, floor: f64) -> Result<Zone, String> {
         let n = normalize(disc.axis);
         let mut cells = Vec::new();
         let padded = grid.padded();
@@ -68,6 +74,9 @@ impl Zone {
             for j in range(1) {
                 for i in range(0) {
                     let x = grid.centre(i, j, k);
+                    if x[2] < floor {
+                        continue;
+                    }
                     let size = grid.sizes(i, j, k);
                     let rel = sub(x, disc.hub);
                     let a = dot(rel, n);

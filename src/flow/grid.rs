@@ -65,9 +65,10 @@ impl Line {
         })
     }
 
-    /// Cells of `fine` [m] over `[fine_from, fine_to]`, growing outside it by at most `ratio` from one cell to
-    /// the next until they reach `coarsest`, out to `from` and `to` [m]. The fine band's edges are kept where
-    /// they are: the band is a whole number of cells and the stretched parts end exactly on the box's ends.
+    /// Cells of `fine` [m] over `[fine_from, fine_to]`, growing outside it by `ratio` from one cell to the next
+    /// until they reach `coarsest`, out to `from` and `to` [m]. The fine band's edges are kept where they are
+    /// (its cells are made to fit a whole number into it) and the stretched parts end exactly on the box's
+    /// ends.
     pub fn stretched(
         [from, to]: [f64; 2],
         [fine_from, fine_to]: [f64; 2],
@@ -81,7 +82,12 @@ impl Line {
             ));
         }
         let band = ((fine_to - fine_from) / fine).round().max(1.0) as usize;
-        let h = (fine_to - fine_from) / band as f64;
+        // The given size where the band holds whole cells of it, else the nearest that fits.
+        let h = if ((fine_to - fine_from) - band as f64 * fine).abs() <= 1e-9 * fine {
+            fine
+        } else {
+            (fine_to - fine_from) / band as f64
+        };
         let inner: Vec<f64> = (0..=band).map(|i| fine_from + i as f64 * h).collect();
         let below = grown(fine_from - from, h, ratio, coarsest);
         let above = grown(to - fine_to, h, ratio, coarsest);

@@ -1,240 +1,12 @@
-//! The pressure Poisson equation on the cell centres, solved directly, as CaNS does. Along x and y the
-//! second-difference operator with its boundary conditions is diagonalized: on equal cells by a fast transform
-//! (O(n log n) per line): the Hartley transform for periodic ends, the cosine or sine transform of type II (the
-//! same condition at both ends) or of type IV (zero gradient at one end, zero pressure at the other); on
-//! stretched cells by the operator's own eigenvectors, a dense product (O(n²) per line, for the few tens of cells
-//! a stretched direction has). That leaves, for each pair of wavenumbers, one tridiagonal system along z, solved by
-//! elimination on any spacing (or, for a periodic z, one more transform and a division). Every line is
-//! independent, so the threads take layers; the result does not depend on their number.
-
-use super::grid::{Grid, Line};
-use nalgebra::{DMatrix, SymmetricEigen};
+//! The pressure Poisson equation on the cell centres, solved directly, as CaNS does: along x and y the
+//! second-difference operator with its boundary conditions is diagonalized, one direction at a time
+//! (`transform.rs`: fast transforms on equal cells, the operator's eigenvectors on stretched ones), which leaves
+//! for each pair of wavenumbers one tridiagonal system along z, solved by elimination on any spacing (or, for a
+//! periodic z, one more transform and a division). Every line is independent, so the threads take layers; the
+//! result does not depend on their number.
+use super::grid::Grid;
+use super::transform::{Diagonals, End, Ends, Scratch, Transform, columns, rows, tridiagonal};
 use rayon::prelude::*;
-use rustdct::rustfft::{Fft, FftPlanner, num_complex::Complex};
-use rustdct::{DctPlanner, TransformType2And3, TransformType4};
-use std::f64::consts::PI;
-use std::sync::Arc;
-
-/// The pressure condition at one end of a direction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum End {
-    /// Zero normal gradient (walls, inflow).
-    Neumann,
-    /// Zero pressure on the boundary face (outflow).
-    Dirichlet,
-}
-
-/// The pressure conditions of one direction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ends {
-    Periodic,
-    Bounded(End, End),
-}
-
-/// A fast transform onto the eigenvectors of one direction's second difference.
-enum Kind {
-    /// cas(2π k n / N): its own inverse up to N; computed from a complex FFT.
-    Hartley(Arc<dyn Fft<f64>>),
-    /// Zero gradient at both ends: DCT-II forward, DCT-III back.
-    Cosine(Arc<dyn TransformType2And3<f64>>),
-    /// Zero pressure at both ends: DST-II forward, DST-III back.
-    Sine(Arc<dyn TransformType2And3<f64>>),
-    /// Zero gradient low, zero pressure high: DCT-IV both ways.
-    QuarterCosine(Arc<dyn TransformType4<f64>>),
-    /// Zero pressure low, zero gradient high: DST-IV both ways.
-    QuarterSine(Arc<dyn TransformType4<f64>>),
-    /// Stretched cells: the operator's eigenvectors, forward and back, each stored by columns (column m at
-    /// m n..(m + 1) n), so that a product is a sum of scaled columns, which vectorizes.
-    Dense { forward: Vec<f64>, back: Vec<f64> },
-}
-
-/// One direction's transform and the operator's eigenvalues in its order.
-struct Transform {
-    kind: Kind,
-    values: Vec<f64>,
-    /// Forward then back multiplies by this.
-    norm: f64,
-    /// The scratch it needs, in its own numbers (complex for the Hartley transform, real for the others).
-    scratch: usize,
-}
-
-impl Transform {
-    fn new(n: usize, h: f64, ends: Ends) -> Transform {
-        let c = 1.0 / (h * h);
-        let eigen = |angle: &dyn Fn(usize) -> f64| -> Vec<f64> {
-            (0..n).map(|k| -4.0 * c * angle(k).sin().powi(2)).collect()
-        };
-        let nf = n as f64;
-        let mut dct = DctPlanner::new();
-        let (kind, values) = match ends {
-            Ends::Periodic => {
-                let fft = FftPlanner::new().plan_fft_forward(n);
-                (Kind::Hartley(fft), eigen(&|k| PI * k as f64 / nf))
-            }
-            Ends::Bounded(End::Neumann, End::Neumann) => (
-                Kind::Cosine(dct.plan_dct2(n)),
-                eigen(&|k| PI * k as f64 / (2.0 * nf)),
-            ),
-            Ends::Bounded(End::Dirichlet, End::Dirichlet) => (
-                Kind::Sine(dct.plan_dct2(n)),
-                eigen(&|k| PI * (k + 1) as f64 / (2.0 * nf)),
-            ),
-            Ends::Bounded(End::Neumann, End::Dirichlet) => (
-                Kind::QuarterCosine(dct.plan_dct4(n)),
-                eigen(&|k| PI * (2 * k + 1) as f64 / (4.0 * nf)),
-            ),
-            Ends::Bounded(End::Dirichlet, End::Neumann) => (
-                Kind::QuarterSine(dct.plan_dct4(n)),
-                eigen(&|k| PI * (2 * k + 1) as f64 / (4.0 * nf)),
-            ),
-        };
-        let scratch = match &kind {
-            Kind::Hartley(fft) => n + fft.get_inplace_scratch_len(),
-            Kind::Cosine(t) | Kind::Sine(t) => t.get_scratch_len(),
-            Kind::QuarterCosine(t) | Kind::QuarterSine(t) => t.get_scratch_len(),
-            Kind::Dense { .. } => n,
-        };
-        let norm = match kind {
-            Kind::Hartley(_) => nf,
-            _ => 0.5 * nf,
-        };
-        Transform {
-            kind,
-            values,
-            norm,
-            scratch,
-        }
-    }
-
-    /// The transform of a line of cells for its `ends`: fast where the cells are equal, dense where they are
-    /// stretched (a periodic line must have equal cells).
-    fn for_line(line: &Line, ends: Ends) -> Transform {
-        match (line.uniform_size(), ends) {
-            (Some(h), _) => Transform::new(line.cells(), h, ends),
-            (None, Ends::Bounded(low, high)) => Transform::dense(line, low, high),
-            (None, Ends::Periodic) => unreachable!("the flow checks that periodic cells are equal"),
-        }
-    }
-
-    /// The eigenvectors of L = W⁻¹ S, W the cell widths and S the symmetric flux differences: those of the
-    /// symmetric W^-1/2 S W^-1/2 = Q Λ Qᵀ, so that forward is Qᵀ W^1/2 and back W^-1/2 Q, ordered from the
-    /// largest eigenvalue (zero for zero gradient at both ends, set exactly so) down.
-    fn dense(line: &Line, low: End, high: End) -> Transform {
-        let n = line.cells();
-        let s = tridiagonal(line, low, high);
-        let root: Vec<f64> = (1..=n).map(|i| line.width(i).sqrt()).collect();
-        let m = DMatrix::from_fn(n, n, |a, b| {
-            let value = if a == b {
-                s.diagonal[a]
-            } else if b == a + 1 {
-                s.upper[a]
-            } else if a == b + 1 {
-                s.lower[a]
-            } else {
-                0.0
-            };
-            // S is L times the widths; M = W^1/2 L W^-1/2 is symmetric.
-            value * root[a] / root[b]
-        });
-        let m = 0.5 * (&m + m.transpose());
-        let eigen = SymmetricEigen::new(m);
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-        let mut values: Vec<f64> = order.iter().map(|&m| eigen.eigenvalues[m]).collect();
-        if low == End::Neumann && high == End::Neumann {
-            values[0] = 0.0;
-        }
-        let (mut forward, mut back) = (vec![0.0; n * n], vec![0.0; n * n]);
-        for (mode, &m) in order.iter().enumerate() {
-            for i in 0..n {
-                let q = eigen.eigenvectors[(i, m)];
-                // forward[mode][i] as column i, row mode; back[i][mode] as column mode, row i.
-                forward[i * n + mode] = q * root[i];
-                back[mode * n + i] = q / root[i];
-            }
-        }
-        Transform {
-            kind: Kind::Dense { forward, back },
-            values,
-            norm: 1.0,
-            scratch: n,
-        }
-    }
-
-    /// Transforms `line` in place, onto the eigenvectors (`forward`) or back from them.
-    fn apply(&self, line: &mut [f64], forward: bool, scratch: &mut Scratch) {
-        let s = &mut scratch.real;
-        match &self.kind {
-            Kind::Dense {
-                forward: f,
-                back: b,
-            } => {
-                let n = line.len();
-                let matrix = if forward { f } else { b };
-                let out = &mut s[..n];
-                out.fill(0.0);
-                for (column, &v) in matrix.chunks_exact(n).zip(line.iter()) {
-                    for (o, c) in out.iter_mut().zip(column) {
-                        *o += c * v;
-                    }
-                }
-                line.copy_from_slice(out);
-            }
-            Kind::Hartley(fft) => {
-                let (buffer, work) = scratch.complex[..self.scratch].split_at_mut(line.len());
-                for (b, &v) in buffer.iter_mut().zip(line.iter()) {
-                    *b = Complex::new(v, 0.0);
-                }
-                fft.process_with_scratch(buffer, &mut work[..fft.get_inplace_scratch_len()]);
-                for (v, b) in line.iter_mut().zip(buffer.iter()) {
-                    *v = b.re - b.im;
-                }
-            }
-            Kind::Cosine(t) if forward => t.process_dct2_with_scratch(line, &mut s[..self.scratch]),
-            Kind::Cosine(t) => t.process_dct3_with_scratch(line, &mut s[..self.scratch]),
-            Kind::Sine(t) if forward => t.process_dst2_with_scratch(line, &mut s[..self.scratch]),
-            Kind::Sine(t) => t.process_dst3_with_scratch(line, &mut s[..self.scratch]),
-            Kind::QuarterCosine(t) => t.process_dct4_with_scratch(line, &mut s[..self.scratch]),
-            Kind::QuarterSine(t) => t.process_dst4_with_scratch(line, &mut s[..self.scratch]),
-        }
-    }
-
-    /// Whether its lowest mode is a constant (eigenvalue zero).
-    fn has_constant_mode(&self) -> bool {
-        matches!(self.kind, Kind::Hartley(_) | Kind::Cosine(_))
-            || matches!(self.kind, Kind::Dense { .. }) && self.values[0] == 0.0
-    }
-}
-
-/// A thread's work space: a line and the transforms' scratch.
-#[derive(Clone)]
-struct Scratch {
-    line: Vec<f64>,
-    real: Vec<f64>,
-    complex: Vec<Complex<f64>>,
-}
-
-impl Scratch {
-    /// Room for a line of the longest direction of `n` and for the largest scratch of the transforms.
-    fn for_transforms(x: &Transform, y: &Transform, z: &Vertical, n: [usize; 3]) -> Scratch {
-        let z = match z {
-            Vertical::Transform(z) => Some(z),
-            Vertical::Tridiagonal { .. } => None,
-        };
-        let (mut real, mut complex) = (0, 0);
-        for t in [x, y].into_iter().chain(z) {
-            match t.kind {
-                Kind::Hartley(_) => complex = complex.max(t.scratch),
-                _ => real = real.max(t.scratch),
-            }
-        }
-        Scratch {
-            line: vec![0.0; n.iter().copied().max().unwrap_or(0)],
-            real: vec![0.0; real],
-            complex: vec![Complex::default(); complex],
-        }
-    }
-}
 
 /// The z direction: a tridiagonal system per wavenumber pair, or one more transform if it is periodic.
 enum Vertical {
@@ -247,38 +19,6 @@ enum Vertical {
         closed: bool,
     },
     Transform(Transform),
-}
-
-/// The three diagonals of one direction's second difference, per cell from the low end: the flux differences
-/// divided by the cell's width, the ghost cell mirroring the end cell (p' = 0) or its opposite (p = 0 on the
-/// face).
-struct Diagonals {
-    lower: Vec<f64>,
-    diagonal: Vec<f64>,
-    upper: Vec<f64>,
-}
-
-fn tridiagonal(line: &Line, low: End, high: End) -> Diagonals {
-    let n = line.cells();
-    // Padded cell i + 1 is cell i from the low end; its fluxes cross the gaps i (below) and i + 1 (above).
-    let below = |i: usize| 1.0 / (line.gap(i) * line.width(i + 1));
-    let above = |i: usize| 1.0 / (line.gap(i + 1) * line.width(i + 1));
-    let mut lower: Vec<f64> = (0..n).map(below).collect();
-    let mut upper: Vec<f64> = (0..n).map(above).collect();
-    let mut diagonal: Vec<f64> = (0..n).map(|i| -(below(i) + above(i))).collect();
-    let end = |e: End| match e {
-        End::Neumann => 1.0,
-        End::Dirichlet => -1.0,
-    };
-    diagonal[0] += end(low) * lower[0];
-    lower[0] = 0.0;
-    diagonal[n - 1] += end(high) * upper[n - 1];
-    upper[n - 1] = 0.0;
-    Diagonals {
-        lower,
-        diagonal,
-        upper,
-    }
 }
 
 /// A direct Poisson solver for a grid's cells.
@@ -311,7 +51,11 @@ impl Poisson {
             Transform::for_line(grid.line(0), ends[0]),
             Transform::for_line(grid.line(1), ends[1]),
         );
-        let work = Scratch::for_transforms(&x, &y, &z, n);
+        let z_transform = match &z {
+            Vertical::Transform(t) => Some(t),
+            Vertical::Tridiagonal { .. } => None,
+        };
+        let work = Scratch::for_transforms(&x, &y, z_transform, n);
         Poisson {
             n,
             x,
@@ -405,29 +149,6 @@ impl Poisson {
     }
 }
 
-/// Transforms each row (the contiguous lines of `nx` values) of `block`.
-fn rows(block: &mut [f64], nx: usize, t: &Transform, forward: bool, s: &mut Scratch) {
-    for row in block.chunks_mut(nx) {
-        t.apply(row, forward, s);
-    }
-}
-
-/// Transforms each column (stride `nx`) of `block`, through the scratch line.
-fn columns(block: &mut [f64], nx: usize, t: &Transform, forward: bool, s: &mut Scratch) {
-    let m = block.len() / nx;
-    let mut line = std::mem::take(&mut s.line);
-    for i in 0..nx {
-        for (v, row) in line[..m].iter_mut().zip(block.chunks(nx)) {
-            *v = row[i];
-        }
-        t.apply(&mut line[..m], forward, s);
-        for (v, row) in line[..m].iter().zip(block.chunks_mut(nx)) {
-            row[i] = *v;
-        }
-    }
-    s.line = line;
-}
-
 /// Swaps the two slower axes: from `from`, x fastest, then y (`ny`), then z (`nz`), to `to`, x fastest, then z,
 /// then y. With `ny` and `nz` exchanged it is its own inverse.
 fn swap_slow_axes(from: &[f64], to: &mut [f64], nx: usize, ny: usize, nz: usize) {
@@ -490,6 +211,8 @@ fn eliminate(block: &mut [f64], w: &mut [f64], shift: &[f64], d: &Diagonals, pin
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::flow::grid::Line;
+    use std::f64::consts::PI;
 
     /// The discrete operator with the ends' ghost cells, applied to p (x fastest): the flux differences over
     /// each direction's gaps, divided by the cell's width.

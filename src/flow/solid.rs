@@ -1,4 +1,4 @@
-//! A solid in the flow (the fuselage) as an immersed body of vanishing permeability (Brinkman penalization in
+//! A solid in the flow (an airframe, the ground) as an immersed body of vanishing permeability (Brinkman penalization in
 //! its volume-fraction form, Kajishima et al. 2001): at each stage of a step, before the projection, a face's
 //! velocity becomes the mean over its control volume of the solid's velocity on the share the solid covers and
 //! the air's on the rest, so that the flow goes round the solid's true volume. What this takes out of the air is
@@ -8,6 +8,35 @@ use super::grid::{Field, Grid};
 
 /// Sub-samples per direction of a face's control volume for the share of it inside the solid.
 const SAMPLES: usize = 4;
+
+/// The share of the control volume of component `c`'s face at `ijk` that `inside` holds, sampled at
+/// `SAMPLES`³ points, and the control volume [m³].
+fn covered(
+    grid: &Grid,
+    c: usize,
+    ijk: [usize; 3],
+    inside: &impl Fn([f64; 3]) -> bool,
+) -> (f64, f64) {
+    let f = grid.face(c, ijk[0], ijk[1], ijk[2]);
+    // The control volume: the gap between the centres along c, the cell across.
+    let size = [0, 1, 2].map(|d| {
+        let line = grid.line(d);
+        if d == c {
+            line.gap(ijk[d])
+        } else {
+            line.width(ijk[d])
+        }
+    });
+    let mut hits = 0;
+    for s in 0..SAMPLES.pow(3) {
+        let q = [s % SAMPLES, (s / SAMPLES) % SAMPLES, s / SAMPLES.pow(2)];
+        let p = [0, 1, 2].map(|d| f[d] + ((q[d] as f64 + 0.5) / SAMPLES as f64 - 0.5) * size[d]);
+        if inside(p) {
+            hits += 1;
+        }
+    }
+    (hits as f64 / SAMPLES.pow(3) as f64, size.iter().product())
+}
 
 /// A face the solid covers.
 #[derive(Debug, Clone, Copy)]
@@ -39,56 +68,93 @@ impl Solid {
         semi_axes: [f64; 3],
         velocity: [f64; 3],
     ) -> Solid {
+        Solid::ellipsoids(grid, &[(centre, semi_axes)], velocity)
+    }
+
+    /// The union of ellipsoids, each (centre, semi-axes along x, y, z) [m]: a body of several parts (a pod, a
+    /// mast, a hub).
+    pub fn ellipsoids(grid: &Grid, parts: &[([f64; 3], [f64; 3])], velocity: [f64; 3]) -> Solid {
         let inside = |p: [f64; 3]| {
-            (0..3)
-                .map(|d| ((p[d] - centre[d]) / semi_axes[d]).powi(2))
-                .sum::<f64>()
-                <= 1.0
+            parts.iter().any(|(centre, semi_axes)| {
+                (0..3)
+                    .map(|d| ((p[d] - centre[d]) / semi_axes[d]).powi(2))
+                    .sum::<f64>()
+                    <= 1.0
+            })
         };
         let padded = grid.padded();
-        // The cells within one of the solid's bounding box (a face's control volume reaches half a cell over).
-        let cell_range = |d: usize| {
-            let line = grid.line(d);
-            let lo = line
-                .cell_of(centre[d] - semi_axes[d])
-                .saturating_sub(1)
-                .max(1);
-            let hi = (line.cell_of(centre[d] + semi_axes[d]) + 1).min(grid.n[d]);
-            lo..=hi
-        };
+        // The cells within one of the parts' bounding boxes (a face's control volume reaches half a cell over).
+        let mut ranges: Vec<[std::ops::RangeInclusive<usize>; 3]> = parts
+            .iter()
+            .map(|(centre, semi_axes)| {
+                [0, 1, 2].map(|d| {
+                    let line = grid.line(d);
+                    let lo = line
+                        .cell_of(centre[d] - semi_axes[d])
+                        .saturating_sub(1)
+                        .max(1);
+                    let hi = (line.cell_of(centre[d] + semi_axes[d]) + 1).min(grid.n[d]);
+                    lo..=hi
+                })
+            })
+            .collect();
+        ranges.dedup();
         let mut faces: [Vec<Covered>; 3] = Default::default();
         for (c, list) in faces.iter_mut().enumerate() {
-            for k in cell_range(2) {
-                for j in cell_range(1) {
-                    for i in cell_range(0) {
-                        let f = grid.face(c, i, j, k);
-                        // The control volume: the gap between the centres along c, the cell across.
-                        let ijk = [i, j, k];
-                        let size = [0, 1, 2].map(|d| {
-                            let line = grid.line(d);
-                            if d == c {
-                                line.gap(ijk[d])
-                            } else {
-                                line.width(ijk[d])
+            let mut seen = std::collections::BTreeSet::new();
+            for [ri, rj, rk] in &ranges {
+                for k in rk.clone() {
+                    for j in rj.clone() {
+                        for i in ri.clone() {
+                            let index = i + padded[0] * (j + padded[1] * k);
+                            if !seen.insert(index) {
+                                continue;
                             }
+                            let (share, volume) = covered(grid, c, [i, j, k], &inside);
+                            if share > 0.0 {
+                                list.push(Covered {
+                                    index,
+                                    share,
+                                    volume,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Solid {
+            velocity,
+            faces,
+            impulse: [0.0; 3],
+        }
+    }
+
+    /// The ground under a box: everything below `height` [m], moving at `velocity`. A face's share is the part
+    /// of its control volume's height below the plane.
+    pub fn below(grid: &Grid, height: f64, velocity: [f64; 3]) -> Solid {
+        let padded = grid.padded();
+        let z = grid.line(2);
+        let mut faces: [Vec<Covered>; 3] = Default::default();
+        for (c, list) in faces.iter_mut().enumerate() {
+            for k in 1..=grid.n[2] {
+                // The control volume's vertical extent: centre to centre for w, the cell for u and v.
+                let (low, high) = if c == 2 {
+                    (z.centre(k), z.centre(k + 1))
+                } else {
+                    (z.face(k - 1), z.face(k))
+                };
+                let share = ((height - low) / (high - low)).clamp(0.0, 1.0);
+                if share <= 0.0 {
+                    continue;
+                }
+                for j in 1..=grid.n[1] {
+                    for i in 1..=grid.n[0] {
+                        list.push(Covered {
+                            index: i + padded[0] * (j + padded[1] * k),
+                            share,
+                            volume: grid.face_volume(c, i, j, k),
                         });
-                        let mut hits = 0;
-                        for s in 0..SAMPLES.pow(3) {
-                            let q = [s % SAMPLES, (s / SAMPLES) % SAMPLES, s / SAMPLES.pow(2)];
-                            let p = [0, 1, 2].map(|d| {
-                                f[d] + ((q[d] as f64 + 0.5) / SAMPLES as f64 - 0.5) * size[d]
-                            });
-                            if inside(p) {
-                                hits += 1;
-                            }
-                        }
-                        if hits > 0 {
-                            list.push(Covered {
-                                index: i + padded[0] * (j + padded[1] * k),
-                                share: hits as f64 / SAMPLES.pow(3) as f64,
-                                volume: size.iter().product(),
-                            });
-                        }
                     }
                 }
             }

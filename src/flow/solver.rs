@@ -7,6 +7,7 @@
 
 use super::boundary::{Boundaries, Boundary};
 use super::grid::{Field, Grid};
+use super::momentum::{Spacings, Terms};
 use super::pressure::Poisson;
 use super::solid::Solid;
 use rayon::prelude::*;
@@ -29,8 +30,8 @@ pub struct Flow {
     p: Field,
     /// Body force per unit mass on the faces [m/s²], added to every stage (zero unless a caller sets it).
     pub(super) force: [Field; 3],
-    /// A solid the flow goes round (the fuselage), if there is one.
-    solid: Option<Solid>,
+    /// The solids the flow goes round (an airframe, the ground).
+    solids: Vec<Solid>,
     /// Added to the normal velocity of an inflow face normal to x, per padded z layer (empty: none).
     inflow_shear: Vec<f64>,
     time: f64,
@@ -39,29 +40,7 @@ pub struct Flow {
     eddy: Field,
     poisson: Poisson,
     /// The inverse widths and gaps of each direction's cells, which the stencils multiply by.
-    inverse: [Inverse; 3],
-}
-
-/// One direction's inverse cell widths and centre gaps, padded as the grid's lines are (the gaps one longer, so
-/// both have n + 2 values).
-struct Inverse {
-    width: Vec<f64>,
-    gap: Vec<f64>,
-    /// The widths to the power 2/3: their product over the directions is the square of the filter width Δ.
-    width_two_thirds: Vec<f64>,
-}
-
-impl Inverse {
-    fn of(grid: &Grid, d: usize) -> Inverse {
-        let line = grid.line(d);
-        let mut gap: Vec<f64> = line.gaps().iter().map(|g| 1.0 / g).collect();
-        gap.push(gap[gap.len() - 1]);
-        Inverse {
-            width: line.widths().iter().map(|w| 1.0 / w).collect(),
-            gap,
-            width_two_thirds: line.widths().iter().map(|w| w.powf(2.0 / 3.0)).collect(),
-        }
-    }
+    inverse: [Spacings; 3],
 }
 
 /// The box and the time, not the millions of values.
@@ -125,7 +104,7 @@ impl Flow {
         let (u, force, rhs, previous) = (zeros(), zeros(), zeros(), zeros());
         Ok(Flow {
             poisson: Poisson::new(&grid, boundaries.pressure_ends()),
-            inverse: [0, 1, 2].map(|d| Inverse::of(&grid, d)),
+            inverse: [0, 1, 2].map(|d| Spacings::of(&grid, d)),
             p: Field::zeros(&grid),
             eddy: Field::zeros(&grid),
             grid,
@@ -134,7 +113,7 @@ impl Flow {
             smagorinsky: None,
             u,
             force,
-            solid: None,
+            solids: Vec::new(),
             inflow_shear: Vec::new(),
             time: 0.0,
             rhs,
@@ -186,13 +165,13 @@ impl Flow {
             .collect();
     }
 
-    /// Puts `solid` in the flow, in place of the one there was.
-    pub fn set_solid(&mut self, solid: Option<Solid>) {
-        self.solid = solid;
+    /// Puts `solids` in the flow, in place of those there were.
+    pub fn set_solids(&mut self, solids: Vec<Solid>) {
+        self.solids = solids;
     }
 
-    pub fn solid_mut(&mut self) -> Option<&mut Solid> {
-        self.solid.as_mut()
+    pub fn solids_mut(&mut self) -> &mut [Solid] {
+        &mut self.solids
     }
 
     /// Sets every face value of component `c` from `velocity(position)`, then applies the boundary conditions.
@@ -226,12 +205,32 @@ impl Flow {
 
     /// The largest time step that keeps the explicit scheme stable: an advective Courant number `cfl` (RK3 is
     /// stable to about 1.7), the viscous limit, and no more than `cfl` cells travelled from rest under the
-    /// body force (which sets the step while a rotor starts a still flow). Each direction's fastest speed counts
-    /// against its smallest cell.
+    /// body force (which sets the step while a rotor starts a still flow). The advective rate is the largest
+    /// over the cells of Σ |u_c| / Δx_c, each component taken on the cell's high face.
     pub fn stable_step(&self, cfl: f64) -> f64 {
-        let smallest = |d: usize| self.grid.line(d).smallest();
         let h = self.grid.smallest_cell();
-        let rate: f64 = (0..3).map(|c| max_abs(&self.u[c].data) / smallest(c)).sum();
+        let (u, inverse) = (&self.u, &self.inverse);
+        let dims = u[0].dims;
+        let rate = (1..=self.grid.n[2])
+            .into_par_iter()
+            .map(|k| {
+                let mut fastest = 0.0f64;
+                for j in 1..=self.grid.n[1] {
+                    let start = u[0].index(1, j, k);
+                    let across = inverse[1].width[j].max(inverse[1].width[j + 1]);
+                    let up = inverse[2].width[k].max(inverse[2].width[k + 1]);
+                    for i in 0..dims[0] - 2 {
+                        let n = start + i;
+                        let along = inverse[0].width[i + 1].max(inverse[0].width[i + 2]);
+                        let r = u[0].data[n].abs() * along
+                            + u[1].data[n].abs() * across
+                            + u[2].data[n].abs() * up;
+                        fastest = fastest.max(r);
+                    }
+                }
+                fastest
+            })
+            .reduce(|| 0.0, f64::max);
         let nu = self.viscosity + max_abs(&self.eddy.data);
         let push: f64 = (0..3).map(|c| max_abs(&self.force[c].data)).sum();
         let limit = |rate: f64, step: f64| if rate > 0.0 { step } else { f64::INFINITY };
@@ -266,7 +265,7 @@ impl Flow {
                         *u += gamma * r + rho * *prev;
                         *prev = *r;
                     });
-                if let Some(solid) = &mut self.solid {
+                for solid in &mut self.solids {
                     solid.penalize(c, &mut self.u[c]);
                 }
                 self.boundaries
@@ -485,277 +484,19 @@ impl Flow {
         self.boundaries.fill_mirrored(g, &mut self.eddy);
     }
 
-    /// The right-hand side of the momentum equation of component `c` at its unknown faces: −∇·(u u_c), the
-    /// divergence of the viscous stress ν_eff (∂u_c/∂x_d + ∂u_d/∂x_c), and the body force, each flux difference
-    /// over the face's control volume.
-    /// `TURBULENT` adds the eddy viscosity (a constant, so that the laminar loop does not test it).
-    /// Each row of faces is summed in one pass per direction: simple loops that the compiler vectorizes. Along a
-    /// row (x) the spacings of x vary; those of y and z are one value per row.
+    /// The right-hand side of the momentum equation of component `c` at its unknown faces (`momentum.rs`).
     fn momentum_rhs<const TURBULENT: bool>(&mut self, c: usize) {
-        let g = &self.grid;
-        let (first, last) = self.boundaries.interior_faces(g, c);
-        let (u, force, eddy) = (&self.u, &self.force[c], &self.eddy);
-        let inverse = &self.inverse;
-        let stencil = Stencil::<TURBULENT> {
-            nu: self.viscosity,
-            eddy: &eddy.data,
+        let faces = self.boundaries.interior_faces(&self.grid, c);
+        let terms = Terms {
+            grid: &self.grid,
+            u: &self.u,
+            force: &self.force[c],
+            eddy: &self.eddy,
+            spacings: &self.inverse,
+            viscosity: self.viscosity,
         };
-        let fc = &u[c];
-        let dims = fc.dims;
-        let sc = fc.stride(c);
-        assert!(first >= 1 && last <= g.n[c]);
-        assert!(u.iter().chain([force, eddy]).all(|f| f.dims == g.padded()));
-        assert!(
-            inverse
-                .iter()
-                .zip(g.padded())
-                .all(|(v, n)| v.width.len() == n && v.gap.len() == n)
-        );
-        let range = |d: usize| {
-            if d == c {
-                first..last + 1
-            } else {
-                1..g.n[d] + 1
-            }
-        };
-        self.rhs[c]
-            .data
-            .par_chunks_mut(dims[0] * dims[1])
-            .enumerate()
-            .for_each(|(k, layer)| {
-                if !range(2).contains(&k) {
-                    return;
-                }
-                let columns = range(0);
-                let i0 = columns.start;
-                for j in range(1) {
-                    let start = fc.index(i0, j, k);
-                    let row = &mut layer[dims[0] * j..][columns.clone()];
-                    row.copy_from_slice(&force.data[start..start + row.len()]);
-                    let at = [i0, j, k];
-                    // One direction's spacings at the row's faces: varying along x, else one value.
-                    // SAFETY (for every stencil call below): the row's faces are interior (checked above: `first`
-                    // >= 1, `last` <= n), and every read is at most one stride from them along each direction,
-                    // inside the padded arrays, which all have the grid's padded dimensions; the spacings are read
-                    // at the row's padded indices, at most one either way, inside the n + 2 values of each.
-                    unsafe {
-                        for (d, fd) in u.iter().enumerate() {
-                            let v = &inverse[d];
-                            if d == c {
-                                if d == 0 {
-                                    let along = Along {
-                                        gap: Varying(&v.gap[i0..]),
-                                        width_above: Varying(&v.width[i0 + 1..]),
-                                        width: Varying(&v.width[i0..]),
-                                    };
-                                    stencil.add_along(row, &fc.data, start, sc, along);
-                                } else {
-                                    let along = Along {
-                                        gap: Even(v.gap[at[d]]),
-                                        width_above: Even(v.width[at[d] + 1]),
-                                        width: Even(v.width[at[d]]),
-                                    };
-                                    stencil.add_along(row, &fc.data, start, sc, along);
-                                }
-                            } else {
-                                let strides = (sc, fd.stride(d));
-                                let vc = &inverse[c];
-                                if d == 0 {
-                                    let across = Across {
-                                        width: Varying(&v.width[i0..]),
-                                        gap_above: Varying(&v.gap[i0..]),
-                                        gap_below: Varying(&v.gap[i0 - 1..]),
-                                        gap_along: Even(vc.gap[at[c]]),
-                                    };
-                                    stencil.add_across(
-                                        row, &fc.data, &fd.data, start, strides, across,
-                                    );
-                                } else if c == 0 {
-                                    let across = Across {
-                                        width: Even(v.width[at[d]]),
-                                        gap_above: Even(v.gap[at[d]]),
-                                        gap_below: Even(v.gap[at[d] - 1]),
-                                        gap_along: Varying(&vc.gap[i0..]),
-                                    };
-                                    stencil.add_across(
-                                        row, &fc.data, &fd.data, start, strides, across,
-                                    );
-                                } else {
-                                    let across = Across {
-                                        width: Even(v.width[at[d]]),
-                                        gap_above: Even(v.gap[at[d]]),
-                                        gap_below: Even(v.gap[at[d] - 1]),
-                                        gap_along: Even(vc.gap[at[c]]),
-                                    };
-                                    stencil.add_across(
-                                        row, &fc.data, &fd.data, start, strides, across,
-                                    );
-                                }
-                            }
-                        }
-                    }
-                }
-            });
+        terms.rhs::<TURBULENT>(c, faces, &mut self.rhs[c]);
     }
-}
-
-/// An inverse spacing at the faces of a row, by the face's place in it.
-trait Spacing: Copy {
-    /// # Safety
-    /// `i` is within the values given.
-    unsafe fn at(self, i: usize) -> f64;
-}
-
-/// One spacing for the whole row (y and z do not change along it).
-#[derive(Clone, Copy)]
-struct Even(f64);
-
-impl Spacing for Even {
-    #[inline(always)]
-    unsafe fn at(self, _: usize) -> f64 {
-        self.0
-    }
-}
-
-/// A spacing per face of the row (x changes along it), from the row's first face on.
-#[derive(Clone, Copy)]
-struct Varying<'a>(&'a [f64]);
-
-impl Spacing for Varying<'_> {
-    #[inline(always)]
-    unsafe fn at(self, i: usize) -> f64 {
-        // SAFETY: the caller's contract.
-        unsafe { at(self.0, i) }
-    }
-}
-
-/// The inverse spacings of a face's own direction: its control volume's width (the gap between the centres
-/// either side) and the widths of the cells above and below it.
-#[derive(Clone, Copy)]
-struct Along<S> {
-    gap: S,
-    width_above: S,
-    width: S,
-}
-
-/// The inverse spacings across direction d: the control volume's width along d (a cell's), the gaps to the
-/// neighbours above and below along d, and the gap along the face's own direction (between the two u_d that
-/// meet at each edge).
-#[derive(Clone, Copy)]
-struct Across<D, C> {
-    width: D,
-    gap_above: D,
-    gap_below: D,
-    gap_along: C,
-}
-
-/// The momentum stencil's constants.
-struct Stencil<'a, const TURBULENT: bool> {
-    /// The molecular viscosity [m²/s].
-    nu: f64,
-    /// The eddy viscosity at the cell centres (read only when `TURBULENT`).
-    eddy: &'a [f64],
-}
-
-impl<const TURBULENT: bool> Stencil<'_, TURBULENT> {
-    /// The effective viscosity at cell centre `m`.
-    #[inline(always)]
-    unsafe fn nu_cell(&self, m: usize) -> f64 {
-        if TURBULENT {
-            // SAFETY: the caller's contract.
-            self.nu + unsafe { at(self.eddy, m) }
-        } else {
-            self.nu
-        }
-    }
-
-    /// Adds to each face of `row` (the c-faces from index `start` on) the advection and the viscous stress along
-    /// its own direction, whose stride is `sc`.
-    ///
-    /// # Safety
-    /// Every face of the row, one stride `sc` either way, is inside `fc` and the eddy viscosity; the spacings
-    /// hold a value for every face of the row.
-    #[inline(always)]
-    unsafe fn add_along<S: Spacing>(
-        &self,
-        row: &mut [f64],
-        fc: &[f64],
-        start: usize,
-        sc: usize,
-        s: Along<S>,
-    ) {
-        for (i, total) in row.iter_mut().enumerate() {
-            let n = start + i;
-            // SAFETY: the caller's contract.
-            unsafe {
-                let (minus, centre, plus) = (at(fc, n - sc), at(fc, n), at(fc, n + sc));
-                let centre_plus = 0.5 * (plus + centre);
-                let centre_minus = 0.5 * (centre + minus);
-                let advection = centre_plus * centre_plus - centre_minus * centre_minus;
-                let stress = 2.0
-                    * (self.nu_cell(n + sc) * (plus - centre) * s.width_above.at(i)
-                        - self.nu_cell(n) * (centre - minus) * s.width.at(i));
-                *total += (stress - advection) * s.gap.at(i);
-            }
-        }
-    }
-
-    /// Adds to each face of `row` the advection of u_c by u_d and the shear stress across direction d (strides
-    /// `sc`, `sd`), the stress on the edges between the c-face and its neighbours along d.
-    ///
-    /// # Safety
-    /// Every face of the row, one stride `sc` and one `sd` either way, is inside `fc`, `fd` and the eddy
-    /// viscosity; the spacings hold a value for every face of the row.
-    #[inline(always)]
-    unsafe fn add_across<D: Spacing, C: Spacing>(
-        &self,
-        row: &mut [f64],
-        fc: &[f64],
-        fd: &[f64],
-        start: usize,
-        (sc, sd): (usize, usize),
-        s: Across<D, C>,
-    ) {
-        // The viscosity on the edge whose four cells start at centre m.
-        // SAFETY: the caller's contract.
-        let edge = |m: usize| unsafe {
-            if TURBULENT {
-                0.25 * (self.nu_cell(m)
-                    + self.nu_cell(m + sc)
-                    + self.nu_cell(m + sd)
-                    + self.nu_cell(m + sc + sd))
-            } else {
-                self.nu
-            }
-        };
-        for (i, total) in row.iter_mut().enumerate() {
-            let n = start + i;
-            // SAFETY: the caller's contract.
-            unsafe {
-                let (uc, uc_up, uc_down) = (at(fc, n), at(fc, n + sd), at(fc, n - sd));
-                let (ud, ud_next) = (at(fd, n), at(fd, n + sc));
-                let (ud_down, ud_down_next) = (at(fd, n - sd), at(fd, n - sd + sc));
-                let advection = 0.25
-                    * ((ud + ud_next) * (uc + uc_up) - (ud_down + ud_down_next) * (uc + uc_down));
-                let along = s.gap_along.at(i);
-                let stress = edge(n) * ((uc_up - uc) * s.gap_above.at(i) + (ud_next - ud) * along)
-                    - edge(n - sd)
-                        * ((uc - uc_down) * s.gap_below.at(i) + (ud_down_next - ud_down) * along);
-                *total += (stress - advection) * s.width.at(i);
-            }
-        }
-    }
-}
-
-/// `data[m]` without the bounds check, in the momentum loop that reads each face's neighbours.
-///
-/// # Safety
-/// `m < data.len()`.
-#[inline(always)]
-unsafe fn at(data: &[f64], m: usize) -> f64 {
-    debug_assert!(m < data.len());
-    // SAFETY: the caller's contract.
-    unsafe { *data.get_unchecked(m) }
 }
 
 fn max_abs(v: &[f64]) -> f64 {

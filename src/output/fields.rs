@@ -11,8 +11,9 @@ use crate::study::{RunEvent, Sink};
 use crate::viz::colormap::{FLOW_SPEED, FieldScale, field_png};
 use std::path::Path;
 
-/// Pixels across a cell of the flow in the speed pictures (the field interpolated between cell centres).
-const PIXELS_PER_CELL: usize = 16;
+/// Pixels of the speed pictures across a sample of the plane (half the smallest cell; the samples interpolated
+/// bilinearly in between): a box of 34 m at the default grid is 2048 pixels across.
+const ZOOM: usize = 8;
 
 /// A sink that writes each flow snapshot of a run into DIR/FLIGHT: flow_tT.vti and the speed on the two planes
 /// through the hub (on the fixed 0-40 m/s scale, so that flights and times compare), published as one set when
@@ -81,7 +82,7 @@ fn write_flow_files(
         };
         write_atomic(
             &dir.join(format!("speed_{name}_plane{stem}.png")),
-            &field_png(p, scale, PIXELS_PER_CELL),
+            &field_png(p, scale, ZOOM),
         )?;
     }
     Ok(())

@@ -169,12 +169,8 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
     text.check("cluster", &file.cluster)?;
     let (optimizer, cfd_max_iterations, multi) = file.optimizer.settings(&text)?;
     text.check("flow", &file.flow)?;
-    let box_grid = CoupledFlow::grid(
-        &aircraft,
-        aircraft.rotor.spec.hub_height_m,
-        file.flow.climb_m,
-        &file.flow,
-    );
+    let box_grid = CoupledFlow::grid(&aircraft, &file.flow)
+        .map_err(|e| text.error("flow", format!("the flow's box: {e}")))?;
     Flow::check_size(&box_grid).map_err(|e| {
         text.error(
             "flow.cells_per_radius",

@@ -230,14 +230,8 @@ impl Study {
         let start = at_rest.initial_state(&BetFlight::new(&self.aircraft.rotor));
         let hub = self.aircraft.rotor.spec.hub_height_m + start[1].max(0.0);
         let settings = &self.flow;
-        let mut flow = CoupledFlow::new(
-            &self.aircraft,
-            hub,
-            settings.climb_m,
-            settings,
-            self.setup.wind.clone(),
-        )
-        .map_err(Error::input)?;
+        let mut flow = CoupledFlow::new(&self.aircraft, hub, settings, self.setup.wind.clone())
+            .map_err(Error::input)?;
         let controls = procedure.controls(0.0);
         let propeller = self.aircraft.propeller.loads(controls.theta_p, 0.0);
         flow.spin_up(

@@ -1,11 +1,13 @@
-//! The flow coupled to a flight: a box of air that travels along the runway with the aircraft, its floor the
-//! ground (a no-slip wall moving back at the ground speed) and the rotor's virtual blades rising through it as
-//! the aircraft climbs (the paper's dynamic mesh, turned around: the ground stays the floor and the disc moves).
-//! The flight integrator asks for the rotor's loads at its own stage states on the flow as it is; after each of
-//! its steps the flow is advanced to the new time under the blades' forces, with the frame's acceleration as a
-//! uniform body force. The fuselage is a solid the flow goes round. The propeller, a few cells across, cannot
-//! be resolved blade by blade: it is a disc zone that puts the propeller model's thrust and torque into the air,
-//! so that its slipstream is there.
+//! The flow coupled to a flight: a box of air that travels with the aircraft's hub, along the runway and up as it
+//! climbs (the paper's dynamic mesh, turned around: the box follows the aircraft and the ground moves through
+//! it). The hub stays at the box's origin, where the grid is fine; the ground is an immersed solid under the
+//! hub at its height, moving back at the ground speed and down at the climb rate, until it leaves the box's
+//! floor. The flight integrator asks for the rotor's loads at its own stage states on the flow as it is; after
+//! each of its steps the flow is advanced to the new time under the blades' forces, with the frame's
+//! acceleration as a uniform body force. The airframe (pod, mast and the hub, which closes the blades' root
+//! cutout) is a solid the flow goes round. The propeller, a few cells across, cannot be resolved blade by
+//! blade: it is a disc zone that puts the propeller model's thrust and torque into the air, so that its
+//! slipstream is there.
 
 use super::blades::Blades;
 use super::rotor_box::{
@@ -33,9 +35,14 @@ pub struct CoupledFlow<'a> {
     /// The propeller's zone and its forces on the air, when its slipstream is in the flow.
     propeller: Option<Zone>,
     propeller_forces: Vec<[f64; 3]>,
-    fuselage: bool,
-    /// Velocity of the box along the runway [m/s].
+    /// The airframe as a solid, when it is in the flow (at rest in the box).
+    airframe: Option<Solid>,
+    /// Velocity of the box along the runway and up [m/s], and the time it was last set [s].
     frame_speed: f64,
+    frame_climb: f64,
+    frame_time: f64,
+    /// The hub's height above the ground at the last advance [m].
+    height: f64,
     /// The wind over the runway, and the air's velocity over the ground at the hub at the last advance [m/s].
     wind: Arc<Wind>,
     hub_wind: [f64; 2],
@@ -46,34 +53,31 @@ pub struct CoupledFlow<'a> {
 }
 
 impl<'a> CoupledFlow<'a> {
-    /// The box for an aircraft starting at rest with its rotor hub `height` above the ground, tall enough for
-    /// the hub to climb `climb` metres.
+    /// The box for an aircraft starting at rest with its rotor hub `height` above the ground.
     pub fn new(
         aircraft: &'a Aircraft,
         height: f64,
-        climb: f64,
         settings: &FlowSettings,
         wind: Arc<Wind>,
     ) -> Result<CoupledFlow<'a>, String> {
         let (rotor, air) = (&aircraft.rotor, &aircraft.air);
-        let grid = Self::grid(aircraft, height, climb, settings);
-        let still = Boundary::Wall([0.0; 3]);
-        let boundaries = Boundaries([
-            [Boundary::Outflow, Boundary::Outflow],
-            [Boundary::Outflow, Boundary::Outflow],
-            [still, Boundary::Outflow],
-        ]);
+        let grid = Self::grid(aircraft, settings)?;
+        let open = Boundary::Outflow;
+        let boundaries = Boundaries([[open, open], [open, open], [open, open]]);
         let mut flow = Flow::new(grid.clone(), boundaries, air.viscosity / air.density)?;
         flow.set_smagorinsky(Some(settings.smagorinsky));
-        let zone = rotor_zone(&grid, rotor, [0.0, 0.0, height], 0.0)?;
+        let zone = rotor_zone(&grid, rotor, [0.0; 3], 0.0, -height)?;
         let propeller = settings
             .propeller
-            .then(|| Self::propeller_zone(&grid, aircraft, height))
+            .then(|| Self::propeller_zone(&grid, aircraft, -height))
             .transpose()?;
-        Ok(CoupledFlow {
+        let airframe = settings
+            .fuselage
+            .then(|| Self::airframe(&grid, aircraft, &zone));
+        let mut coupled = CoupledFlow {
             forces: vec![[0.0; 3]; zone.cells.len()],
             propeller_forces: Vec::new(),
-            fuselage: settings.fuselage,
+            airframe,
             flow,
             aircraft,
             rotor,
@@ -81,56 +85,91 @@ impl<'a> CoupledFlow<'a> {
             zone,
             propeller,
             frame_speed: 0.0,
+            frame_climb: 0.0,
+            frame_time: 0.0,
+            height,
             wind,
             hub_wind: [0.0; 2],
             courant: settings.courant,
             flap: Cell::new([0.0; 2]),
-        })
+        };
+        coupled.place_ground();
+        Ok(coupled)
     }
 
-    /// The box for the hub `height` above the ground and `climb` metres to climb: its floor the ground.
-    pub fn grid(aircraft: &Aircraft, height: f64, climb: f64, settings: &FlowSettings) -> Grid {
+    /// The box about the hub.
+    pub fn grid(aircraft: &Aircraft, settings: &FlowSettings) -> Result<Grid, String> {
         let radius = aircraft.rotor.spec.radius_m;
-        let sizing = Sizing::new(settings, radius);
-        sizing.grid(
-            sizing.cells(height + climb + settings.above_radii * radius),
-            0.0,
+        Sizing::new(settings, radius)?.grid(
+            -settings.below_radii * radius,
+            settings.above_radii * radius,
         )
     }
 
-    /// The propeller's disc, its thrust forward, with the rotor hub `height` above the ground.
-    fn propeller_zone(grid: &Grid, aircraft: &Aircraft, height: f64) -> Result<Zone, String> {
+    /// The propeller's disc, its thrust forward, where it sits from the hub, its cells above `floor` [m].
+    fn propeller_zone(grid: &Grid, aircraft: &Aircraft, floor: f64) -> Result<Zone, String> {
         let spec = &aircraft.propeller.spec;
         let [ahead, up] = spec.centre_from_hub_m;
-        Zone::new(
+        let centre = [ahead, 0.0, up];
+        Zone::above(
             grid,
             Disc {
-                hub: [ahead, 0.0, height + up],
+                hub: centre,
                 axis: [1.0, 0.0, 0.0],
                 radius: 0.5 * spec.diameter_m,
                 root: 0.0,
-                thickness: disc_thickness(grid, [0.0, 0.0, height]),
+                thickness: disc_thickness(grid, centre, 0.5 * spec.diameter_m),
             },
+            floor,
         )
         .map_err(|e| format!("the propeller: {e}"))
     }
 
-    /// The fuselage with the rotor hub `height` above the ground, climbing at `climb_rate` (the box follows the
-    /// aircraft along the runway, not up).
-    fn fuselage(grid: &Grid, aircraft: &Aircraft, height: f64, climb_rate: f64) -> Solid {
+    /// The airframe from the hub down: the pod, the mast from the hub to the pod's top, and the hub itself, a
+    /// flat body that fills the blades' root cutout across the rotor zone's thickness (without it the disc's
+    /// pressure drives a jet up through the unloaded middle of the disc).
+    fn airframe(grid: &Grid, aircraft: &Aircraft, zone: &Zone) -> Solid {
         let body = &aircraft.airframe.fuselage;
         let [ahead, up] = body.centre_from_hub_m;
-        Solid::ellipsoid(
+        let pod_top = up + 0.5 * body.height_m;
+        let root = aircraft.rotor.spec.root_cutout_m;
+        let mast = 0.1 * body.width_m.min(body.length_m);
+        Solid::ellipsoids(
             grid,
-            [ahead, 0.0, height + up],
-            [body.length_m, body.width_m, body.height_m].map(|l| 0.5 * l),
-            [0.0, 0.0, climb_rate],
+            &[
+                (
+                    [ahead, 0.0, up],
+                    [body.length_m, body.width_m, body.height_m].map(|l| 0.5 * l),
+                ),
+                ([0.0, 0.0, 0.5 * pod_top], [mast, mast, 0.5 * pod_top.abs()]),
+                ([0.0; 3], [root, root, 0.5 * zone.disc.thickness]),
+            ],
+            [0.0; 3],
         )
+    }
+
+    /// The solids in the flow: the airframe, and the ground at the hub's height below, moving back at the
+    /// ground speed and down at the climb rate, while it is above the box's floor.
+    fn place_ground(&mut self) {
+        let grid = self.flow.grid();
+        let floor = grid.origin()[2];
+        let mut solids: Vec<Solid> = self.airframe.iter().cloned().collect();
+        if -self.height > floor {
+            solids.push(Solid::below(
+                grid,
+                -self.height,
+                [-self.frame_speed, 0.0, -self.frame_climb],
+            ));
+        }
+        self.flow.set_solids(solids);
     }
 
     /// The force on the air of each cell of the propeller's zone: the thrust spread evenly over the disc and
     /// the torque as a swirl, both opposite to what the air does to the propeller.
-    fn spread_propeller_loads(&mut self, zone: &Zone, loads: &PropellerLoads) {
+    fn spread_propeller_loads(&mut self, loads: &PropellerLoads) {
+        let Some(zone) = &self.propeller else {
+            return;
+        };
         self.propeller_forces.resize(zone.cells.len(), [0.0; 3]);
         let area: f64 = zone.cells.iter().map(|c| c.area).sum();
         let moment: f64 = zone.cells.iter().map(|c| c.area * c.radius).sum();
@@ -155,7 +194,7 @@ impl<'a> CoupledFlow<'a> {
             [
                 condition.velocity[0] + wx - self.frame_speed,
                 0.0,
-                condition.velocity[1] + wz,
+                condition.velocity[1] + wz - self.frame_climb,
             ],
         )
     }
@@ -169,6 +208,7 @@ impl<'a> CoupledFlow<'a> {
         propeller: &PropellerLoads,
     ) -> Result<(), String> {
         self.flow.set_time(-seconds);
+        self.frame_time = -seconds;
         let hub_wind = self.wind.at(0.0, condition.height);
         self.advance(0.0, condition, hub_wind, 0.0, propeller)
     }
@@ -191,7 +231,7 @@ impl<'a> CoupledFlow<'a> {
     pub fn planes(&self) -> [PlaneField; 2] {
         let mut planes = speed_planes(&self.flow, self.zone.disc.hub);
         for p in &mut planes {
-            p.outline = outline(self.aircraft, self.zone.disc.axis, p);
+            p.outline = outline(self.aircraft, self.zone.disc.axis, self.height, p);
         }
         planes
     }
@@ -205,14 +245,16 @@ impl<'a> CoupledFlow<'a> {
         let forward = disc_forward(condition.shaft_tilt);
         // The air's velocity through the disc from the hub's own motion relative to the air at the hub.
         let [wx, wz] = self.hub_wind;
-        let free_inflow = dot(blades.hub_velocity, n) + dot([self.frame_speed - wx, 0.0, -wz], n);
+        let free_inflow = dot(blades.hub_velocity, n)
+            + dot([self.frame_speed - wx, 0.0, self.frame_climb - wz], n);
         rotor_loads(&l, forward, cross(n, forward), free_inflow)
     }
 
     /// Advances the flow to time `t` with the aircraft at `condition` (its velocity through the air, the air at
     /// `hub_wind` over the ground), accelerating along the runway at `acceleration` [m/s²], its propeller at
-    /// `propeller`: the discs and the fuselage move to the hub's height (the rotor's to its tilt), the box to
-    /// the aircraft's speed over the ground, and the air enters it at the wind's profile.
+    /// `propeller`: the rotor's disc turns to its tilt, the box takes the aircraft's velocity over the ground
+    /// (its change since the last advance is the frame's acceleration up), the ground moves to the hub's height
+    /// below, and the air enters at the wind's profile.
     pub fn advance(
         &mut self,
         t: f64,
@@ -222,30 +264,25 @@ impl<'a> CoupledFlow<'a> {
         propeller: &PropellerLoads,
     ) -> Result<(), String> {
         let height = condition.height;
-        if height + self.rotor.spec.radius_m > self.flow.grid().extent()[2] {
-            return Err(format!(
-                "the rotor climbed out of the flow's box (hub {height:.1} m above the ground)"
-            ));
-        }
-        let grid = self.flow.grid().clone();
-        self.zone = rotor_zone(&grid, self.rotor, [0.0, 0.0, height], condition.shaft_tilt)?;
+        let grid = self.flow.grid();
+        self.zone = rotor_zone(grid, self.rotor, [0.0; 3], condition.shaft_tilt, -height)?;
         self.forces.resize(self.zone.cells.len(), [0.0; 3]);
         if self.propeller.is_some() {
-            let zone = Self::propeller_zone(&grid, self.aircraft, height)?;
-            self.spread_propeller_loads(&zone, propeller);
-            self.propeller = Some(zone);
+            self.propeller = Some(Self::propeller_zone(grid, self.aircraft, -height)?);
         }
+        self.spread_propeller_loads(propeller);
         self.hub_wind = hub_wind;
-        if self.fuselage {
-            let climb_rate = condition.velocity[1] + hub_wind[1];
-            self.flow.set_solid(Some(Self::fuselage(
-                &grid,
-                self.aircraft,
-                height,
-                climb_rate,
-            )));
-        }
+        let climb = condition.velocity[1] + hub_wind[1];
+        let climb_acceleration = if t > self.frame_time + 1e-12 {
+            (climb - self.frame_climb) / (t - self.frame_time)
+        } else {
+            0.0
+        };
         self.frame_speed = condition.velocity[0] + hub_wind[0];
+        self.frame_climb = climb;
+        self.frame_time = t;
+        self.height = height;
+        self.place_ground();
         // The air enters at its velocity relative to the box: the wind less the box's speed.
         let inflow = [hub_wind[0] - self.frame_speed, 0.0, 0.0];
         let front = if inflow[0] < -0.5 {
@@ -254,21 +291,21 @@ impl<'a> CoupledFlow<'a> {
             Boundary::Outflow
         };
         self.flow.set_boundary(0, 1, front);
-        self.flow
-            .set_boundary(2, 0, Boundary::Wall([-self.frame_speed, 0.0, 0.0]));
         if self.wind.headwind_mps != 0.0 {
             // The steady wind's profile over the ground, relative to the hub's.
-            let (wind, hub) = (&self.wind, height);
-            self.flow
-                .set_inflow_shear(|z| wind.headwind_at(hub) - wind.headwind_at(z.max(0.0)));
+            let wind = &self.wind;
+            self.flow.set_inflow_shear(|z| {
+                wind.headwind_at(height) - wind.headwind_at((height + z).max(0.0))
+            });
         }
         let blades = self.blades(condition);
         let loads = blades.forces(&self.zone, &self.flow, self.flap.get(), &mut self.forces);
         self.flap.set(loads.flap);
         while self.flow.time() < t - 1e-9 {
             self.flow.clear_force();
-            // The box accelerates with the aircraft: in its frame the air feels -a.
+            // The box accelerates with the aircraft: in its frame the air feels the opposite.
             self.flow.set_uniform_force(0, -acceleration);
+            self.flow.set_uniform_force(2, -climb_acceleration);
             self.zone.apply(&mut self.flow, self.density, &self.forces);
             if let Some(zone) = &self.propeller {
                 zone.apply(&mut self.flow, self.density, &self.propeller_forces);
@@ -314,7 +351,12 @@ impl Aerodynamics for CoupledFlow<'_> {
 /// The aircraft on a plane through its hub, the shaft along `axis`: on the symmetry plane the rotor disc (edge
 /// on, at its tilt), the mast, the pod, the propeller's disc and the ground; on the horizontal plane the disc
 /// seen from above, the pod and the propeller. In the plane's cells.
-fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[f64; 2]>> {
+fn outline(
+    aircraft: &Aircraft,
+    axis: [f64; 3],
+    height: f64,
+    plane: &PlaneField,
+) -> Vec<Vec<[f64; 2]>> {
     let radius = aircraft.rotor.spec.radius_m;
     let body = &aircraft.airframe.fuselage;
     let [pod_ahead, pod_up] = body.centre_from_hub_m;
@@ -335,8 +377,9 @@ fn outline(aircraft: &Aircraft, axis: [f64; 3], plane: &PlaneField) -> Vec<Vec<[
         Plane::Symmetry => {
             let pod = [pod_ahead, pod_up];
             let half = [0.5 * body.length_m, 0.5 * body.height_m];
-            // Seen from the side the ground is the box's floor: the hub's height below the hub.
-            let ground = -(plane.height as f64 - plane.through[1]) * plane.cell_m;
+            // Seen from the side the ground is the hub's height below the hub (under the picture once it has
+            // left the box).
+            let ground = -height;
             let (left, right) = (
                 -plane.through[0] * plane.cell_m,
                 (plane.width as f64 - plane.through[0]) * plane.cell_m,

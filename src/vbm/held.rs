@@ -40,24 +40,21 @@ impl<'a> HeldRotor<'a> {
         settings: &FlowSettings,
     ) -> Result<HeldRotor<'a>, String> {
         let radius = rotor.spec.radius_m;
-        let sizing = Sizing::new(settings, radius);
+        let sizing = Sizing::new(settings, radius)?;
         let h = sizing.h;
-        let below = sizing.cells(settings.below_radii * radius);
-        let ground = condition.height / h;
-        let (below, ground_inside) = if ground < below as f64 {
-            let n = ground.round() as usize;
-            if n < 2 {
-                return Err(format!(
-                    "the hub is {:.2} m above the ground, under two cells of {h:.2} m: refine the grid",
-                    condition.height
-                ));
-            }
-            (n, true)
+        let ground_inside = condition.height < settings.below_radii * radius;
+        if ground_inside && condition.height < 2.0 * h {
+            return Err(format!(
+                "the hub is {:.2} m above the ground, under two cells of {h:.2} m: refine the grid",
+                condition.height
+            ));
+        }
+        let floor = if ground_inside {
+            -condition.height
         } else {
-            (below, false)
+            -settings.below_radii * radius
         };
-        let above = sizing.cells(settings.above_radii * radius);
-        let grid = sizing.grid(below + above, -(below as f64) * h);
+        let grid = sizing.grid(floor, settings.above_radii * radius)?;
         let [vx, vz] = condition.velocity;
         let wind = [-vx, 0.0, -vz];
         let top = if wind[2] < 0.0 {
@@ -87,7 +84,13 @@ impl<'a> HeldRotor<'a> {
         for (c, w) in wind.iter().enumerate() {
             flow.set_velocity(c, |_| *w);
         }
-        let zone = rotor_zone(&grid, rotor, [0.0; 3], condition.shaft_tilt)?;
+        let zone = rotor_zone(
+            &grid,
+            rotor,
+            [0.0; 3],
+            condition.shaft_tilt,
+            f64::NEG_INFINITY,
+        )?;
         let (s, co) = condition.shaft_tilt.sin_cos();
         let axis = [-s, 0.0, co];
         let forward = disc_forward(condition.shaft_tilt);

@@ -4,45 +4,90 @@
 
 use super::blades::{Blades, ZoneLoads};
 use super::settings::FlowSettings;
-use crate::flow::Grid;
 use crate::flow::{Disc, Zone, dot};
+use crate::flow::{Grid, Line};
 use crate::model::rotor::{BetRotor, RotorLoads};
 
-/// The cell size and the horizontal extent of a box around a hub at x = y = 0.
-#[derive(Debug, Clone, Copy)]
+/// The cells of a box around a hub at the origin, from the settings: fine and equal in the band about the
+/// rotor, growing outside it (or equal throughout when the settings do not stretch).
+#[derive(Debug, Clone)]
 pub struct Sizing {
-    /// Cell size [m].
+    /// The fine cells' size [m].
     pub h: f64,
-    behind: usize,
-    ahead: usize,
-    side: usize,
+    x: Line,
+    y: Line,
+    settings: FlowSettings,
+    radius: f64,
 }
 
 impl Sizing {
-    pub fn new(settings: &FlowSettings, radius: f64) -> Sizing {
+    pub fn new(settings: &FlowSettings, radius: f64) -> Result<Sizing, String> {
         let h = radius / settings.cells_per_radius.max(2) as f64;
-        let cells = |radii: f64| whole_cells(radii * radius, h);
-        Sizing {
+        let s = settings;
+        let line = |low: f64, high: f64, fine_low: f64, fine_high: f64| {
+            Self::line(s, radius, h, [-low, high], [-fine_low, fine_high])
+        };
+        Ok(Sizing {
             h,
-            behind: cells(settings.behind_radii),
-            ahead: cells(settings.ahead_radii),
-            side: cells(settings.side_radii),
+            x: line(
+                s.behind_radii,
+                s.ahead_radii,
+                s.fine_behind_radii,
+                s.fine_ahead_radii,
+            )?,
+            y: line(
+                s.side_radii,
+                s.side_radii,
+                s.fine_side_radii,
+                s.fine_side_radii,
+            )?,
+            settings: *settings,
+            radius,
+        })
+    }
+
+    /// One direction from `box_radii[0]` to `box_radii[1]` radii about the hub, fine over `fine_radii` (within
+    /// the box). Equal cells when the settings do not stretch: whole cells from the hub each way.
+    fn line(
+        s: &FlowSettings,
+        radius: f64,
+        h: f64,
+        box_radii: [f64; 2],
+        fine_radii: [f64; 2],
+    ) -> Result<Line, String> {
+        let [low, high] = box_radii.map(|r| r * radius);
+        if s.stretch <= 1.0 {
+            let cells = |m: f64| whole_cells(m.abs(), h);
+            let below = cells(low);
+            return Ok(Line::uniform(below + cells(high), h, -(below as f64) * h));
         }
-    }
-
-    /// The cells that cover `metres`, at least two.
-    pub fn cells(&self, metres: f64) -> usize {
-        whole_cells(metres, self.h)
-    }
-
-    /// The box with `nz` cells in height, its floor at `floor` [m].
-    pub fn grid(&self, nz: usize, floor: f64) -> Grid {
-        let h = self.h;
-        Grid::uniform(
-            [self.behind + self.ahead, 2 * self.side, nz],
+        // Whole fine cells from the hub each way, so that the hub lies on a face.
+        let whole = |r: f64| (r * radius / h).round() * h;
+        let fine = [
+            whole(fine_radii[0]).max(low),
+            whole(fine_radii[1]).min(high),
+        ];
+        Line::stretched(
+            [low, high],
+            fine,
             h,
-            [-(self.behind as f64) * h, -(self.side as f64) * h, floor],
+            s.stretch,
+            radius / s.coarse_cells_per_radius,
         )
+    }
+
+    /// The box from `floor` to `top` [m from the hub], the fine band within it.
+    pub fn grid(&self, floor: f64, top: f64) -> Result<Grid, String> {
+        let s = &self.settings;
+        let fine = [-s.fine_below_radii, s.fine_above_radii];
+        let z = Self::line(
+            s,
+            self.radius,
+            self.h,
+            [floor / self.radius, top / self.radius],
+            fine,
+        )?;
+        Ok(Grid::new([self.x.clone(), self.y.clone(), z]))
     }
 }
 
@@ -60,47 +105,52 @@ impl GridReport {
     /// The report for a disc of `radius` about `hub` in `grid`, measured by the cell at the hub.
     pub fn new(grid: &Grid, radius: f64, hub: [f64; 3]) -> GridReport {
         let [i, j, k] = grid.cell_of(hub);
-        let [dx, dy, _] = grid.sizes(i, j, k);
+        let [dx, dy, dz] = grid.sizes(i, j, k);
         GridReport {
             cells: grid.cells(),
             disc_cells_per_radius: radius / dx.max(dy),
-            disc_cells_across: DISC_CELLS_ACROSS,
+            disc_cells_across: disc_thickness(grid, hub, radius) / dz,
             smallest_cell_m: grid.smallest_cell(),
         }
     }
 }
 
-/// The thickness of a disc zone about `hub`: `DISC_CELLS_ACROSS` of the height of the cell there [m].
-pub fn disc_thickness(grid: &Grid, hub: [f64; 3]) -> f64 {
+/// The thickness of a disc zone of `radius` about `hub` [m]: a fixed share of the radius, so that grids finer
+/// than that resolve the same smeared disc and a grid study converges to one model (four cells across at the
+/// default 16 per radius), but at least two of the cells there, so that its kernel is sampled on coarse grids.
+pub fn disc_thickness(grid: &Grid, hub: [f64; 3], radius: f64) -> f64 {
     let [i, j, k] = grid.cell_of(hub);
-    DISC_CELLS_ACROSS * grid.sizes(i, j, k)[2]
+    (DISC_THICKNESS_RADII * radius).max(MIN_DISC_CELLS * grid.sizes(i, j, k)[2])
 }
 
-/// The virtual blades' zones are this many cells thick.
-pub const DISC_CELLS_ACROSS: f64 = 2.0;
+/// A disc zone's thickness in its radii, and its fewest cells across.
+const DISC_THICKNESS_RADII: f64 = 0.25;
+const MIN_DISC_CELLS: f64 = 2.0;
 
 fn whole_cells(metres: f64, h: f64) -> usize {
     (metres / h).round().max(2.0) as usize
 }
 
 /// The zone of the rotor's virtual blades: its disc about `hub`, the shaft tilted back by `shaft_tilt` [rad],
-/// `DISC_CELLS_ACROSS` cells thick.
+/// `disc_thickness` thick, its cells above `floor` (an immersed ground) [m].
 pub fn rotor_zone(
     grid: &Grid,
     rotor: &BetRotor,
     hub: [f64; 3],
     shaft_tilt: f64,
+    floor: f64,
 ) -> Result<Zone, String> {
     let (s, c) = shaft_tilt.sin_cos();
-    Zone::new(
+    Zone::above(
         grid,
         Disc {
             hub,
             axis: [-s, 0.0, c],
             radius: rotor.spec.radius_m,
             root: rotor.spec.root_cutout_m,
-            thickness: disc_thickness(grid, hub),
+            thickness: disc_thickness(grid, hub, rotor.spec.radius_m),
         },
+        floor,
     )
 }
 

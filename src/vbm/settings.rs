@@ -4,28 +4,40 @@ use crate::bounds::{Bound, Bounded};
 use serde::Deserialize;
 
 /// The grid of the flow solver, in rotor radii, and its run settings (preset `[flow]`, all optional).
+///
+/// The box is fine about the rotor (a band of equal cubic cells around the disc, the pod and the propeller) and
+/// coarse far away: outside the band the cells grow by `stretch` from one to the next until they are a radius
+/// over `coarse_cells_per_radius` across.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FlowSettings {
-    /// Cells across a rotor radius.
+    /// Cells across a rotor radius in the fine band.
     pub cells_per_radius: usize,
+    /// Growth of the cells from one to the next outside the fine band (1: equal cells throughout the box).
+    pub stretch: f64,
+    /// The coarsest cells: a rotor radius over this many.
+    pub coarse_cells_per_radius: f64,
     /// Extent of the box from the hub: ahead, behind, to each side, above, below (when the ground is further).
     pub ahead_radii: f64,
     pub behind_radii: f64,
     pub side_radii: f64,
     pub above_radii: f64,
     pub below_radii: f64,
+    /// Extent of the fine band from the hub, the same ways.
+    pub fine_ahead_radii: f64,
+    pub fine_behind_radii: f64,
+    pub fine_side_radii: f64,
+    pub fine_above_radii: f64,
+    pub fine_below_radii: f64,
     /// Smagorinsky constant of the eddy viscosity.
     pub smagorinsky: f64,
     /// Courant number of the time step.
     pub courant: f64,
-    /// For a flight: how far the hub may climb in the box [m], and how long the flow runs with the aircraft at
-    /// rest before the start (the pre-rotated rotor's wake) [s].
-    pub climb_m: f64,
+    /// For a flight: how long the flow runs with the aircraft at rest before the start (the pre-rotated rotor's
+    /// wake) [s].
     pub spin_up_s: f64,
-    /// For a flight: whether the fuselage is a solid in the flow, and whether the propeller blows its slipstream
-    /// into it. Off by default: at 6 cells per radius both lie within a cell of the rotor's disc and are smeared
-    /// into it (docs/validation.md).
+    /// For a flight: whether the airframe (the pod, the mast and the hub, which closes the blades' root
+    /// cutout) is a solid in the flow, and whether the propeller blows its slipstream into it.
     pub fuselage: bool,
     pub propeller: bool,
 }
@@ -33,18 +45,24 @@ pub struct FlowSettings {
 impl Default for FlowSettings {
     fn default() -> Self {
         FlowSettings {
-            cells_per_radius: 6,
+            cells_per_radius: 16,
+            stretch: 1.2,
+            coarse_cells_per_radius: 2.0,
             ahead_radii: 2.5,
             behind_radii: 5.5,
             side_radii: 2.5,
             above_radii: 2.5,
             below_radii: 5.5,
+            fine_ahead_radii: 1.1,
+            fine_behind_radii: 1.3,
+            fine_side_radii: 1.1,
+            fine_above_radii: 0.3,
+            fine_below_radii: 0.9,
             smagorinsky: 0.17,
-            courant: 0.8,
-            climb_m: 25.0,
+            courant: 1.0,
             spin_up_s: 3.0,
-            fuselage: false,
-            propeller: false,
+            fuselage: true,
+            propeller: true,
         }
     }
 }
@@ -52,12 +70,21 @@ impl Default for FlowSettings {
 impl Bounded for FlowSettings {
     fn bounds(&self) -> Vec<Bound> {
         let radii = |key: &str, v: f64| Bound::new(key, v, 1.0, 50.0, "rotor radii");
+        let fine = |key: &str, v: f64| Bound::new(key, v, 0.1, 50.0, "rotor radii");
         vec![
             Bound::new(
                 "cells_per_radius",
                 self.cells_per_radius as f64,
                 2.0,
-                32.0,
+                40.0,
+                "cells",
+            ),
+            Bound::new("stretch", self.stretch, 1.0, 1.3, ""),
+            Bound::new(
+                "coarse_cells_per_radius",
+                self.coarse_cells_per_radius,
+                0.5,
+                40.0,
                 "cells",
             ),
             radii("ahead_radii", self.ahead_radii),
@@ -65,9 +92,13 @@ impl Bounded for FlowSettings {
             radii("side_radii", self.side_radii),
             radii("above_radii", self.above_radii),
             radii("below_radii", self.below_radii),
+            fine("fine_ahead_radii", self.fine_ahead_radii),
+            fine("fine_behind_radii", self.fine_behind_radii),
+            fine("fine_side_radii", self.fine_side_radii),
+            fine("fine_above_radii", self.fine_above_radii),
+            fine("fine_below_radii", self.fine_below_radii),
             Bound::new("smagorinsky", self.smagorinsky, 0.0, 0.5, ""),
             Bound::new("courant", self.courant, 0.05, 1.5, ""),
-            Bound::new("climb_m", self.climb_m, 0.0, 500.0, "m"),
             Bound::new("spin_up_s", self.spin_up_s, 0.0, 60.0, "s"),
         ]
     }

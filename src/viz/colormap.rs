@@ -94,8 +94,8 @@ impl DiscRaster {
     }
 }
 
-/// A PNG of a plane's field, `zoom` pixels across a cell, the values interpolated bilinearly between the cells'
-/// centres; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
+/// A PNG of a plane's field, `zoom` pixels across each of its samples, the values interpolated bilinearly between
+/// them; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
 /// tenth of its range (the scale's ends are the picture's fixed range, written in the file's documentation).
 pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8> {
     use image::ImageEncoder;
