@@ -118,7 +118,8 @@ impl<'a> CoupledFlow<'a> {
                 axis: [1.0, 0.0, 0.0],
                 radius: 0.5 * spec.diameter_m,
                 root: 0.0,
-                thickness: disc_thickness(grid, centre, 0.5 * spec.diameter_m),
+                // As thick as the rotor's zone: thinner, its larger forces per cell would set the time step.
+                thickness: disc_thickness(grid, centre, aircraft.rotor.spec.radius_m),
             },
             floor,
         )
