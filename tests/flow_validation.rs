@@ -666,10 +666,10 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
     assert!((cfd_rpm / bet_rpm - 1.0).abs() < 0.1);
 }
 
-/// The two takeoffs flown coupled to the flow (default grid: some 2.5 minutes each), against the same flights with the BET model's
-/// momentum inflow. The flow's induced velocity is its own (lower near the ground than Cheeseman-Bennett's
-/// correction gives, and spread unevenly over the disc), so the flights differ; the bounds catch a coupling
-/// that goes wrong, not the model difference, which the note reports.
+/// The two takeoffs flown coupled to the flow (default grid: some three minutes each), against the same flights
+/// with the BET model's momentum inflow. The flow's induced velocity is its own (lower near the ground than
+/// Cheeseman-Bennett's correction gives, and spread unevenly over the disc), so the flights differ; the bounds
+/// catch a coupling that goes wrong, not the model difference, which the README reports.
 #[test]
 fn both_takeoffs_fly_coupled_to_the_flow() {
     use gyrolab::study::{Fidelity, FlightId};
