@@ -102,13 +102,14 @@ xdotool key ctrl+0
 close_window
 
 # With CFD=1: the classic takeoff flown in the flow (the fidelity's button clicked where it is at 1440 x 900; the
-# flight takes a minute or so), its results with the flow's planes at 10 s, and those planes enlarged by a click.
+# flight takes some three minutes at the default grid), its results with the flow's planes at 10 s, and those
+# planes enlarged by a click.
 if [ -n "${CFD:-}" ]; then
     open_window presets/classic.toml
     xdotool key ctrl+1
     xdotool mousemove 127 171 click 1 mousemove 1000 $((${SIZE#*x} - 10))
     xdotool key F5
-    sleep "${CFD_WAIT:-75}"
+    sleep "${CFD_WAIT:-300}"
     # The playback held at t = 10 s, mid-takeoff (the paper's Figure 12): the results show the flow there.
     xdotool key ctrl+4
     sleep 1
