@@ -41,6 +41,8 @@ pub(super) struct Terms<'a> {
     pub spacings: &'a [Spacings; 3],
     /// The molecular viscosity [m²/s].
     pub viscosity: f64,
+    /// The first layer of cells (k) whose faces are computed: those below are inside a solid, which sets them.
+    pub from_layer: usize,
 }
 
 impl Terms<'_> {
@@ -76,10 +78,15 @@ impl Terms<'_> {
                 .all(|(v, n)| v.width.len() == n && v.gap.len() == n)
         );
         let range = |d: usize| {
-            if d == c {
+            let all = if d == c {
                 first..last + 1
             } else {
                 1..g.n[d] + 1
+            };
+            if d == 2 {
+                all.start.max(self.from_layer)..all.end
+            } else {
+                all
             }
         };
         out.data

@@ -55,6 +55,12 @@ pub struct Solid {
     pub velocity: [f64; 3],
     /// Per velocity component: the faces it covers.
     faces: [Vec<Covered>; 3],
+    /// The bottom layers of cells (from k = 1) deep inside the solid: it fills them, and everything their faces'
+    /// stencils reach, so that the solver need not compute the air's momentum there (the ground under a box
+    /// that follows a climbing aircraft fills half of it).
+    inner_layers: usize,
+    /// Per component: how many of `faces`, the first, lie in the inner layers.
+    inner_faces: [usize; 3],
     /// Momentum per unit density the penalization has taken out of the air since the last `take_impulse`
     /// [m⁴/s]: ρ times it is the impulse the air has given the solid.
     impulse: [f64; 3],
@@ -126,6 +132,8 @@ impl Solid {
         Solid {
             velocity,
             faces,
+            inner_layers: 0,
+            inner_faces: [0; 3],
             impulse: [0.0; 3],
         }
     }
@@ -135,8 +143,14 @@ impl Solid {
     pub fn below(grid: &Grid, height: f64, velocity: [f64; 3]) -> Solid {
         let padded = grid.padded();
         let z = grid.line(2);
+        // A face's stencil reads the faces one layer either way: all in the solid when cell k + 2 is.
+        let inner_layers = (1..=grid.n[2])
+            .take_while(|&k| k + 2 <= grid.n[2] && z.face(k + 2) <= height)
+            .count();
+        let mut inner_faces = [0; 3];
         let mut faces: [Vec<Covered>; 3] = Default::default();
         for (c, list) in faces.iter_mut().enumerate() {
+            inner_faces[c] = inner_layers * grid.n[0] * grid.n[1];
             for k in 1..=grid.n[2] {
                 // The control volume's vertical extent: centre to centre for w, the cell for u and v.
                 let (low, high) = if c == 2 {
@@ -162,8 +176,15 @@ impl Solid {
         Solid {
             velocity,
             faces,
+            inner_layers,
+            inner_faces,
             impulse: [0.0; 3],
         }
+    }
+
+    /// The bottom layers of cells whose faces the solid sets whatever the air's momentum there.
+    pub(super) fn inner_layers(&self) -> usize {
+        self.inner_layers
     }
 
     /// The volume of the solid as the grid sees it [m³] (the x faces' shares).
@@ -172,11 +193,16 @@ impl Solid {
     }
 
     /// Sets component `c` of the velocity on the faces the solid covers to its share of the solid's velocity
-    /// and the rest of the air's (one stage).
+    /// and the rest of the air's (one stage). The inner layers, where the solver computes no momentum, are set
+    /// to the solid's velocity and take nothing from the air.
     pub(super) fn penalize(&mut self, c: usize, u: &mut Field) {
         let target = self.velocity[c];
+        let (inner, outer) = self.faces[c].split_at(self.inner_faces[c]);
+        for f in inner {
+            u.data[f.index] = target;
+        }
         let mut taken = 0.0;
-        for f in &self.faces[c] {
+        for f in outer {
             let before = u.data[f.index];
             let after = f.share * target + (1.0 - f.share) * before;
             u.data[f.index] = after;
@@ -188,5 +214,46 @@ impl Solid {
     /// The momentum per unit density taken out of the air since the last call [m⁴/s], and starts again.
     pub fn take_impulse(&mut self) -> [f64; 3] {
         std::mem::take(&mut self.impulse)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::flow::{Boundaries, Boundary, Flow};
+
+    /// The ground's inner layers, where the solver computes no momentum, change no velocity anywhere: the same
+    /// flow over the same ground with every layer computed ends bit for bit the same.
+    #[test]
+    fn skipping_the_grounds_inner_layers_changes_nothing() {
+        let grid = Grid::uniform([12, 6, 14], 0.25, [0.0, 0.0, -2.0]);
+        let ground = -0.6;
+        let wind = [3.0, 0.0, 0.0];
+        let run = |full: bool| {
+            let boundaries = Boundaries([
+                [Boundary::Inflow(wind), Boundary::Outflow],
+                [Boundary::Periodic; 2],
+                [Boundary::Slip; 2],
+            ]);
+            let mut flow = Flow::new(grid.clone(), boundaries, 1e-3).unwrap();
+            flow.set_smagorinsky(Some(0.17));
+            flow.set_velocity(0, |p| 3.0 + 0.3 * (2.0 * p[2]).sin());
+            flow.set_velocity(2, |p| 0.2 * (3.0 * p[0]).cos());
+            let mut solid = Solid::below(&grid, ground, [-1.0, 0.0, 0.0]);
+            assert_eq!(solid.inner_layers(), 3, "cells 1..=5 lie under the ground");
+            if full {
+                solid.inner_layers = 0;
+                solid.inner_faces = [0; 3];
+            }
+            flow.set_solids(vec![solid]);
+            for _ in 0..20 {
+                flow.step(0.02).unwrap();
+            }
+            flow
+        };
+        let (skipped, computed) = (run(false), run(true));
+        for c in 0..3 {
+            assert_eq!(skipped.velocity(c).data, computed.velocity(c).data);
+        }
     }
 }

@@ -494,6 +494,12 @@ impl Flow {
             eddy: &self.eddy,
             spacings: &self.inverse,
             viscosity: self.viscosity,
+            from_layer: 1 + self
+                .solids
+                .iter()
+                .map(Solid::inner_layers)
+                .max()
+                .unwrap_or(0),
         };
         terms.rhs::<TURBULENT>(c, faces, &mut self.rhs[c]);
     }
