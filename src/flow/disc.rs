@@ -29,8 +29,8 @@ pub struct ZoneCell {
     /// In-plane unit vectors: outward, and along the rotation (axis × radial).
     pub radial: [f64; 3],
     pub tangential: [f64; 3],
-    /// The disc area [m²] this cell stands for (axial kernel × volume × radial coverage, normalized so that the
-    /// zone's weights sum to the annulus area).
+    /// The disc area [m²] this cell stands for (the axial kernel averaged over the cell × volume × radial
+    /// coverage, normalized so that the zone's weights sum to the annulus area).
     pub area: f64,
 }
 
@@ -47,8 +47,9 @@ fn extent_along(e: [f64; 3], size: [f64; 3]) -> f64 {
 }
 
 impl Zone {
-    /// The cells whose centres lie within the disc's thickness and whose radial extent overlaps [root, radius].
-    /// The thickness must span at least 1.5 of the cells it crosses, so that the kernel is sampled.
+    /// The cells whose extent along the axis overlaps the disc's thickness and whose radial extent overlaps
+    /// [root, radius], each weighted by its share of the axial kernel and of the annulus. The thickness must
+    /// span at least 1.5 of the cells it crosses, so that the kernel is resolved.
     pub fn new(grid: &Grid, disc: Disc) -> Result<Zone, String> {
         Zone::above(grid, disc, f64::NEG_INFINITY)
     }
@@ -80,7 +81,8 @@ impl Zone {
                     let size = grid.sizes(i, j, k);
                     let rel = sub(x, disc.hub);
                     let a = dot(rel, n);
-                    if a.abs() >= 0.5 * disc.thickness {
+                    let across = extent_along(n, size);
+                    if a.abs() >= 0.5 * (disc.thickness + across) {
                         continue;
                     }
                     let in_plane = sub(rel, scale(n, a));
@@ -98,9 +100,11 @@ impl Zone {
                     if coverage <= 0.0 {
                         continue;
                     }
+                    let kernel = hann_over(a, across, disc.thickness);
+                    if kernel <= 0.0 {
+                        continue;
+                    }
                     thickest = thickest.max(size[axial]);
-                    // A Hann kernel across the disc, integrating to one.
-                    let kernel = (1.0 + (2.0 * PI * a / disc.thickness).cos()) / disc.thickness;
                     cells.push(ZoneCell {
                         index: i + padded[0] * (j + padded[1] * k),
                         radius: r,
@@ -167,6 +171,20 @@ impl Zone {
     }
 }
 
+/// The Hann kernel across a disc `thickness` thick, (1 + cos 2πa/T) / T for |a| < T/2, which integrates to one,
+/// averaged over a cell centred `a` from the disc and `across` wide along its axis: the cells of any grid
+/// then sum it exactly (a column of cells to one), and its width is the disc's on every grid rather than the
+/// number of cell centres that fall within it.
+fn hann_over(a: f64, across: f64, thickness: f64) -> f64 {
+    let half = 0.5 * thickness;
+    // The kernel's integral from the disc's middle to x.
+    let integral = |x: f64| {
+        let x = x.clamp(-half, half);
+        (x + (2.0 * PI * x / thickness).sin() * thickness / (2.0 * PI)) / thickness
+    };
+    (integral(a + 0.5 * across) - integral(a - 0.5 * across)) / across
+}
+
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -189,4 +207,37 @@ fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
 
 fn normalize(a: [f64; 3]) -> [f64; 3] {
     scale(a, 1.0 / dot(a, a).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A column of cells sums the averaged kernel to one wherever the disc lies among them, and as the cells
+    /// shrink it becomes the kernel itself.
+    #[test]
+    fn the_kernel_averaged_over_cells_sums_to_one_and_refines_to_the_kernel() {
+        let thickness = 1.0;
+        for cells_across in [1.5, 2.25, 3.0, 4.0, 7.0] {
+            let h = thickness / cells_across;
+            for offset in [0.0, 0.13, 0.5, 0.77] {
+                let sum: f64 = (-20..=20)
+                    .map(|i| hann_over((i as f64 + offset) * h, h, thickness) * h)
+                    .sum();
+                assert!(
+                    (sum - 1.0).abs() < 1e-12,
+                    "{cells_across} cells, offset {offset}: {sum}"
+                );
+            }
+        }
+        let point = |a: f64| (1.0 + (2.0 * PI * a / thickness).cos()) / thickness;
+        for a in [0.0, 0.2, 0.4] {
+            let error = |h: f64| (hann_over(a, h, thickness) - point(a)).abs();
+            // The average over a cell h wide differs from the centre's value by h²/24 of the curvature.
+            assert!(
+                error(0.01) < 1e-3 && error(0.01) < 0.3 * error(0.02),
+                "a = {a}"
+            );
+        }
+    }
 }
