@@ -23,7 +23,8 @@ pub struct FlowSettings {
     pub side_radii: f64,
     pub above_radii: f64,
     pub below_radii: f64,
-    /// Extent of the fine band from the hub, the same ways.
+    /// Extent of the fine band from the hub, the same ways (above: half a radius holds the disc's front tip at
+    /// the rotor head's full 20° of tilt, with half the disc's thickness).
     pub fine_ahead_radii: f64,
     pub fine_behind_radii: f64,
     pub fine_side_radii: f64,
@@ -56,7 +57,7 @@ impl Default for FlowSettings {
             fine_ahead_radii: 1.1,
             fine_behind_radii: 1.3,
             fine_side_radii: 1.1,
-            fine_above_radii: 0.3,
+            fine_above_radii: 0.5,
             fine_below_radii: 0.9,
             smagorinsky: 0.17,
             courant: 1.0,
@@ -79,7 +80,7 @@ impl Bounded for FlowSettings {
                 40.0,
                 "cells",
             ),
-            Bound::new("stretch", self.stretch, 1.0, 1.3, ""),
+            Bound::new("stretch", self.stretch, 1.0, 1.5, ""),
             Bound::new(
                 "coarse_cells_per_radius",
                 self.coarse_cells_per_radius,
