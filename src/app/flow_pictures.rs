@@ -1,7 +1,7 @@
 //! The flow's planes as pictures in the window.
 
 use crate::flow::{Plane, PlaneField};
-use crate::viz::colormap::{FLOW_SPEED, FieldScale};
+use crate::viz::colormap::{FLOW_SPEED, FieldScale, plane_rgb};
 
 /// The flow's planes at each flight time the flow sent them (a flight flown in it).
 pub type FlowHistory = Vec<(f64, Vec<PlaneField>)>;
@@ -35,7 +35,7 @@ impl FlowPictures {
             self.textures = planes
                 .iter()
                 .map(|p| {
-                    let rgb: Vec<u8> = p.speeds.iter().flat_map(|&v| FLOW_SPEED.color(v)).collect();
+                    let rgb: Vec<u8> = plane_rgb(p, &FLOW_SPEED).concat();
                     ui.ctx().load_texture(
                         format!("flow {:?}", p.plane),
                         egui::ColorImage::from_rgb([p.width, p.height], &rgb),

@@ -28,9 +28,17 @@ pub struct PlaneField {
     /// Lines to draw over the picture (the bodies in the flow, as whoever put them there sees them), each a
     /// polyline in the same pixels from the top-left corner.
     pub outline: Vec<Vec<[f64; 2]>>,
+    /// Where the plane enters the ground, in pixels from the top (below it the air is the ground's own motion,
+    /// which a picture shades); none where the plane does not reach it.
+    pub ground_row: Option<f64>,
 }
 
 impl PlaneField {
+    /// Whether pixel row `row` (from the top, a fraction within a pixel) lies under the ground.
+    pub fn in_ground(&self, row: f64) -> bool {
+        self.ground_row.is_some_and(|ground| row > ground)
+    }
+
     /// A point of the plane [m, from the point it was taken through: right, up] in pixels from the top-left.
     pub fn cells_at(&self, [right, up]: [f64; 2]) -> [f64; 2] {
         [
@@ -80,6 +88,7 @@ pub fn speed_on(flow: &Flow, plane: Plane, hub: [f64; 3]) -> PlaneField {
         cell_m: step_x,
         through: [(hub[0] - x.start()) / step_x, (top - hub[across]) / step_a],
         outline: Vec::new(),
+        ground_row: None,
     }
 }
 

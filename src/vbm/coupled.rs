@@ -233,6 +233,9 @@ impl<'a> CoupledFlow<'a> {
         let mut planes = speed_planes(&self.flow, self.zone.disc.hub);
         for p in &mut planes {
             p.outline = outline(self.aircraft, self.zone.disc.axis, self.height, p);
+            if p.plane == Plane::Symmetry {
+                p.ground_row = Some(p.cells_at([0.0, -self.height])[1]);
+            }
         }
         planes
     }

@@ -94,8 +94,32 @@ impl DiscRaster {
     }
 }
 
+/// What the ground's share of a plane is tinted with, and how much of the speed's colour shows through.
+const GROUND: [f64; 3] = [110.0, 100.0, 90.0];
+const GROUND_SHOWS: f64 = 0.25;
+
+/// The colour of `value` on `plane` at pixel row `row` (from the top): the scale's, tinted under the ground.
+pub fn plane_color(plane: &PlaneField, scale: &FieldScale, value: f64, row: f64) -> [u8; 3] {
+    let color = scale.color(value);
+    if !plane.in_ground(row) {
+        return color;
+    }
+    [0, 1, 2]
+        .map(|c| (GROUND_SHOWS * color[c] as f64 + (1.0 - GROUND_SHOWS) * GROUND[c]).round() as u8)
+}
+
+/// The colours of a plane's samples, row by row from the top (one per sample, for a texture that interpolates).
+pub fn plane_rgb(plane: &PlaneField, scale: &FieldScale) -> Vec<[u8; 3]> {
+    plane
+        .speeds
+        .iter()
+        .enumerate()
+        .map(|(n, &v)| plane_color(plane, scale, v, (n / plane.width) as f64 + 0.5))
+        .collect()
+}
+
 /// A PNG of a plane's field, `zoom` pixels across each of its samples, the values interpolated bilinearly between
-/// them; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
+/// them, tinted under the ground; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
 /// tenth of its range (the scale's ends are the picture's fixed range, written in the file's documentation).
 pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8> {
     use image::ImageEncoder;
@@ -111,7 +135,13 @@ pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8>
             let top = value(x0, y0) + fx * (value(x1, y0) - value(x0, y0));
             let bottom = value(x0, y1) + fx * (value(x1, y1) - value(x0, y1));
             let k = 3 * (py * w + px);
-            rgb[k..k + 3].copy_from_slice(&scale.color(top + fy * (bottom - top)));
+            let row = (py as f64 + 0.5) / zoom as f64;
+            rgb[k..k + 3].copy_from_slice(&plane_color(
+                plane,
+                scale,
+                top + fy * (bottom - top),
+                row,
+            ));
         }
     }
     let cell = zoom as f64;
@@ -204,6 +234,7 @@ mod tests {
             cell_m: 1.0,
             through: [1.0, 0.5],
             outline: vec![vec![[1.75, 0.0], [1.75, 1.0]]],
+            ground_row: None,
         };
         let zoom = 8;
         let png = field_png(&plane, &FLOW_SPEED, zoom);
@@ -231,5 +262,33 @@ mod tests {
             at(15, zoom as u32 + bar as u32 - 1),
             FLOW_SPEED.color(40.0 * 15.5 / 16.0)
         );
+    }
+
+    #[test]
+    fn the_plane_under_the_ground_is_tinted_and_the_air_over_it_is_not() {
+        // One column of two samples at 20 m/s; the ground a third of the way into the lower one.
+        let plane = PlaneField {
+            plane: crate::flow::Plane::Symmetry,
+            width: 1,
+            height: 2,
+            speeds: vec![20.0, 20.0],
+            cell_m: 1.0,
+            through: [0.5, 0.5],
+            outline: Vec::new(),
+            ground_row: Some(1.3),
+        };
+        let air = FLOW_SPEED.color(20.0);
+        let samples = plane_rgb(&plane, &FLOW_SPEED);
+        assert_eq!(samples[0], air);
+        assert_ne!(
+            samples[1], air,
+            "the lower sample's centre (1.5) is under the ground"
+        );
+        let png = field_png(&plane, &FLOW_SPEED, 10);
+        let image = image::load_from_memory(&png).unwrap().to_rgb8();
+        // Pixel rows 0-12 are air (their centres above 13 pixels), 13-19 the ground.
+        assert_eq!(image.get_pixel(0, 12).0, air);
+        assert_eq!(image.get_pixel(0, 13).0, samples[1]);
+        assert_eq!(image.get_pixel(0, 19).0, samples[1]);
     }
 }

@@ -14,7 +14,7 @@ use crate::app::results::Flight;
 use crate::flow::{Plane, PlaneField};
 use crate::sim::Trajectory;
 use crate::study::Study;
-use crate::viz::colormap::FLOW_SPEED;
+use crate::viz::colormap::{FLOW_SPEED, plane_rgb};
 use egui::{Key, Modifiers, Rect, Sense, UiBuilder, vec2};
 
 /// The playback speeds offered, times real time.
@@ -401,13 +401,9 @@ impl Playback {
         let plane: &PlaneField = planes.iter().find(|p| p.plane == Plane::Symmetry)?;
         let fresh = !matches!(&self.flow_picture, Some((n, at, _)) if n == flight.name && at == t);
         if fresh {
-            let pixels: Vec<egui::Color32> = plane
-                .speeds
-                .iter()
-                .map(|&v| {
-                    let [r, g, b] = FLOW_SPEED.color(v);
-                    egui::Color32::from_rgb(r, g, b)
-                })
+            let pixels: Vec<egui::Color32> = plane_rgb(plane, &FLOW_SPEED)
+                .into_iter()
+                .map(|[r, g, b]| egui::Color32::from_rgb(r, g, b))
                 .collect();
             let image = egui::ColorImage::new([plane.width, plane.height], pixels);
             let texture =

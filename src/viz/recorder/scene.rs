@@ -5,7 +5,7 @@ use super::log::{DISC_INFLOW, DISC_LOADING, FIELD_PIXELS, FLOW_FIELDS, HEIGHT_EX
 use crate::flow::{Plane, PlaneField};
 use crate::sim::Sample;
 use crate::study::Study;
-use crate::viz::colormap::{DiscRaster, FLOW_SPEED};
+use crate::viz::colormap::{DiscRaster, FLOW_SPEED, plane_rgb};
 use rerun::components::MagnificationFilter;
 use rerun::{
     Color, Image, LineStrips2D, LineStrips3D, Points2D, Points3D, Transform3D, ViewCoordinates,
@@ -102,13 +102,9 @@ impl Log {
         let mut top = 0.0;
         for p in planes {
             let path = format!("{FLOW_FIELDS}/{}", plane_name(p.plane));
-            let rgba: Vec<u8> = p
-                .speeds
-                .iter()
-                .flat_map(|&v| {
-                    let [r, g, b] = FLOW_SPEED.color(v);
-                    [r, g, b, 255]
-                })
+            let rgba: Vec<u8> = plane_rgb(p, &FLOW_SPEED)
+                .into_iter()
+                .flat_map(|[r, g, b]| [r, g, b, 255])
                 .collect();
             let results = [
                 self.rec.log(
