@@ -5,14 +5,23 @@ give it), from the program's own output.
 On three or more grids (cells per rotor radius, each refinement ratio at least 1.3) it flies both takeoffs, at
 their start procedure and at the BET optimum, in the flow, and holds the rotor in hover and in autorotation. For
 each quantity on the three finest grids: the observed order p, the Richardson-extrapolated value and the fine
-grid's GCI (safety factor 1.25). Where the differences change sign (oscillatory) or grow as the grid is refined
-(divergent), no order is claimed, only the spread.
+grid's GCI (safety factor 1.25). Where p exceeds the scheme's order (2), the coarsest grid is not yet in the
+asymptotic range, and the extrapolation and the GCI take the scheme's order (the larger error estimate). Where the
+differences change sign (oscillatory) or grow as the grid is refined (divergent), no order is claimed, only the
+spread.
 
-    python3 scripts/grid_convergence.py BINARY OUT [--grids 6,8,11] [--figure PNG]
+The refinement is systematic: every cell of the stretched box is split alike. The default grid (16 cells per
+radius in the fine band, growing by 1.2 outside it up to half a radius) is scaled by r = n / 16: n cells per
+radius in the band, a growth of 1.2^(1/r) and the coarsest cells 1 / (2 r) radii. The box, the band and the disc's
+thickness are fixed in radii, and the time step follows the cells (a fixed Courant number).
+
+    python3 scripts/grid_convergence.py BINARY OUT [--grids 9,12,16,21] [--figure PNG]
     python3 scripts/grid_convergence.py --report OUT/grid_convergence.json [--figure PNG]
 
-OUT gets one folder per flight and rotor case, and grid_convergence.json with every value; --report prints the
-table (and draws the figure) again from that file without flying.
+OUT gets one folder per flight (on the default grid with its flow at the preset's field times, for
+scripts/plot_multi_fidelity.py --flights), rotor_N.json per grid and grid_convergence.json with every value;
+what OUT already holds is read rather than run again, so that a grid can be added to a study. --report prints
+the tables (and draws the figure) again from grid_convergence.json without flying.
 """
 import argparse
 import json
@@ -28,15 +37,25 @@ HOVER = dict(rpm=400, collective=4, shaft=0, airspeed=0, height=30)
 AUTOROTATION = dict(collective=2, shaft=8, airspeed=25, height=1000)
 
 
+# The scheme's order in space and time (central differences, the time step following the cells), and the lowest
+# observed order from which an extrapolation is given (Eça & Hoekstra 2014).
+FORMAL_ORDER, MIN_ORDER = 2.0, 0.5
+# The default grid, which the others refine or coarsen.
+DEFAULT_CELLS, DEFAULT_STRETCH, DEFAULT_COARSE = 16, 1.2, 2.0
+
+
 def preset_on_grid(preset, cells, out):
-    """A copy of `preset` with its aircraft path made absolute and a [flow] table of `cells` per radius."""
+    """A copy of `preset` with its aircraft path made absolute and a [flow] table of the default grid scaled to
+    `cells` per radius."""
     text = preset.read_text()
     if re.search(r"^\[flow\]", text, re.M):
         raise SystemExit(f"{preset} has its own [flow] table")
     text = re.sub(r'^aircraft = "(.*)"', lambda m: f'aircraft = "{(preset.parent / m.group(1)).resolve()}"',
                   text, count=1, flags=re.M)
     path = out / f"{preset.stem}_{cells}.toml"
-    path.write_text(text + f"\n[flow]\ncells_per_radius = {cells}\n")
+    r = cells / DEFAULT_CELLS
+    path.write_text(text + f"\n[flow]\ncells_per_radius = {cells}\nstretch = {DEFAULT_STRETCH ** (1 / r)!r}\n"
+                    f"coarse_cells_per_radius = {DEFAULT_COARSE * r!r}\n")
     return path
 
 
@@ -45,19 +64,27 @@ def run(cmd):
 
 
 def bet_optimum(binary, preset, out):
-    """The BET optimum's parameters, and the BET's H(X) at the start and there."""
-    run([binary, "--headless", "optimize", preset, "--out", out])
+    """The BET optimum's parameters, and the BET's H(X) at the start and there (an optimization already in OUT is
+    read, not run again)."""
+    if not (out / "result.json").exists():
+        run([binary, "--headless", "optimize", preset, "--out", out])
     result = json.loads((out / "result.json").read_text())
     heights = [result["initial"]["objective_m"], result["optimized"]["objective_m"]]
     return dict(result["optimized"]["params"]), heights
 
 
-def flight(binary, preset, params, out):
-    cmd = [binary, "--headless", "simulate", preset, "--fidelity", "cfd", "--out", out]
-    for k, v in params.items():
-        cmd += ["--set", f"{k}={v!r}"]
-    run(cmd)
-    return json.loads((out / "summary.json").read_text())["objective_m"]
+def flight(binary, preset, params, out, fields=False):
+    """H(X) of one flight in the flow; with `fields`, its flow at the preset's field times in OUT/fields. A flight
+    already in OUT (a study given another grid) is read, not flown again."""
+    summary = out / "summary.json"
+    if not summary.exists():
+        cmd = [binary, "--headless", "simulate", preset, "--fidelity", "cfd", "--out", out]
+        for k, v in params.items():
+            cmd += ["--set", f"{k}={v!r}"]
+        if fields:
+            cmd += ["--fields", out / "fields"]
+        run(cmd)
+    return json.loads(summary.read_text())["objective_m"]
 
 
 def rotor(binary, preset, fidelity, **condition):
@@ -99,10 +126,17 @@ def gci(values, cells):
     for _ in range(100):
         q = math.log((r21**p - s) / (r32**p - s))
         p = abs(math.log(abs(e32 / e21)) + q) / math.log(r21)
-    extrapolated = (r21**p * f1 - f2) / (r21**p - 1)
+    # An observed order above the scheme's says the coarsest grid is not yet in the asymptotic range: the
+    # extrapolation and the GCI then take the scheme's order, the larger (conservative) error estimate.
+    used = min(p, FORMAL_ORDER)
+    if p < MIN_ORDER:
+        # Differences that hardly shrink: monotone, but the extrapolation would lie far outside the values.
+        out.update(convergence="monotone, order under 0.5", order=p, spread=max(values[-3:]) - min(values[-3:]))
+        return out
+    extrapolated = (r21**used * f1 - f2) / (r21**used - 1)
     relative = abs((f1 - f2) / f1)
-    out.update(convergence="monotone", order=p, extrapolated=extrapolated,
-               gci_fine=1.25 * relative / (r21**p - 1), error_fine=f1 - extrapolated)
+    out.update(convergence="monotone", order=p, order_used=used, extrapolated=extrapolated,
+               gci_fine=1.25 * relative / (r21**used - 1), error_fine=f1 - extrapolated)
     return out
 
 
@@ -110,7 +144,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("binary", type=pathlib.Path, nargs="?")
     p.add_argument("out", type=pathlib.Path, nargs="?")
-    p.add_argument("--grids", default="6,8,11", help="cells per rotor radius, coarse to fine")
+    p.add_argument("--grids", default="9,12,16", help="cells per rotor radius, coarse to fine")
     p.add_argument("--figure", type=pathlib.Path)
     p.add_argument("--report", type=pathlib.Path, help="a grid_convergence.json to report again")
     a = p.parse_args()
@@ -137,7 +171,7 @@ def main():
             for n in cells:
                 grid_preset = preset_on_grid(preset, n, a.out)
                 tag = "start" if label == "start" else "optimum"
-                h = flight(binary, grid_preset, params, a.out / f"{name}_{tag}_{n}")
+                h = flight(binary, grid_preset, params, a.out / f"{name}_{tag}_{n}", fields=n == DEFAULT_CELLS)
                 quantities[key].append(h)
                 print(f"{key}, {n} cells/R: {h:.4f} m", flush=True)
     classic = PRESETS["classic"]
@@ -146,9 +180,14 @@ def main():
     quantities["hover thrust [N]"] = []
     quantities["autorotation rotor speed [rpm]"] = []
     for n in cells:
-        grid_preset = preset_on_grid(classic, n, a.out)
-        thrust = rotor(binary, grid_preset, "cfd", **HOVER)["thrust_n"]
-        rpm = autorotation_rpm(binary, grid_preset, "cfd", bet_auto)
+        saved = a.out / f"rotor_{n}.json"
+        if not saved.exists():
+            grid_preset = preset_on_grid(classic, n, a.out)
+            thrust = rotor(binary, grid_preset, "cfd", **HOVER)["thrust_n"]
+            rpm = autorotation_rpm(binary, grid_preset, "cfd", bet_auto)
+            saved.write_text(json.dumps({"hover_thrust_n": thrust, "autorotation_rpm": rpm}))
+        rotor_case = json.loads(saved.read_text())
+        thrust, rpm = rotor_case["hover_thrust_n"], rotor_case["autorotation_rpm"]
         quantities["hover thrust [N]"].append(thrust)
         quantities["autorotation rotor speed [rpm]"].append(rpm)
         print(f"rotor, {n} cells/R: hover thrust {thrust:.1f} N, autorotation {rpm:.2f} rpm", flush=True)
@@ -157,22 +196,39 @@ def main():
 
 
 def report(cells, bet, quantities, path, figure):
-    """Writes `path` with every value and its convergence, prints the table, draws the figure."""
+    """Writes `path` with every value and its convergence on each three successive grids, prints a table per
+    three grids, draws the figure (with the finest three's extrapolation)."""
+    triplets = [cells[k : k + 3] for k in range(len(cells) - 2)]
     report = {
         "cells_per_radius": cells,
         "bet": bet,
-        "quantities": {k: {"values": v, **gci(v, cells)} for k, v in quantities.items()},
+        "quantities": {
+            k: {
+                "values": v,
+                **gci(v, cells),
+                "triplets": [{"grids": t, **gci(v[k : k + 3], t)} for k, t in enumerate(triplets)],
+            }
+            for k, v in quantities.items()
+        },
     }
     path.write_text(json.dumps(report, indent=2))
-    print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | convergence | order | extrapolated | GCI (fine) |")
-    print("|---|" + "---|" * (len(cells) + 4))
+    print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | BET |")
+    print("|---|" + "---|" * (len(cells) + 1))
     for k, q in report["quantities"].items():
-        vals = " | ".join(f"{v:.4g}" for v in q["values"])
-        if q["convergence"] == "monotone":
-            tail = f"monotone | {q['order']:.2f} | {q['extrapolated']:.4g} | {100 * q['gci_fine']:.1f} %"
-        else:
-            tail = f"{q['convergence']}, spread {q['spread']:.3g} | | | "
-        print(f"| {k} | {vals} | {tail} |")
+        print(f"| {k} | " + " | ".join(f"{v:.4g}" for v in q["values"]) + f" | {report['bet'][k]:.4g} |")
+    for t, grids in enumerate(triplets):
+        print(f"\nOn {', '.join(map(str, grids))} cells per radius (GCI of the {grids[-1]}):\n")
+        print("| quantity | convergence | observed order (used) | extrapolated | "
+              f"{grids[-1]} − extrapolated | GCI |")
+        print("|---|---|---|---|---|---|")
+        for k, q in report["quantities"].items():
+            g = q["triplets"][t]
+            if g["convergence"] == "monotone":
+                row = (f"monotone | {g['order']:.2f} ({g['order_used']:.2f}) | {g['extrapolated']:.4g} | "
+                       f"{g['error_fine']:+.3g} | {100 * g['gci_fine']:.1f} %")
+            else:
+                row = f"{g['convergence']}, spread {g['spread']:.3g} | | | |"
+            print(f"| {k} | {row} |")
     if figure:
         plot(report, figure)
 
@@ -190,7 +246,8 @@ def plot(report, path):
         h = [1 / n for n in cells]
         ax.plot(h, q["values"], "o-", label="flow")
         if q["convergence"] == "monotone":
-            ax.plot([0], [q["extrapolated"]], "k*", ms=10, label=f"Richardson (p = {q['order']:.2f})")
+            ax.plot([0], [q["extrapolated"]], "k*", ms=10,
+                    label=f"Richardson (p = {q['order']:.2f}, taken as {q['order_used']:.2f})")
         for name, v in report["bet"].items():
             if name == k:
                 ax.axhline(v, color="gray", ls="--", label="BET")

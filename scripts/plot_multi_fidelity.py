@@ -7,6 +7,8 @@ the symmetry plane at the paper's times, initial and optimized side by side, as 
 Runs `optimize --fidelity multi --fields` with the release binary (6 to 12 minutes per takeoff on 2 cores), or
 reads the output folders given. Needs matplotlib and numpy.
 Usage: python3 scripts/plot_multi_fidelity.py [CLASSIC_OUT JUMP_OUT]   (from the repository root)
+       python3 scripts/plot_multi_fidelity.py --flights CLASSIC_START CLASSIC_OPTIMUM JUMP_START JUMP_OPTIMUM
+         (the snapshots only, from `simulate --fields OUT/fields` runs, e.g. scripts/grid_convergence.py's finest)
 """
 import json
 import re
@@ -82,22 +84,21 @@ def flow_file(folder, stem):
     raise FileNotFoundError(folder / f"flow{stem}.vt?")
 
 
-def plot_snapshots(name, title, out):
-    fields = out / "fields"
-    stems = sorted({p.stem[len("flow"):] for p in (fields / "initial").glob("flow_t*.vt?")})
-    result = json.loads((out / "result.json").read_text())
-    fig, ax = plt.subplots(len(stems), 2, figsize=(12, 3.2 * len(stems)), squeeze=False)
+def plot_snapshots(name, title, flights):
+    """The speed on the symmetry plane at each field time, one column per flight: `flights` is a list of
+    (label, folder of flow files, H(X))."""
+    stems = sorted({p.stem[len("flow"):] for p in flights[0][1].glob("flow_t*.vt?")})
+    fig, ax = plt.subplots(len(stems), len(flights), figsize=(6 * len(flights), 3.2 * len(stems)), squeeze=False)
     for row, stem in enumerate(stems):
-        for col, flight in enumerate(["initial", "optimized"]):
-            (x0, x1), (z0, z1) = box(flow_file(fields / flight, stem))
-            image = plt.imread(fields / flight / f"speed_symmetry_plane{stem}.png")
+        for col, (label, folder, h_x) in enumerate(flights):
+            (x0, x1), (z0, z1) = box(flow_file(folder, stem))
+            image = plt.imread(folder / f"speed_symmetry_plane{stem}.png")
             a = ax[row, col]
             a.imshow(image, extent=[x0, x1, z0, z1], interpolation="bilinear")
             # Around the rotor (the box follows the hub; the ground is drawn where it is).
             a.set_ylim(max(z0, -12.0), min(z1, 6.0))
             t = float(stem[2:])
-            h_x = result[flight]["objective_m"]
-            a.set(title=f"{flight} (H(X) = {h_x:.2f} m), t = {t:g} s", xlabel="x from the hub [m]",
+            a.set(title=f"{label} (H(X) = {h_x:.2f} m), t = {t:g} s", xlabel="x from the hub [m]",
                   ylabel="z from the hub [m]")
     sm = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(0, 40))
     fig.colorbar(sm, ax=ax, label="|u| [m/s] (frame of the aircraft)", shrink=0.8)
@@ -106,7 +107,27 @@ def plot_snapshots(name, title, out):
     plt.close(fig)
 
 
+def multi_snapshots(out):
+    """A multi-fidelity run's start and optimum flights with their flow."""
+    result = json.loads((out / "result.json").read_text())
+    return [(flight, out / "fields" / flight, result[flight]["objective_m"]) for flight in ["initial", "optimized"]]
+
+
+def simulated(label, out):
+    """A `simulate --fields OUT/fields` run's flight with its flow."""
+    (folder,) = [p for p in (out / "fields").iterdir() if p.is_dir()]
+    return (label, folder, json.loads((out / "summary.json").read_text())["objective_m"])
+
+
 def main():
+    if sys.argv[1:2] == ["--flights"]:
+        # Two `simulate --fields` runs per takeoff (e.g. a grid study's finest flights): the snapshots only.
+        folders = [Path(p) for p in sys.argv[2:6]]
+        for k, (name, title) in enumerate(SCENARIOS):
+            start, optimum = folders[2 * k : 2 * k + 2]
+            plot_snapshots(name, title, [simulated("start", start), simulated("BET optimum", optimum)])
+            print(f"{name}: {FIG}/flow_snapshots_{name}.png")
+        return
     outs = [Path(p) for p in sys.argv[1:3]]
     for k, (name, title) in enumerate(SCENARIOS):
         if k < len(outs):
@@ -116,7 +137,7 @@ def main():
             run("optimize", f"presets/{name}.toml", "--out", str(out), "--fidelity", "multi",
                 "--fields", str(out / "fields"))
         plot_flights(name, title, out)
-        plot_snapshots(name, title, out)
+        plot_snapshots(name, title, multi_snapshots(out))
         print(f"{name}: {FIG}/multi_fidelity_{name}.png, {FIG}/flow_snapshots_{name}.png")
 
 
