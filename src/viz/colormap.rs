@@ -206,6 +206,21 @@ fn draw_line(rgb: &mut [u8], w: usize, h: usize, a: [f64; 2], b: [f64; 2]) {
 mod tests {
     use super::*;
 
+    /// A symmetry plane of metre pixels, `width` across, rows of `speeds` from the top, taken through its middle.
+    fn symmetry_plane(width: usize, speeds: Vec<f64>) -> PlaneField {
+        let height = speeds.len() / width;
+        PlaneField {
+            plane: crate::flow::Plane::Symmetry,
+            width,
+            height,
+            speeds,
+            cell_m: 1.0,
+            through: [0.5 * width as f64, 0.5 * height as f64],
+            outline: Vec::new(),
+            ground_row: None,
+        }
+    }
+
     #[test]
     fn colours_run_from_dark_purple_to_yellow_and_clamp() {
         let s = FieldScale {
@@ -227,14 +242,8 @@ mod tests {
     fn a_plane_is_interpolated_between_cell_centres_with_its_outline_over_it() {
         // Two cells side by side, 0 and 40 m/s; a line down the right cell's middle.
         let plane = PlaneField {
-            plane: crate::flow::Plane::Symmetry,
-            width: 2,
-            height: 1,
-            speeds: vec![0.0, 40.0],
-            cell_m: 1.0,
-            through: [1.0, 0.5],
             outline: vec![vec![[1.75, 0.0], [1.75, 1.0]]],
-            ground_row: None,
+            ..symmetry_plane(2, vec![0.0, 40.0])
         };
         let zoom = 8;
         let png = field_png(&plane, &FLOW_SPEED, zoom);
@@ -268,14 +277,8 @@ mod tests {
     fn the_plane_under_the_ground_is_tinted_and_the_air_over_it_is_not() {
         // One column of two samples at 20 m/s; the ground a third of the way into the lower one.
         let plane = PlaneField {
-            plane: crate::flow::Plane::Symmetry,
-            width: 1,
-            height: 2,
-            speeds: vec![20.0, 20.0],
-            cell_m: 1.0,
-            through: [0.5, 0.5],
-            outline: Vec::new(),
             ground_row: Some(1.3),
+            ..symmetry_plane(1, vec![20.0, 20.0])
         };
         let air = FLOW_SPEED.color(20.0);
         let samples = plane_rgb(&plane, &FLOW_SPEED);
