@@ -666,7 +666,7 @@ fn virtual_blades_autorotate_near_the_bet_rotor_speed() {
     assert!((cfd_rpm / bet_rpm - 1.0).abs() < 0.1);
 }
 
-/// The two takeoffs flown coupled to the flow (default grid: some three minutes each), against the same flights
+/// The two takeoffs flown coupled to the flow (default grid: two to three minutes each), against the same flights
 /// with the BET model's momentum inflow. The flow's induced velocity is its own (lower near the ground than
 /// Cheeseman-Bennett's correction gives, and spread unevenly over the disc), so the flights differ; the bounds
 /// catch a coupling that goes wrong, not the model difference, which the README reports.
@@ -715,7 +715,7 @@ fn both_takeoffs_fly_coupled_to_the_flow() {
         );
         assert!((cfd.objective_m - bet.objective_m).abs() < 2.0);
         // The rotor runs up faster on the ground run in the flow, whose ground effect lowers the induced
-        // velocity more than Cheeseman-Bennett's (docs/validation.md): the classic's peak is 413 rpm against
+        // velocity more than Cheeseman-Bennett's (docs/validation.md): the classic's peak is 414 rpm against
         // the BET's 385 at the default grid (+7 %), where both autorotate within 1 % of each other at 25 m/s.
         assert!((tc.max_rotor_rpm() / tb.max_rotor_rpm() - 1.0).abs() < 0.1);
     }
@@ -818,8 +818,8 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
 /// the stronger effect below z/R = 1.2): the virtual blades must fall within that band, widened by 5 %. The box is
 /// widened to 4 radii each way (at 2.5 the wall jet leaving the sides fed back into the disc, and κ/κ∞ at z/R = 2
 /// was 2 % above C-B's). The wake that hits the ground is unsteady: the loads are averaged over 2.5 box-crossing
-/// times after 1.3. A long run (3 minutes on 2 cores):
-/// `cargo test --release --test flow_validation -- --ignored ground --nocapture`.
+/// times after 1.3. A long run (3 minutes on 2 cores at the former 6 equal cells per radius, longer at the
+/// default grid): `cargo test --release --test flow_validation -- --ignored ground --nocapture`.
 #[test]
 #[ignore]
 fn a_rotor_in_ground_effect_falls_between_cheeseman_bennett_and_hayden() {
