@@ -119,8 +119,9 @@ pub fn plane_rgb(plane: &PlaneField, scale: &FieldScale) -> Vec<[u8; 3]> {
 }
 
 /// A PNG of a plane's field, `zoom` pixels across each of its samples, the values interpolated bilinearly between
-/// them, tinted under the ground; its outline drawn over it in white, and under it a strip of the colour scale with a tick at every
-/// tenth of its range (the scale's ends are the picture's fixed range, written in the file's documentation).
+/// them, tinted under the ground; its outline drawn over it in white, and under it a strip of the colour scale
+/// with a tick at every tenth of its range (the scale's ends are the picture's fixed range, written in the file's
+/// documentation).
 pub fn field_png(plane: &PlaneField, scale: &FieldScale, zoom: usize) -> Vec<u8> {
     use image::ImageEncoder;
     let (width, height) = (plane.width, plane.height);
