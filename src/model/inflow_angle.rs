@@ -24,15 +24,28 @@ const Q: [f64; 5] = [
 /// atan2(up, ut) [rad].
 #[inline(always)]
 pub fn inflow_angle<T: Real>(up: T, ut: T) -> T {
-    if ut.re() > 0.0 && up.re().abs() <= 0.66 * ut.re() {
-        let x = up / ut;
-        let z = x * x;
-        let p = (((z * P[0] + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-        let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-        x + x * (z * p / q)
+    if in_kernel_range(up.re(), ut.re()) {
+        inflow_angle_kernel(up, ut)
     } else {
         up.atan2(ut)
     }
+}
+
+/// Whether (up, ut) lies where [`inflow_angle_kernel`] holds: air from ahead, |up| ≤ 0.66 ut.
+#[inline(always)]
+pub fn in_kernel_range(up: f64, ut: f64) -> bool {
+    ut > 0.0 && up.abs() <= 0.66 * ut
+}
+
+/// atan2(up, ut) by the rational approximation alone, valid where [`in_kernel_range`] says (elsewhere a number
+/// without meaning, possibly not finite): a batch of elements computes it for all, then corrects the few outside.
+#[inline(always)]
+pub fn inflow_angle_kernel<T: Real>(up: T, ut: T) -> T {
+    let x = up / ut;
+    let z = x * x;
+    let p = (((z * P[0] + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    x + x * (z * p / q)
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ use super::atmosphere::Air;
 use super::disc_map::DiscMap;
 use super::quadrature::gauss_legendre;
 use super::roots;
-use super::section::Section;
+use super::section::{BATCH, Batch, Section};
 use crate::bounds::{Bound, Bounded};
 use crate::real::Real;
 use serde::Deserialize;
@@ -418,6 +418,7 @@ impl BetRotor {
         let theta = c.collective;
         let mut p = Pass::default();
         let zero = T::from(0.0);
+        let mut batch = Batch::default();
         for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
             let beta = -(a1 * c_psi) - b1 * s_psi;
             let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
@@ -433,32 +434,41 @@ impl BetRotor {
             // The slopes are values only (`section::Section::slopes`).
             let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (zero, zero, zero, zero);
             let (mut n0, mut n1, mut n2, mut t0, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for (j, &(r, w, lifting)) in stations.iter().enumerate() {
-                let ut = omega * r + ut_base;
-                let up = up_base + omega * r * beta_rate;
-                let e = section.forces(theta, ut, up, lifting);
-                let (alpha, f_n, f_ret) = (e.alpha, e.normal, e.retarding);
-                let (dfn_dup, dfret_dup) = section.slopes(&e, ut, up);
-                visit(
-                    i,
-                    j,
-                    &Element {
-                        alpha,
-                        up,
-                        normal_force: f_n,
-                    },
-                );
-                let (wr, wn, wt) = (w * r, dfn_dup * w, dfret_dup * w);
-                fn_sum += f_n * w;
-                fret_sum += f_ret * w;
-                q_sum += f_ret * wr;
-                m_sum += f_n * wr;
-                n0 += wn;
-                n1 += wn * r;
-                n2 += wn * r * r;
-                t0 += wt;
-                t1 += wt * r;
-                t2 += wt * r * r;
+            for (first, span) in stations.chunks(BATCH).enumerate() {
+                batch.len = span.len();
+                for (k, &(r, _, lifting)) in span.iter().enumerate() {
+                    batch.ut[k] = omega * r + ut_base;
+                    batch.up[k] = up_base + omega * r * beta_rate;
+                    batch.lifting[k] = lifting;
+                }
+                section.forces_batch(theta, &mut batch);
+                for (k, &(r, w, _)) in span.iter().enumerate() {
+                    let (f_n, f_ret) = (batch.normal[k], batch.retarding[k]);
+                    visit(
+                        i,
+                        first * BATCH + k,
+                        &Element {
+                            alpha: batch.alpha[k],
+                            up: batch.up[k],
+                            normal_force: f_n,
+                        },
+                    );
+                    let (wr, wn, wt) = (
+                        w * r,
+                        batch.normal_slope[k] * w,
+                        batch.retarding_slope[k] * w,
+                    );
+                    fn_sum += f_n * w;
+                    fret_sum += f_ret * w;
+                    q_sum += f_ret * wr;
+                    m_sum += f_n * wr;
+                    n0 += wn;
+                    n1 += wn * r;
+                    n2 += wn * r * r;
+                    t0 += wt;
+                    t1 += wt * r;
+                    t2 += wt * r * r;
+                }
             }
             // Σ g ∂U_P/∂(a₁, b₁) for a sum Σ g of slopes times 1 (g0) and r (g1).
             let (dup_dbeta_value, omega_value) = (dup_dbeta.re(), omega.re());

@@ -3,7 +3,7 @@
 
 use super::airfoil::Airfoil;
 use super::atmosphere::Air;
-use super::inflow_angle::inflow_angle;
+use super::inflow_angle::{in_kernel_range, inflow_angle, inflow_angle_kernel};
 use crate::real::Real;
 
 /// A blade section: its tables, chord and air.
@@ -36,6 +36,57 @@ pub struct ElementForces<T = f64> {
     pub cd_alpha: f64,
 }
 
+/// Most elements of a [`Batch`].
+pub const BATCH: usize = 16;
+
+/// The elements of one batch, one array per quantity (the first `len` of each are the batch's). A pass over the
+/// disc computes its elements a batch at a time, each step a short loop over the batch: the steps without a
+/// branch or a table (speeds, inflow angles, forces, slopes) vectorize, and the processor overlaps the elements'
+/// long chains of dependent operations (a square root, three divisions, the arctangent's polynomial) that one
+/// element at a time left it waiting on. The numbers are those of [`Section::forces`], operation for operation.
+#[derive(Debug, Clone, Copy)]
+pub struct Batch<T> {
+    pub len: usize,
+    /// The velocities the elements meet: in the disc plane (U_T) and through it, down (U_P) [m/s].
+    pub ut: [T; BATCH],
+    pub up: [T; BATCH],
+    /// Whether each element lies inside the tip-loss radius (its lift counts).
+    pub lifting: [bool; BATCH],
+    pub alpha: [T; BATCH],
+    pub speed: [T; BATCH],
+    pub cl: [T; BATCH],
+    pub cd: [T; BATCH],
+    pub cl_alpha: [f64; BATCH],
+    pub cd_alpha: [f64; BATCH],
+    pub normal: [T; BATCH],
+    pub retarding: [T; BATCH],
+    /// ∂(normal force)/∂U_P and ∂(retarding force)/∂U_P, values ([`Section::slopes`]).
+    pub normal_slope: [f64; BATCH],
+    pub retarding_slope: [f64; BATCH],
+}
+
+impl<T: Real> Default for Batch<T> {
+    fn default() -> Self {
+        let zero = T::from(0.0);
+        Batch {
+            len: 0,
+            ut: [zero; BATCH],
+            up: [zero; BATCH],
+            lifting: [false; BATCH],
+            alpha: [zero; BATCH],
+            speed: [zero; BATCH],
+            cl: [zero; BATCH],
+            cd: [zero; BATCH],
+            cl_alpha: [0.0; BATCH],
+            cd_alpha: [0.0; BATCH],
+            normal: [zero; BATCH],
+            retarding: [zero; BATCH],
+            normal_slope: [0.0; BATCH],
+            retarding_slope: [0.0; BATCH],
+        }
+    }
+}
+
 impl Section<'_> {
     /// The element at pitch `theta` [rad] in the in-plane velocity `ut` (along the chord, towards the leading
     /// edge) and `up` (through the disc, down) [m/s]: lift is normal to the local relative wind, drag along it.
@@ -44,6 +95,56 @@ impl Section<'_> {
     pub fn forces<T: Real>(&self, theta: T, ut: T, up: T, lifting: bool) -> ElementForces<T> {
         let speed = (ut * ut + up * up).sqrt();
         let alpha = theta - inflow_angle(up, ut);
+        let (cl, cl_alpha, cd, cd_alpha) = self.coefficients(alpha, speed, lifting);
+        let (normal, retarding) = self.loads(speed, cl, cd, ut, up);
+        ElementForces {
+            alpha,
+            speed,
+            cl,
+            cl_alpha,
+            cd,
+            normal,
+            retarding,
+            cd_alpha,
+        }
+    }
+
+    /// Every element of `batch` (its `len`, `ut`, `up` and `lifting` set) at pitch `theta`: the forces of
+    /// [`Section::forces`] and their slopes in U_P.
+    #[inline(always)]
+    pub fn forces_batch<T: Real>(&self, theta: T, b: &mut Batch<T>) {
+        let n = b.len.min(BATCH);
+        for k in 0..n {
+            let (ut, up) = (b.ut[k], b.up[k]);
+            b.speed[k] = (ut * ut + up * up).sqrt();
+            b.alpha[k] = theta - inflow_angle_kernel(up, ut);
+        }
+        for k in 0..n {
+            if !in_kernel_range(b.up[k].re(), b.ut[k].re()) {
+                b.alpha[k] = theta - b.up[k].atan2(b.ut[k]);
+            }
+        }
+        for k in 0..n {
+            (b.cl[k], b.cl_alpha[k], b.cd[k], b.cd_alpha[k]) =
+                self.coefficients(b.alpha[k], b.speed[k], b.lifting[k]);
+        }
+        for k in 0..n {
+            let (ut, up, speed, cl, cd) = (b.ut[k], b.up[k], b.speed[k], b.cl[k], b.cd[k]);
+            (b.normal[k], b.retarding[k]) = self.loads(speed, cl, cd, ut, up);
+            (b.normal_slope[k], b.retarding_slope[k]) = self.slopes_of(
+                ut.re(),
+                up.re(),
+                speed.re(),
+                (cl.re(), b.cl_alpha[k]),
+                (cd.re(), b.cd_alpha[k]),
+            );
+        }
+    }
+
+    /// c_l and its slope (zero outboard of the tip-loss radius, scaled for compressibility), c_d and its slope at
+    /// angle of attack `alpha` and speed `speed`.
+    #[inline(always)]
+    fn coefficients<T: Real>(&self, alpha: T, speed: T, lifting: bool) -> (T, f64, T, f64) {
         let k = self.airfoil.coefficients(alpha, speed * self.re_per_speed);
         let (cl, cl_alpha) = match (lifting, self.air.lift_factor(speed)) {
             (false, _) => (T::from(0.0), 0.0),
@@ -52,17 +153,14 @@ impl Section<'_> {
                 (k.cl * compressibility, k.cl_alpha * compressibility.re())
             }
         };
+        (cl, cl_alpha, k.cd, k.cd_alpha)
+    }
+
+    /// Normal and retarding force per unit span from the coefficients.
+    #[inline(always)]
+    fn loads<T: Real>(&self, speed: T, cl: T, cd: T, ut: T, up: T) -> (T, T) {
         let q = speed * self.half_rho_c;
-        ElementForces {
-            alpha,
-            speed,
-            cl,
-            cl_alpha,
-            cd: k.cd,
-            normal: q * (cl * ut - k.cd * up),
-            retarding: q * (cl * up + k.cd * ut),
-            cd_alpha: k.cd_alpha,
-        }
+        (q * (cl * ut - cd * up), q * (cl * up + cd * ut))
     }
 
     /// ∂(normal force)/∂up and ∂(retarding force)/∂up of an element: how the flap moment (for the Newton
@@ -72,13 +170,31 @@ impl Section<'_> {
     /// against central differences (`tests/flight_gradient.rs`), at half the cost.
     #[inline(always)]
     pub fn slopes<T: Real>(&self, e: &ElementForces<T>, ut: T, up: T) -> (f64, f64) {
-        let (ut, up, speed, cl, cd) = (ut.re(), up.re(), e.speed.re(), e.cl.re(), e.cd.re());
+        self.slopes_of(
+            ut.re(),
+            up.re(),
+            e.speed.re(),
+            (e.cl.re(), e.cl_alpha),
+            (e.cd.re(), e.cd_alpha),
+        )
+    }
+
+    /// [`Section::slopes`] from the element's values: (c_l, dc_l/dα) and (c_d, dc_d/dα).
+    #[inline(always)]
+    fn slopes_of(
+        &self,
+        ut: f64,
+        up: f64,
+        speed: f64,
+        (cl, cl_alpha): (f64, f64),
+        (cd, cd_alpha): (f64, f64),
+    ) -> (f64, f64) {
         let k = self.half_rho_c / speed.max(1e-9);
         let (uu, tu, tt) = (up * up, ut * up, ut * ut);
         let v2 = speed * speed;
         (
-            k * (-e.cl_alpha * tt + (cl + e.cd_alpha) * tu - cd * (uu + v2)),
-            k * (cl * (uu + v2) + (cd - e.cl_alpha) * tu - e.cd_alpha * tt),
+            k * (-cl_alpha * tt + (cl + cd_alpha) * tu - cd * (uu + v2)),
+            k * (cl * (uu + v2) + (cd - cl_alpha) * tu - cd_alpha * tt),
         )
     }
 }
