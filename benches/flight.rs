@@ -1,6 +1,6 @@
 //! Speed of the BET flight model: one takeoff of each preset to its target distance (and to the safety horizon
 //! past it, plain and with its gradient in dual numbers), one rotor load evaluation (cold, and warm as in a
-//! flight).
+//! flight), and the preset's loading before a process flies.
 //! Run with `cargo bench --bench flight`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -80,9 +80,23 @@ fn rotor_loads(c: &mut Criterion) {
     });
 }
 
+/// What a process does before it flies: the preset and its aircraft read, the polars read and tabulated.
+fn start_up(c: &mut Criterion) {
+    c.bench_function(
+        "the classic preset loaded (polars read, tables built)",
+        |b| {
+            b.iter(|| {
+                black_box(gyrolab::load_study(black_box(Path::new(
+                    "presets/classic.toml",
+                ))))
+            })
+        },
+    );
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = takeoffs, rotor_loads
+    targets = takeoffs, rotor_loads, start_up
 }
 criterion_main!(benches);

@@ -271,6 +271,55 @@ fn the_faster_flap_solve_keeps_h_within_a_millimetre() {
     }
 }
 
+/// The rotor's pass was made faster by computing its blade elements in batches (the same operations in the
+/// same order) and the propeller's induced velocity by a secant where Newton's slope was a few per cent off (the
+/// same root, to 1e-12 of it): H(X) of both presets' start procedures and of their optima (safety limits on)
+/// stays what the element-by-element pass gave (commit ed957fc), within a micrometre where the issue asked for
+/// a millimetre.
+#[test]
+fn the_batched_pass_keeps_h_where_it_was() {
+    type Case<'a> = (&'a str, &'a [(&'a str, f64)], f64);
+    let cases: [Case; 4] = [
+        ("classic", &[], 0.5045638803032937),
+        (
+            "classic",
+            &[
+                ("D1", 5.4334676991723665),
+                ("F1", 20.0),
+                ("F2", 4.5609523813709405),
+            ],
+            3.389123711560204,
+        ),
+        ("jump", &[], 2.9120835052240666),
+        (
+            "jump",
+            &[
+                ("D1", 2.8956972443573887),
+                ("D2", 1.9728547172439794),
+                ("D3", 3.9539268005596018),
+                ("D4", 5.326183357441828),
+                ("F1", 20.00000000000001),
+                ("F2", 6.208077646557728),
+                ("F3", 5.792823613576223),
+            ],
+            15.22939215069275,
+        ),
+    ];
+    for (name, set, before) in cases {
+        let mut s = study(name);
+        let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
+        s.set_parameters(&overrides).unwrap();
+        let h = s
+            .objective(&s.parameter_values(), Fidelity::Bet, None)
+            .unwrap();
+        eprintln!(
+            "{name} {set:?}: H {h:.9} m, {:+.2e} m from the element-by-element pass",
+            h - before
+        );
+        assert!((h - before).abs() < 1e-6, "{name}: {h} against {before}");
+    }
+}
+
 /// The local executor flies a batch into ordered slots, each the value the study gives that point alone, and
 /// tells each flight once as it lands; a flight that fails is its slot's error, not the batch's.
 #[test]

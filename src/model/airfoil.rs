@@ -171,8 +171,8 @@ impl Polar {
         (l0 + s * (l1 - l0), d0 + s * (d1 - d0))
     }
 
-    /// c_l, c_d at any α in [-π, π]: the data inside its range, the extension outside (its smallest drag
-    /// found once, not per angle).
+    /// c_l, c_d at any α in [-π, π]: the data inside its range, the extension outside (its constants found
+    /// once, not per angle).
     pub fn extension(&self, cd_max: f64) -> impl Fn(f64) -> (f64, f64) + '_ {
         let first = self.points[0];
         let last = self.points[self.points.len() - 1];
@@ -181,12 +181,14 @@ impl Polar {
             .iter()
             .map(|p| p.2)
             .fold(f64::INFINITY, f64::min);
+        let above = PostStall::new(last.0, last.1, last.2, cd_max, cd_min);
+        // Mirror of the positive construction, built on the negative stall point.
+        let below = PostStall::new(-first.0, -first.1, first.2, cd_max, cd_min);
         move |alpha| {
             if alpha > last.0 {
-                post_stall(alpha, last.0, last.1, last.2, cd_max, cd_min)
+                above.at(alpha)
             } else if alpha < first.0 {
-                // Mirror of the positive construction, built on the negative stall point.
-                let (cl, cd) = post_stall(-alpha, -first.0, -first.1, first.2, cd_max, cd_min);
+                let (cl, cd) = below.at(-alpha);
                 (-cl, cd)
             } else {
                 self.interpolate(alpha)
@@ -200,27 +202,56 @@ fn parse_num(s: &str) -> Option<f64> {
 }
 
 /// Post-stall branch for α ∈ (α_s, π], continuous with the stall point (α_s, c_ls, c_ds).
-fn post_stall(alpha: f64, a_s: f64, cl_s: f64, cd_s: f64, cd_max: f64, cd_min: f64) -> (f64, f64) {
-    let (ss, cs) = a_s.sin_cos();
-    let a2 = (cl_s - cd_max * ss * cs) * ss / (cs * cs);
-    let b2 = (cd_s - cd_max * ss * ss) / cs;
-    let viterna = |a: f64| {
+struct PostStall {
+    a_s: f64,
+    cl_s: f64,
+    cd_max: f64,
+    cd_min: f64,
+    /// Viterna's constants A₂, B₂, and the drag the branch has at the reflected stall angle.
+    a2: f64,
+    b2: f64,
+    cd_edge: f64,
+}
+
+impl PostStall {
+    fn new(a_s: f64, cl_s: f64, cd_s: f64, cd_max: f64, cd_min: f64) -> PostStall {
+        let (ss, cs) = a_s.sin_cos();
+        let mut branch = PostStall {
+            a_s,
+            cl_s,
+            cd_max,
+            cd_min,
+            a2: (cl_s - cd_max * ss * cs) * ss / (cs * cs),
+            b2: (cd_s - cd_max * ss * ss) / cs,
+            cd_edge: 0.0,
+        };
+        branch.cd_edge = branch.viterna(a_s).1;
+        branch
+    }
+
+    fn viterna(&self, a: f64) -> (f64, f64) {
         let (s, c) = a.sin_cos();
         (
-            cd_max / 2.0 * (2.0 * a).sin() + a2 * c * c / s,
-            cd_max * s * s + b2 * c,
+            self.cd_max / 2.0 * (2.0 * a).sin() + self.a2 * c * c / s,
+            self.cd_max * s * s + self.b2 * c,
         )
-    };
-    if alpha <= PI / 2.0 {
-        viterna(alpha)
-    } else if alpha <= PI - a_s {
-        let (cl, cd) = viterna(PI - alpha);
-        (-0.7 * cl, cd)
-    } else {
-        // Near ±180° the section flies backwards: thin-airfoil-like lift returning to zero, drag to its minimum.
-        let s = (PI - alpha) / a_s;
-        let (_, cd_edge) = viterna(a_s);
-        (-0.7 * cl_s * s, cd_min + (cd_edge - cd_min) * s)
+    }
+
+    fn at(&self, alpha: f64) -> (f64, f64) {
+        if alpha <= PI / 2.0 {
+            self.viterna(alpha)
+        } else if alpha <= PI - self.a_s {
+            let (cl, cd) = self.viterna(PI - alpha);
+            (-0.7 * cl, cd)
+        } else {
+            // Near ±180° the section flies backwards: thin-airfoil-like lift returning to zero, drag to its
+            // minimum.
+            let s = (PI - alpha) / self.a_s;
+            (
+                -0.7 * self.cl_s * s,
+                self.cd_min + (self.cd_edge - self.cd_min) * s,
+            )
+        }
     }
 }
 

@@ -230,7 +230,8 @@ impl Propeller {
     }
 
     /// The element at the induced velocity where its thrust meets momentum theory, 2ρA v (V + v): Newton's
-    /// method on the element's own slope from momentum theory's guess, kept inside a bracket that it narrows
+    /// method on the element's own slope from momentum theory's guess, then on the secant through the last two
+    /// points, kept inside a bracket that it narrows
     /// (bisection, or doubling while there is no upper end yet, where a step would leave it). With derivatives,
     /// the root's follow from the implicit function theorem, the residual's slope in v by central differences
     /// (the element's own slope interpolates the tables' and is not quite the derivative of their lookup).
@@ -277,6 +278,7 @@ impl Propeller {
         let mut v = (g0 / two_rho_a + 0.25 * v_axial * v_axial).sqrt() - 0.5 * v_axial;
         let mut e = e0;
         let mut at = v;
+        let mut before: Option<(f64, f64)> = None;
         for _ in 0..200 {
             let (gv, slope, ev) = g(v);
             e = ev;
@@ -286,7 +288,14 @@ impl Propeller {
             } else {
                 hi = v;
             }
-            let newton = v - gv / slope;
+            // The element's slope interpolates the tables' and is a few per cent off the derivative of their
+            // lookup, which leaves Newton linear: the secant through the last two points is the slope of what
+            // is solved, and converges superlinearly.
+            let secant = before
+                .map(|(v0, g0)| (gv - g0) / (v - v0))
+                .filter(|s| s.is_finite() && *s < 0.0);
+            before = Some((v, gv));
+            let newton = v - gv / secant.unwrap_or(slope);
             let next = if newton > lo && newton < hi {
                 newton
             } else if hi.is_finite() {

@@ -142,6 +142,8 @@ struct DiscVelocity<T> {
     w: T,
     /// Airspeed [m/s].
     speed: T,
+    /// (sin φ, cos φ) of the shaft tilt, for the loads' way back to the earth frame.
+    tilt: (T, T),
 }
 
 impl BetRotor {
@@ -203,6 +205,7 @@ impl BetRotor {
             u: vx * co + vz * s,
             w: -vx * s + vz * co,
             speed: vx.hypot(vz),
+            tilt: (s, co),
         }
     }
 
@@ -315,7 +318,7 @@ impl BetRotor {
             flap = next;
         }
         let [thrust, forward, side, torque] = disc;
-        let (s, co) = c.shaft_tilt.sin_cos();
+        let (s, co) = d.tilt;
         // Disc frame → earth frame: shaft axis (-sin φ, cos φ), forward disc axis (cos φ, sin φ).
         let fx = -(thrust * s) + forward * co;
         let fz = thrust * co + forward * s;
