@@ -80,6 +80,18 @@ pub trait Real:
         self * (180.0 / std::f64::consts::PI)
     }
     fn is_finite(self) -> bool;
+    /// The number a function of a few inputs is computed in when its derivatives in the parameters are wanted
+    /// only at its end: derivatives in [`LOCAL_INPUTS`] local inputs (`Dual<3>`), carried to the parameters'
+    /// afterwards by [`Real::chained`] (a blade element's forces: three inputs, where the parameters are up to
+    /// eight). A plain number for a plain number.
+    type Local: Real;
+    /// The `k`-th derivative (zero for a plain number, or past the number's own).
+    fn derivative(self, k: usize) -> f64;
+    /// `value` as the `k`-th of a function's independent inputs (a plain number: `value`).
+    fn input(value: f64, k: usize) -> Self;
+    /// The number `value` whose derivatives are Σ slopes_k · inputs_k′: the chain rule through a function whose
+    /// slopes in its inputs were found otherwise (in [`Real::Local`] numbers). A plain number: `value`.
+    fn chained(value: f64, slopes: &[f64], inputs: &[Self]) -> Self;
     /// The derivatives alone, with a zero value: how a root found on the values takes its derivatives from the
     /// residual there, `root - residual.perturbation() / slope`, its value untouched.
     fn perturbation(self) -> Self {
@@ -87,8 +99,24 @@ pub trait Real:
     }
 }
 
+/// How many inputs a [`Real::Local`] number carries derivatives in.
+pub const LOCAL_INPUTS: usize = 3;
+
 impl Real for f64 {
     const DERIVATIVES: usize = 0;
+    type Local = f64;
+    #[inline(always)]
+    fn derivative(self, _: usize) -> f64 {
+        0.0
+    }
+    #[inline(always)]
+    fn input(value: f64, _: usize) -> f64 {
+        value
+    }
+    #[inline(always)]
+    fn chained(value: f64, _: &[f64], _: &[f64]) -> f64 {
+        value
+    }
     #[inline(always)]
     fn re(self) -> f64 {
         self
@@ -176,13 +204,6 @@ impl<const N: usize> From<f64> for Dual<N> {
 }
 
 impl<const N: usize> Dual<N> {
-    /// The `i`-th independent variable at `value`.
-    pub fn variable(value: f64, i: usize) -> Self {
-        let mut du = [0.0; N];
-        du[i] = 1.0;
-        Dual { re: value, du }
-    }
-
     /// f(self) given f's value and slope there: the chain rule.
     #[inline(always)]
     fn chain(self, value: f64, slope: f64) -> Self {
@@ -288,6 +309,29 @@ impl<const N: usize> SubAssign for Dual<N> {
 
 impl<const N: usize> Real for Dual<N> {
     const DERIVATIVES: usize = N;
+    type Local = Dual<LOCAL_INPUTS>;
+    #[inline(always)]
+    fn derivative(self, k: usize) -> f64 {
+        self.du.get(k).copied().unwrap_or(0.0)
+    }
+    #[inline(always)]
+    fn input(value: f64, k: usize) -> Self {
+        let mut du = [0.0; N];
+        if let Some(d) = du.get_mut(k) {
+            *d = 1.0;
+        }
+        Dual { re: value, du }
+    }
+    #[inline(always)]
+    fn chained(value: f64, slopes: &[f64], inputs: &[Self]) -> Self {
+        let mut du = [0.0; N];
+        for (&slope, x) in slopes.iter().zip(inputs) {
+            for (d, dx) in du.iter_mut().zip(&x.du) {
+                *d += slope * dx;
+            }
+        }
+        Dual { re: value, du }
+    }
     #[inline(always)]
     fn re(self) -> f64 {
         self.re
@@ -359,7 +403,7 @@ mod tests {
     #[test]
     fn dual_derivatives_agree_with_central_differences() {
         let (x, y) = (0.7, 1.3);
-        let d = f(Dual::<2>::variable(x, 0), Dual::<2>::variable(y, 1));
+        let d = f(Dual::<2>::input(x, 0), Dual::<2>::input(y, 1));
         assert_eq!(
             d.re,
             f(x, y),

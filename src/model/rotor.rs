@@ -414,13 +414,12 @@ impl BetRotor {
         v_disc: T,
         [a1, b1]: [T; 2],
         (azimuth, stations): (&[Azimuth], &[Station]),
-        mut visit: impl FnMut(usize, usize, &Element<T>),
+        mut visit: impl FnMut(usize, usize, &Element),
     ) -> Pass<T> {
         let section = self.section();
         let omega = c.omega;
         let theta = c.collective;
         let mut p = Pass::default();
-        let zero = T::from(0.0);
         let mut batch = Batch::default();
         for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
             let beta = -(a1 * c_psi) - b1 * s_psi;
@@ -435,25 +434,32 @@ impl BetRotor {
             // Sums over the span of the normal and retarding forces and their moments, and of their slopes in
             // U_P times 1, r and r²: the flap derivatives follow from these (∂U_P/∂(a₁, b₁) is linear in r).
             // The slopes are values only (`section::Section::slopes`).
-            let (mut fn_sum, mut fret_sum, mut q_sum, mut m_sum) = (zero, zero, zero, zero);
+            // The elements are computed in local numbers (derivatives in θ, U_T, U_P: `Real::Local`), and
+            // each sum's derivatives in the parameters are made once per azimuth from its slopes in the five
+            // numbers the elements' pitch and velocities come from: θ, Ω, U_T's base, U_P's base and β'.
+            let (omega_value, beta_rate_value) = (omega.re(), beta_rate.re());
+            let mut sums = [0.0; 4]; // Σ F_n w, Σ F_ret w, Σ F_ret w r, Σ F_n w r
+            // For F_n and F_ret: Σ w ∂F/∂(θ, U_T, U_P) times 1, r and r².
+            let mut local = [[[0.0; 3]; 3]; 2];
             let (mut n0, mut n1, mut n2, mut t0, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
             for (first, span) in stations.chunks(BATCH).enumerate() {
                 batch.len = span.len();
                 for (k, &(r, _, lifting)) in span.iter().enumerate() {
-                    batch.ut[k] = omega * r + ut_base;
-                    batch.up[k] = up_base + omega * r * beta_rate;
+                    batch.ut[k] = T::Local::input(omega_value * r + ut_base.re(), 1);
+                    batch.up[k] =
+                        T::Local::input(up_base.re() + omega_value * r * beta_rate_value, 2);
                     batch.lifting[k] = lifting;
                 }
-                section.forces_batch(theta, &mut batch);
+                section.forces_batch(T::Local::input(theta.re(), 0), &mut batch);
                 for (k, &(r, w, _)) in span.iter().enumerate() {
                     let (f_n, f_ret) = (batch.normal[k], batch.retarding[k]);
                     visit(
                         i,
                         first * BATCH + k,
                         &Element {
-                            alpha: batch.alpha[k],
-                            up: batch.up[k],
-                            normal_force: f_n,
+                            alpha: batch.alpha[k].re(),
+                            up: batch.up[k].re(),
+                            normal_force: f_n.re(),
                         },
                     );
                     let (wr, wn, wt) = (
@@ -461,10 +467,20 @@ impl BetRotor {
                         batch.normal_slope[k] * w,
                         batch.retarding_slope[k] * w,
                     );
-                    fn_sum += f_n * w;
-                    fret_sum += f_ret * w;
-                    q_sum += f_ret * wr;
-                    m_sum += f_n * wr;
+                    sums[0] += f_n.re() * w;
+                    sums[1] += f_ret.re() * w;
+                    sums[2] += f_ret.re() * wr;
+                    sums[3] += f_n.re() * wr;
+                    if T::DERIVATIVES > 0 {
+                        for ([plain, by_r, by_r2], f) in local.iter_mut().zip([f_n, f_ret]) {
+                            let d = [0, 1, 2].map(|q| f.derivative(q));
+                            for q in 0..3 {
+                                plain[q] += w * d[q];
+                                by_r[q] += wr * d[q];
+                                by_r2[q] += wr * r * d[q];
+                            }
+                        }
+                    }
                     n0 += wn;
                     n1 += wn * r;
                     n2 += wn * r * r;
@@ -473,8 +489,29 @@ impl BetRotor {
                     t2 += wt * r * r;
                 }
             }
+            // U_T = Ω r + U_T base and U_P = U_P base + Ω r β': the slopes of a sum weighted by r^k in (θ, Ω,
+            // U_T base, U_P base, β') from the local sums weighted by r^k and r^(k+1).
+            let sources = [theta, omega, ut_base, up_base, beta_rate];
+            let slopes = |[plain, by_r]: [[f64; 3]; 2]| {
+                [
+                    plain[0],
+                    by_r[1] + beta_rate_value * by_r[2],
+                    plain[1],
+                    plain[2],
+                    omega_value * by_r[2],
+                ]
+            };
+            let [[n_1, n_r, n_r2], [ret_1, ret_r, ret_r2]] = local;
+            let sum_slopes = [
+                slopes([n_1, n_r]),
+                slopes([ret_1, ret_r]),
+                slopes([ret_r, ret_r2]),
+                slopes([n_r, n_r2]),
+            ];
+            let [fn_sum, fret_sum, q_sum, m_sum] =
+                [0, 1, 2, 3].map(|q| T::chained(sums[q], &sum_slopes[q], &sources));
             // Σ g ∂U_P/∂(a₁, b₁) for a sum Σ g of slopes times 1 (g0) and r (g1).
-            let (dup_dbeta_value, omega_value) = (dup_dbeta.re(), omega.re());
+            let dup_dbeta_value = dup_dbeta.re();
             let along = |g0: f64, g1: f64, k: usize| {
                 dup_dbeta_value * dbeta[k] * g0 + omega_value * dbeta_rate[k] * g1
             };
@@ -548,15 +585,15 @@ impl BetRotor {
     }
 }
 
-/// One blade element during a pass.
+/// One blade element during a pass, in values.
 #[derive(Debug, Clone, Copy)]
-struct Element<T> {
+struct Element {
     /// Angle of attack [rad].
-    alpha: T,
+    alpha: f64,
     /// Velocity through the disc, down positive [m/s] (U_P).
-    up: T,
+    up: f64,
     /// Force per unit span normal to the disc, up positive [N/m].
-    normal_force: T,
+    normal_force: f64,
 }
 
 /// Sums of one pass over the disc (already multiplied by N_b / N_ψ).

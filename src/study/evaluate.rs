@@ -9,7 +9,7 @@ use super::safety::Margin;
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
-use crate::real::Dual;
+use crate::real::{Dual, Real};
 use crate::sim::{FlightSetup, Sample, Simulator, Trajectory};
 use crate::vbm::{CoupledFlow, GridReport};
 use std::sync::atomic::AtomicBool;
@@ -121,7 +121,7 @@ impl Study {
         stop: Option<&AtomicBool>,
     ) -> Result<Value> {
         let setup = self.value_setup();
-        let values = (0..N).map(|i| Dual::<N>::variable(params[i], i)).collect();
+        let values = (0..N).map(|i| Dual::<N>::input(params[i], i)).collect();
         let procedure = self.procedure_of(values);
         let simulator = Simulator {
             aircraft: &self.aircraft,
