@@ -257,18 +257,22 @@ fn the_faster_flap_solve_keeps_h_within_a_millimetre() {
         ),
     ];
     for (name, set, earlier) in cases {
-        let mut s = study(name);
-        let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
-        s.set_parameters(&overrides).unwrap();
-        let h = s
-            .objective(&s.parameter_values(), Fidelity::Bet, None)
-            .unwrap();
+        let h = bet_height(name, set);
         eprintln!(
             "{name} {set:?}: H {h:.6} m, {:+.3} mm from the earlier solver",
             1e3 * (h - earlier)
         );
         assert!((h - earlier).abs() < 1e-3, "{name}: {h} against {earlier}");
     }
+}
+
+/// H(X) of the preset `name` flown by the BET with the parameters `set` overridden.
+fn bet_height(name: &str, set: &[(&str, f64)]) -> f64 {
+    let mut s = study(name);
+    let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
+    s.set_parameters(&overrides).unwrap();
+    s.objective(&s.parameter_values(), Fidelity::Bet, None)
+        .unwrap()
 }
 
 /// The rotor's pass was made faster by computing its blade elements in batches (the same operations in the
@@ -306,12 +310,7 @@ fn the_batched_pass_keeps_h_where_it_was() {
         ),
     ];
     for (name, set, before) in cases {
-        let mut s = study(name);
-        let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
-        s.set_parameters(&overrides).unwrap();
-        let h = s
-            .objective(&s.parameter_values(), Fidelity::Bet, None)
-            .unwrap();
+        let h = bet_height(name, set);
         eprintln!(
             "{name} {set:?}: H {h:.9} m, {:+.2e} m from the element-by-element pass",
             h - before

@@ -596,3 +596,44 @@ fn carried_gradients_replace_the_differences() {
     );
     assert!(analytic.evaluations * 2 < differences.evaluations);
 }
+
+/// Along carried gradients the run ends where the curvature model predicts less for its next step than a
+/// millionth of what has been gained, without flying a line search that cannot gain: on a bowl whose values
+/// carry round-off-like noise of 1e-9 (the gradients exact), nothing is evaluated after the last iterate.
+/// Before this stop test the run ended with such a search failing, its whole budget of 8 spent.
+#[test]
+fn carried_gradients_stop_when_the_model_sees_nothing_left() {
+    let f = |x: &[f64]| -> Result<Value, String> {
+        let (a, b) = (x[0] - 1.0, x[1] + 0.5);
+        Ok(Value {
+            objective: a * a + 10.0 * b * b + a * b + noise_at(x, 1e-9),
+            margins: Vec::new(),
+            gradient: Some(vec![vec![2.0 * a + b, 20.0 * b + a]]),
+        })
+    };
+    let o = optim::optimize(
+        &f,
+        &problem(2, -2.0, 2.0),
+        &[0.0, 0.0],
+        &Settings::default(),
+        &mut |_| {},
+        &AtomicBool::new(false),
+    )
+    .expect("runs");
+    report("bowl with noise 1e-9, carried gradients", &o, None);
+    // The minimum is 0 at (1, -0.5), up to the noise.
+    let gained = o.iterations[0].value - o.value;
+    assert!(o.value < 1e-6 * gained, "f = {:e}", o.value);
+    assert!(
+        (o.x[0] - 1.0).abs() < 2e-3 && (o.x[1] + 0.5).abs() < 2e-3,
+        "{:?}",
+        o.x
+    );
+    assert_eq!(o.stop, StopReason::ObjectiveChange, "{}", o.stop.describe());
+    let last = o.iterations.last().unwrap().evaluations;
+    assert_eq!(
+        o.evaluations, last,
+        "{} evaluations, the last iterate at {last}",
+        o.evaluations
+    );
+}

@@ -191,6 +191,15 @@ fn classic_takeoff_optimum() {
         lift0.x,
         lift1.x
     );
+    // Along the flights' own gradients the run stops where its curvature model sees nothing left to gain:
+    // no flight after the last iterate (a line search failing at the optimum used to spend 8).
+    let o = &r.outcome;
+    let last = o.iterations.last().unwrap().evaluations;
+    assert_eq!(
+        o.evaluations, last,
+        "{} flights, the optimum at {last}",
+        o.evaluations
+    );
 }
 
 #[test]

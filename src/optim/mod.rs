@@ -212,7 +212,8 @@ impl Default for Settings {
 pub enum StopReason {
     /// The projected gradient is below the tolerance: a stationary point of the feasible set.
     ProjectedGradient,
-    /// The last iteration improved the objective by less than the tolerance or the noise.
+    /// The last iteration improved the objective by less than the tolerance or the noise (or, along carried
+    /// gradients, the curvature model predicts less than that for the next step).
     ObjectiveChange,
     /// No step along the quasi-Newton direction improved the objective within the line-search budget, even after
     /// restarting the curvature model and measuring the noise again: progress is limited by noise or a kink.

@@ -30,7 +30,8 @@ const PRICE_RAISES: usize = 3;
 /// left (scaled units).
 const UNMET_FRACTION: f64 = 0.1;
 const UNMET_FLOOR: f64 = 1e-12;
-/// An iteration along carried gradients that gains less than this fraction of the run's gain so far ends it.
+/// An iteration along carried gradients that gains less than this fraction of the run's gain so far ends it, and
+/// so does a curvature model that predicts less for the next step.
 const PLATEAU: f64 = 1e-6;
 /// Scaled margin within which a state constraint counts as active at the optimum (a hundredth of its scale).
 const ACTIVE_STATE: f64 = 1e-2;
@@ -255,6 +256,19 @@ impl Search<'_> {
                 .unwrap_or_else(|| first_model(&g[0], self.space.width(), self.space.is_boxed()));
             let (d, multipliers) = self.direction(&model, it, &g);
             let slope = merit::predicted_change(&it.p, &g, &d, &self.weights);
+            // Along carried gradients, once there is a curvature model, the model's own gain for the whole step
+            // is what is left to find: at the plateau there is nothing to search for (a line search there spends
+            // its whole budget failing).
+            if it.carried
+                && let Some(h) = &hessian
+            {
+                let gain = -(slope + 0.5 * d.dot(&(h * &d)));
+                let gained =
+                    merit::merit(&start, &self.weights) - merit::merit(&it.p, &self.weights);
+                if gain <= PLATEAU * gained {
+                    return Err(StopReason::ObjectiveChange);
+                }
+            }
             let accepted = if slope < 0.0 {
                 self.line_search(it, &d, slope, &model, &g)?
             } else {
