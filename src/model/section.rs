@@ -41,9 +41,10 @@ pub const BATCH: usize = 16;
 
 /// The elements of one batch, one array per quantity (the first `len` of each are the batch's). A pass over the
 /// disc computes its elements a batch at a time, each step a short loop over the batch: the steps without a
-/// branch or a table (speeds, inflow angles, forces, slopes) vectorize, and the processor overlaps the elements'
-/// long chains of dependent operations (a square root, three divisions, the arctangent's polynomial) that one
-/// element at a time left it waiting on. The numbers are those of [`Section::forces`], operation for operation.
+/// branch or a table (speeds, inflow angles, forces, slopes) vectorize, and the processor can overlap the
+/// elements' long chains of dependent operations (a square root, three divisions, the arctangent's polynomial).
+/// What that buys depends on the core (2.2× on the rotor loads of one EPYC, nothing measurable on a Zen 4: the
+/// README's speed section). The numbers are those of [`Section::forces`], operation for operation.
 #[derive(Debug, Clone, Copy)]
 pub struct Batch<T> {
     pub len: usize,

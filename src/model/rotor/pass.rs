@@ -1,0 +1,186 @@
+//! One pass over the disc: every blade element's velocities, angle of attack and forces from the section
+//! (in batches along the span), summed over azimuth and radius into the hub loads and the first-harmonic flap
+//! moment, with their slopes in the flap harmonics for the flap solve's Newton step. In dual numbers the elements
+//! are computed in local numbers and each azimuth's sums carried to the parameters once.
+
+use super::{Azimuth, BetRotor, DiscVelocity, RotorCondition, Station};
+use crate::model::section::{BATCH, Batch};
+use crate::real::Real;
+
+impl BetRotor {
+    /// One integration pass over the disc at given flap harmonics.
+    pub(super) fn pass<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        flap: [T; 2],
+    ) -> Pass<T> {
+        self.pass_over(
+            c,
+            d,
+            v_disc,
+            flap,
+            (&self.azimuth, &self.stations),
+            |_, _, _| {},
+        )
+    }
+
+    /// A pass over the given azimuth (sin ψ, cos ψ) and radial (r, weight, lifting) stations; `visit` sees every
+    /// element as (azimuth index, station index, element).
+    pub(super) fn pass_over<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        [a1, b1]: [T; 2],
+        (azimuth, stations): (&[Azimuth], &[Station]),
+        mut visit: impl FnMut(usize, usize, &Element),
+    ) -> Pass<T> {
+        let section = self.section();
+        let omega = c.omega;
+        let theta = c.collective;
+        let mut p = Pass::default();
+        let mut batch = Batch::default();
+        for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
+            let beta = -(a1 * c_psi) - b1 * s_psi;
+            let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
+            let (s_b, c_b) = beta.sin_cos();
+            let up_base = (d.w + v_disc) * c_b + d.u * s_b * c_psi;
+            let ut_base = d.u * s_psi;
+            // ∂U_P/∂β, then ∂U_P/∂(a₁, b₁) = ∂U_P/∂β ∂β/∂(a₁, b₁) + r Ω ∂β'/∂(a₁, b₁).
+            let dup_dbeta = -(d.w + v_disc) * s_b + d.u * c_b * c_psi;
+            let dbeta = [-c_psi, -s_psi];
+            let dbeta_rate = [s_psi, -c_psi];
+            // Sums over the span of the normal and retarding forces and their moments, and of their slopes in
+            // U_P times 1, r and r²: the flap derivatives follow from these (∂U_P/∂(a₁, b₁) is linear in r).
+            // The slopes are values only (`section::Section::slopes`).
+            // The elements are computed in local numbers (derivatives in θ, U_T, U_P: `Real::Local`), and
+            // each sum's derivatives in the parameters are made once per azimuth from its slopes in the five
+            // numbers the elements' pitch and velocities come from: θ, Ω, U_T's base, U_P's base and β'.
+            let (omega_value, beta_rate_value) = (omega.re(), beta_rate.re());
+            let mut sums = [0.0; 4]; // Σ F_n w, Σ F_ret w, Σ F_ret w r, Σ F_n w r
+            // For F_n and F_ret: Σ w ∂F/∂(θ, U_T, U_P) times 1, r and r².
+            let mut local = [[[0.0; 3]; 3]; 2];
+            let (mut n0, mut n1, mut n2, mut t0, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for (first, span) in stations.chunks(BATCH).enumerate() {
+                batch.len = span.len();
+                for (k, &(r, _, lifting)) in span.iter().enumerate() {
+                    batch.ut[k] = T::Local::input(omega_value * r + ut_base.re(), 1);
+                    batch.up[k] =
+                        T::Local::input(up_base.re() + omega_value * r * beta_rate_value, 2);
+                    batch.lifting[k] = lifting;
+                }
+                section.forces_batch(T::Local::input(theta.re(), 0), &mut batch);
+                for (k, &(r, w, _)) in span.iter().enumerate() {
+                    let (f_n, f_ret) = (batch.normal[k], batch.retarding[k]);
+                    visit(
+                        i,
+                        first * BATCH + k,
+                        &Element {
+                            alpha: batch.alpha[k].re(),
+                            up: batch.up[k].re(),
+                            normal_force: f_n.re(),
+                        },
+                    );
+                    let (wr, wn, wt) = (
+                        w * r,
+                        batch.normal_slope[k] * w,
+                        batch.retarding_slope[k] * w,
+                    );
+                    sums[0] += f_n.re() * w;
+                    sums[1] += f_ret.re() * w;
+                    sums[2] += f_ret.re() * wr;
+                    sums[3] += f_n.re() * wr;
+                    if T::DERIVATIVES > 0 {
+                        for ([plain, by_r, by_r2], f) in local.iter_mut().zip([f_n, f_ret]) {
+                            let d = [0, 1, 2].map(|q| f.derivative(q));
+                            for q in 0..3 {
+                                plain[q] += w * d[q];
+                                by_r[q] += wr * d[q];
+                                by_r2[q] += wr * r * d[q];
+                            }
+                        }
+                    }
+                    n0 += wn;
+                    n1 += wn * r;
+                    n2 += wn * r * r;
+                    t0 += wt;
+                    t1 += wt * r;
+                    t2 += wt * r * r;
+                }
+            }
+            // U_T = Ω r + U_T base and U_P = U_P base + Ω r β': the slopes of a sum weighted by r^k in (θ, Ω,
+            // U_T base, U_P base, β') from the local sums weighted by r^k and r^(k+1).
+            let sources = [theta, omega, ut_base, up_base, beta_rate];
+            let slopes = |[plain, by_r]: [[f64; 3]; 2]| {
+                [
+                    plain[0],
+                    by_r[1] + beta_rate_value * by_r[2],
+                    plain[1],
+                    plain[2],
+                    omega_value * by_r[2],
+                ]
+            };
+            let [[n_1, n_r, n_r2], [ret_1, ret_r, ret_r2]] = local;
+            let sum_slopes = [
+                slopes([n_1, n_r]),
+                slopes([ret_1, ret_r]),
+                slopes([ret_r, ret_r2]),
+                slopes([n_r, n_r2]),
+            ];
+            let [fn_sum, fret_sum, q_sum, m_sum] =
+                [0, 1, 2, 3].map(|q| T::chained(sums[q], &sum_slopes[q], &sources));
+            // Σ g ∂U_P/∂(a₁, b₁) for a sum Σ g of slopes times 1 (g0) and r (g1).
+            let dup_dbeta_value = dup_dbeta.re();
+            let along = |g0: f64, g1: f64, k: usize| {
+                dup_dbeta_value * dbeta[k] * g0 + omega_value * dbeta_rate[k] * g1
+            };
+            let fn_d = [along(n0, n1, 0), along(n0, n1, 1)];
+            let fret_d = [along(t0, t1, 0), along(t0, t1, 1)];
+            let q_d = [along(t1, t2, 0), along(t1, t2, 1)];
+            let m_d = [along(n1, n2, 0), along(n1, n2, 1)];
+            p.loads[0] += fn_sum * c_b;
+            p.loads[1] += fn_sum * s_b * c_psi - fret_sum * s_psi;
+            p.loads[2] += fn_sum * s_b * s_psi + fret_sum * c_psi;
+            p.loads[3] -= q_sum * c_b;
+            p.flap_moment[0] += m_sum * c_psi;
+            p.flap_moment[1] += m_sum * s_psi;
+            let (s_b, c_b, fn_sum, q_sum) = (s_b.re(), c_b.re(), fn_sum.re(), q_sum.re());
+            for k in 0..2 {
+                // d(cos β) = -sin β dβ, d(sin β) = cos β dβ.
+                let (dc_b, ds_b) = (-(s_b * dbeta[k]), c_b * dbeta[k]);
+                p.slopes[0][k] += fn_d[k] * c_b + fn_sum * dc_b;
+                p.slopes[1][k] += (fn_d[k] * s_b + fn_sum * ds_b) * c_psi - fret_d[k] * s_psi;
+                p.slopes[2][k] += (fn_d[k] * s_b + fn_sum * ds_b) * s_psi + fret_d[k] * c_psi;
+                p.slopes[3][k] -= q_d[k] * c_b + q_sum * dc_b;
+                p.jacobian[0][k] += m_d[k] * c_psi;
+                p.jacobian[1][k] += m_d[k] * s_psi;
+            }
+        }
+        p
+    }
+}
+
+/// One blade element during a pass, in values.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Element {
+    /// Angle of attack [rad].
+    pub(super) alpha: f64,
+    /// Velocity through the disc, down positive [m/s] (U_P).
+    pub(super) up: f64,
+    /// Force per unit span normal to the disc, up positive [N/m].
+    pub(super) normal_force: f64,
+}
+
+/// Sums of one pass over the disc (already multiplied by N_b / N_ψ).
+#[derive(Debug, Default)]
+pub(super) struct Pass<T> {
+    /// Thrust, forward force (in the disc plane), side force and aerodynamic torque, in the disc frame.
+    pub(super) loads: [T; 4],
+    /// Their derivatives in (a₁, b₁).
+    pub(super) slopes: [[f64; 2]; 4],
+    /// First-harmonic flap moment (cos ψ, sin ψ components), and its Jacobian in (a₁, b₁).
+    pub(super) flap_moment: [T; 2],
+    pub(super) jacobian: [[f64; 2]; 2],
+}
