@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
 """This flow solver against OpenFOAM's pisoFoam on the same takeoff box, in one run on one machine.
 
-The box of `cargo bench --bench flow` ("flow step"): cells of 0.5 m, the wind of 20 m/s entering at x = 0 and
-leaving at the far end (zero pressure), the ground a no-slip wall moving at the wind's speed, slip sides and top,
-the Smagorinsky LES (C_s = 0.17; OpenFOAM's Ck 0.094, Ce 1.048), the same initial field. Both run at Courant 0.8
-(OpenFOAM's fixed step 0.02 s, this solver's criterion bench at half its stable step).
+The boxes of `cargo bench --bench flow` ("flow step"): equal cells of 0.5 m, and the classic preset's stretched
+rotor box (fine cubes about the disc, growing by up to 1.2 outside; the faces from `examples/rotor_box.rs`, so that
+OpenFOAM gets the very mesh: blockMesh makes the topology, the points are then moved onto these faces). The wind of
+20 m/s enters at the low-x end and leaves at the far end (zero pressure), the ground a no-slip wall moving at the
+wind's speed, slip sides and top, the Smagorinsky LES (C_s = 0.17; OpenFOAM's Ck 0.094, Ce 1.048), the same
+initial field. Both run at Courant 0.8 on the wind and the smallest cell (OpenFOAM's fixed step, this solver's
+criterion bench at half its stable step).
 
 Per step, this solver: three Runge-Kutta stages (Wray's RK3), each a central-difference momentum update and an
 exact projection (a direct pressure solve to round-off). pisoFoam: one implicit Euler momentum predictor
@@ -14,7 +17,7 @@ to 1e-6): a first-order step with an iterative projection, against a third-order
 It installs Debian's `openfoam` if pisoFoam is missing (apt, as root), runs pisoFoam serial and on 2 MPI ranks
 and this solver's bench on 2 threads, and prints cell updates per second and the ratio.
 
-    python3 scripts/openfoam_compare.py [--grids 64x32x32,128x64x64] [--steps 25] [--work DIR]
+    python3 scripts/openfoam_compare.py [--grids 64x32x32,128x64x64] [--rotor-box 16,24] [--steps 25] [--work DIR]
 """
 import argparse
 import json
@@ -29,7 +32,6 @@ import tempfile
 REPO = pathlib.Path(__file__).resolve().parent.parent
 H = 0.5
 WIND = 20.0
-DT = 0.8 * H / WIND
 
 HEADER = """FoamFile
 {{
@@ -46,9 +48,34 @@ def foam(path, cls, obj, body):
     path.write_text(HEADER.format(cls=cls, obj=obj) + body)
 
 
-def case(root, n, steps):
-    nx, ny, nz = n
-    lx, ly, lz = nx * H, ny * H, nz * H
+class Box:
+    """A box of the bench: its name there and its faces in each direction [m], starting at 0."""
+
+    def __init__(self, name, faces):
+        self.name = name
+        self.faces = [[f - line[0] for f in line] for line in faces]
+        self.n = tuple(len(line) - 1 for line in self.faces)
+        self.cells = self.n[0] * self.n[1] * self.n[2]
+        self.dt = 0.8 * min(b - a for line in self.faces for a, b in zip(line, line[1:])) / WIND
+
+    @staticmethod
+    def uniform(n):
+        return Box(f"{'x'.join(map(str, n))} cells", [[i * H for i in range(m + 1)] for m in n])
+
+    @staticmethod
+    def rotor(cells):
+        out = subprocess.run(["cargo", "run", "--release", "--quiet", "--example", "rotor_box", "--", str(cells)],
+                             cwd=REPO, check=True, capture_output=True, text=True).stdout
+        faces = json.loads(out)
+        return Box(f"rotor box, {cells} cells per radius", [faces[d] for d in "xyz"])
+
+    def label(self):
+        return "x".join(map(str, self.n)) + (" stretched" if self.name.startswith("rotor") else "")
+
+
+def case(root, box, steps):
+    nx, ny, nz = box.n
+    lx, ly, lz = (line[-1] for line in box.faces)
     foam(root / "system/blockMeshDict", "dictionary", "blockMeshDict", f"""
 convertToMeters 1;
 vertices ( (0 0 0) ({lx} 0 0) ({lx} {ly} 0) (0 {ly} 0) (0 0 {lz}) ({lx} 0 {lz}) ({lx} {ly} {lz}) (0 {ly} {lz}) );
@@ -67,12 +94,12 @@ application pisoFoam;
 startFrom startTime;
 startTime 0;
 stopAt endTime;
-endTime {steps * DT};
-deltaT {DT};
+endTime {steps * box.dt};
+deltaT {box.dt};
 writeControl timeStep;
 writeInterval {10 * steps};
 purgeWrite 0;
-writeFormat binary;
+writeFormat ascii;
 runTimeModifiable false;
 """)
     foam(root / "system/fvSchemes", "dictionary", "fvSchemes", """
@@ -119,14 +146,12 @@ LES
 }
 """)
     # The bench's initial field, at the cell centres (blockMesh numbers x fastest, then y, then z).
+    centres = [[0.5 * (a + b) for a, b in zip(line, line[1:])] for line in box.faces]
     values = []
-    for k in range(nz):
-        z = (k + 0.5) * H
-        for j in range(ny):
-            y = (j + 0.5) * H
+    for z in centres[2]:
+        for y in centres[1]:
             row_u = WIND + math.sin(0.7 * y) * math.cos(0.3 * z)
-            for i in range(nx):
-                x = (i + 0.5) * H
+            for x in centres[0]:
                 values.append(f"({row_u:.6f} 0 {math.sin(0.5 * x):.6f})")
     internal = f"nonuniform List<vector>\n{len(values)}\n(\n" + "\n".join(values) + "\n)"
     foam(root / "0/U", "volVectorField", "U", f"""
@@ -188,11 +213,34 @@ def run(cmd, cwd, env=None):
     return out.stdout
 
 
-def openfoam(n, steps, work):
-    root = work / f"foam_{'x'.join(map(str, n))}"
+def move_points(root, box):
+    """Moves blockMesh's points (one hex block of equal cells, numbered x fastest, then y, then z) onto the box's
+    faces, after checking that they are numbered so."""
+    path = root / "constant/polyMesh/points"
+    head, body = path.read_text().split("\n(\n", 1)
+    count = int(head.split()[-1])
+    nx, ny, nz = (m + 1 for m in box.n)
+    if count != nx * ny * nz:
+        raise SystemExit(f"blockMesh made {count} points, not {nx * ny * nz}")
+    old = re.findall(r"\(([^()]+)\)", body)[:count]
+    lengths = [line[-1] for line in box.faces]
+    for idx in range(0, count, max(1, count // 97)):
+        at = [float(v) for v in old[idx].split()]
+        ijk = (idx % nx, (idx // nx) % ny, idx // (nx * ny))
+        if any(abs(a - i / m * l) > 1e-6 * l for a, i, m, l in zip(at, ijk, box.n, lengths)):
+            raise SystemExit(f"blockMesh's point {idx} is at {at}, not where x-fastest numbering puts it")
+    fx, fy, fz = box.faces
+    points = "\n".join(f"({x!r} {y!r} {z!r})" for z in fz for y in fy for x in fx)
+    path.write_text(head + "\n(\n" + points + "\n)\n")
+
+
+def openfoam(box, steps, work):
+    root = work / f"foam_{box.label().replace(' ', '_')}"
     shutil.rmtree(root, ignore_errors=True)
-    case(root, n, steps)
+    case(root, box, steps)
     run(["blockMesh"], root)
+    move_points(root, box)
+    run(["checkMesh"], root)
     serial = seconds_per_step(run(["pisoFoam"], root), 5)
     run(["decomposePar", "-force"], root)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -201,44 +249,45 @@ def openfoam(n, steps, work):
     return serial, parallel
 
 
-def this_solver(grids):
-    names = "|".join(f"flow step/{'x'.join(map(str, n))} cells" for n in grids)
+def this_solver(boxes):
+    names = "|".join(re.escape(f"flow step/{box.name}") for box in boxes)
     run(["cargo", "bench", "--bench", "flow", "--", f"^({names})$"], REPO,
         dict(os.environ, RAYON_NUM_THREADS="2"))
     out = {}
-    for n in grids:
-        tag = "x".join(map(str, n))
-        est = REPO / "target/criterion" / "flow step" / f"{tag} cells" / "new" / "estimates.json"
-        out[tuple(n)] = json.loads(est.read_text())["mean"]["point_estimate"] * 1e-9
+    for box in boxes:
+        est = REPO / "target/criterion" / "flow step" / box.name / "new" / "estimates.json"
+        out[box.name] = json.loads(est.read_text())["mean"]["point_estimate"] * 1e-9
     return out
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--grids", default="64x32x32,128x64x64")
+    p.add_argument("--grids", default="64x32x32,128x64x64", help="uniform boxes (none: '')")
+    p.add_argument("--rotor-box", default="16,24", help="the rotor box at these cells per radius (none: '')")
     p.add_argument("--steps", type=int, default=25)
     p.add_argument("--work", type=pathlib.Path)
     a = p.parse_args()
-    grids = [tuple(int(v) for v in g.split("x")) for g in a.grids.split(",")]
     if shutil.which("pisoFoam") is None:
         subprocess.run(["apt-get", "update"], check=True)
         subprocess.run(["apt-get", "install", "-y", "--no-install-recommends", "openfoam"], check=True,
                        env=dict(os.environ, DEBIAN_FRONTEND="noninteractive"))
+    boxes = [Box.uniform(tuple(int(v) for v in g.split("x"))) for g in a.grids.split(",") if g]
+    boxes += [Box.rotor(int(n)) for n in a.rotor_box.split(",") if n]
     work = a.work or pathlib.Path(tempfile.mkdtemp(prefix="openfoam-compare-"))
     work.mkdir(parents=True, exist_ok=True)
-    ours = this_solver(grids)
-    print(f"{'grid':>12} | {'pisoFoam 1 rank':>16} | {'pisoFoam 2 ranks':>16} | {'gyrolab 2 threads':>17} | ratio (2 cores)")
+    ours = this_solver(boxes)
+    print(f"{'grid':>19} | {'cells':>7} | {'pisoFoam 1 rank':>16} | {'pisoFoam 2 ranks':>16} | "
+          f"{'gyrolab 2 threads':>17} | ratio (2 cores)")
     rows = []
-    for n in grids:
-        cells = n[0] * n[1] * n[2]
-        serial, parallel = openfoam(n, a.steps, work)
-        mine = ours[n]
+    for box in boxes:
+        serial, parallel = openfoam(box, a.steps, work)
+        mine = ours[box.name]
         ratio = parallel / mine
-        rows.append(dict(grid=n, cells=cells, pisofoam_serial_s=serial, pisofoam_2_ranks_s=parallel,
-                         gyrolab_2_threads_s=mine, ratio=ratio))
-        m = lambda s: f"{cells / s / 1e6:.2f} M/s"
-        print(f"{'x'.join(map(str, n)):>12} | {m(serial):>16} | {m(parallel):>16} | {m(mine):>17} | {ratio:.1f}x",
-              flush=True)
+        rows.append(dict(grid=box.label(), cells=box.cells, dt_s=box.dt, pisofoam_serial_s=serial,
+                         pisofoam_2_ranks_s=parallel, gyrolab_2_threads_s=mine, ratio=ratio))
+        m = lambda s: f"{box.cells / s / 1e6:.2f} M/s"
+        print(f"{box.label():>19} | {box.cells:>7} | {m(serial):>16} | {m(parallel):>16} | {m(mine):>17} | "
+              f"{ratio:.1f}x", flush=True)
     (work / "openfoam_compare.json").write_text(json.dumps(rows, indent=2))
     print(f"cell updates per second (cells / wall time of a step); the details in {work}/openfoam_compare.json")
 

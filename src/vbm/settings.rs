@@ -68,6 +68,22 @@ impl Default for FlowSettings {
     }
 }
 
+impl FlowSettings {
+    /// The same box refined as a whole to `cells_per_radius` in the fine band: every cell split alike (the growth
+    /// rate's r-th root, r times the coarsest cells, for r the ratio of fine cells), the box, the band and the
+    /// disc fixed in radii. A systematic refinement, as a grid study needs (and `scripts/grid_convergence.py`
+    /// writes into its presets).
+    pub fn refined(&self, cells_per_radius: usize) -> FlowSettings {
+        let r = cells_per_radius as f64 / self.cells_per_radius as f64;
+        FlowSettings {
+            cells_per_radius,
+            stretch: self.stretch.powf(1.0 / r),
+            coarse_cells_per_radius: self.coarse_cells_per_radius * r,
+            ..*self
+        }
+    }
+}
+
 impl Bounded for FlowSettings {
     fn bounds(&self) -> Vec<Bound> {
         let radii = |key: &str, v: f64| Bound::new(key, v, 1.0, 50.0, "rotor radii");
@@ -102,5 +118,40 @@ impl Bounded for FlowSettings {
             Bound::new("courant", self.courant, 0.05, 1.5, ""),
             Bound::new("spin_up_s", self.spin_up_s, 0.0, 60.0, "s"),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::FlowSettings;
+    use crate::vbm::rotor_box::Sizing;
+
+    /// Refined by 2, the default box is the same box with every cell halved: the fine cells, the coarsest cells
+    /// and the extents in each direction.
+    #[test]
+    fn the_refined_box_splits_every_cell_alike() {
+        let radius = 4.3;
+        let base = FlowSettings::default();
+        let fine = base.refined(2 * base.cells_per_radius);
+        let box_of = |s: &FlowSettings| {
+            Sizing::new(s, radius)
+                .and_then(|sizing| sizing.grid(-s.below_radii * radius, s.above_radii * radius))
+                .unwrap()
+        };
+        let (a, b) = (box_of(&base), box_of(&fine));
+        for d in 0..3 {
+            let (la, lb) = (a.line(d), b.line(d));
+            let largest = |w: &[f64]| w.iter().cloned().fold(0.0, f64::max);
+            assert!((lb.smallest() / la.smallest() - 0.5).abs() < 1e-9);
+            assert!((largest(lb.widths()) / largest(la.widths()) - 0.5).abs() < 0.05);
+            assert!(
+                (lb.length() / la.length() - 1.0).abs() < 0.02,
+                "direction {d}"
+            );
+        }
+        let back = fine.refined(base.cells_per_radius);
+        assert!((back.stretch - base.stretch).abs() < 1e-12);
+        assert!((back.coarse_cells_per_radius - base.coarse_cells_per_radius).abs() < 1e-12);
+        assert_eq!(back.cells_per_radius, base.cells_per_radius);
     }
 }
