@@ -15,13 +15,18 @@ radius in the fine band, growing by 1.2 outside it up to half a radius) is scale
 radius in the band, a growth of 1.2^(1/r) and the coarsest cells 1 / (2 r) radii. The box, the band and the disc's
 thickness are fixed in radii, and the time step follows the cells (a fixed Courant number).
 
-    python3 scripts/grid_convergence.py BINARY OUT [--grids 9,12,16,21] [--figure PNG]
-    python3 scripts/grid_convergence.py --report OUT/grid_convergence.json [--figure PNG]
+    python3 scripts/grid_convergence.py BINARY OUT [--grids 9,12,16,21] [--cases classic,jump,rotor,parts]
+        [--figure PNG] [--histories PNG]
+    python3 scripts/grid_convergence.py --report OUT/grid_convergence.json [--figure PNG] [--histories PNG]
 
 OUT gets one folder per flight (on the default grid with its flow at the preset's field times, for
 scripts/plot_multi_fidelity.py --flights), rotor_N.json per grid and grid_convergence.json with every value;
 what OUT already holds is read rather than run again, so that a grid can be added to a study. --report prints
-the tables (and draws the figure) again from grid_convergence.json without flying.
+the tables (and draws the figure) again from grid_convergence.json without flying. --cases parts takes the classic
+start apart: flown without the propeller's slipstream and with the rotor alone in the flow (the differences are
+the slipstream's and the airframe's shares), and the rotor held on each grid at four instants of the default
+grid's flight (the loads the flight integrates). --histories draws where the grids part: the classic start's
+flight path, rotor speed and thrust on every grid OUT holds, and their differences from the finest.
 """
 import argparse
 import json
@@ -44,18 +49,18 @@ FORMAL_ORDER, MIN_ORDER = 2.0, 0.5
 DEFAULT_CELLS, DEFAULT_STRETCH, DEFAULT_COARSE = 16, 1.2, 2.0
 
 
-def preset_on_grid(preset, cells, out):
+def preset_on_grid(preset, cells, out, extra="", tag=""):
     """A copy of `preset` with its aircraft path made absolute and a [flow] table of the default grid scaled to
-    `cells` per radius."""
+    `cells` per radius (with `extra` lines in it, the file named with `tag`)."""
     text = preset.read_text()
     if re.search(r"^\[flow\]", text, re.M):
         raise SystemExit(f"{preset} has its own [flow] table")
     text = re.sub(r'^aircraft = "(.*)"', lambda m: f'aircraft = "{(preset.parent / m.group(1)).resolve()}"',
                   text, count=1, flags=re.M)
-    path = out / f"{preset.stem}_{cells}.toml"
+    path = out / f"{preset.stem}{tag}_{cells}.toml"
     r = cells / DEFAULT_CELLS
     path.write_text(text + f"\n[flow]\ncells_per_radius = {cells}\nstretch = {DEFAULT_STRETCH ** (1 / r)!r}\n"
-                    f"coarse_cells_per_radius = {DEFAULT_COARSE * r!r}\n")
+                    f"coarse_cells_per_radius = {DEFAULT_COARSE * r!r}\n{extra}")
     return path
 
 
@@ -109,6 +114,65 @@ def autorotation_rpm(binary, preset, fidelity, guess=None):
     return a - qa * (b - a) / (qb - qa)
 
 
+# The instants of the default grid's classic start at which --parts holds the rotor: accelerating on the ground
+# (t = 4, 8, 11 s) and climbing (14 s).
+HELD_TIMES = (4.0, 8.0, 11.0, 14.0)
+
+
+def parts(binary, cells, out, quantities, bet):
+    """The classic start taken apart. Flown with the propeller's slipstream out of the flow (the airframe still
+    in it), and with the rotor alone: the differences are the slipstream's and the airframe's shares of H(X).
+    And the rotor held on each grid at the default grid's classic start at HELD_TIMES (its rotor speed, airspeed,
+    tilt, collective and hub height then, the climb rate not held): the flow's rotor loads along the takeoff,
+    which the flight integrates."""
+    import csv
+    import tomllib
+
+    classic = PRESETS["classic"]
+    full = "classic H(X), start"
+    if full not in quantities:
+        bet[full] = bet_optimum(binary, classic, out / "classic_bet_optimum")[1][0]
+        quantities[full] = [flight(binary, preset_on_grid(classic, n, out), {}, out / f"classic_start_{n}",
+                                   fields=n == DEFAULT_CELLS) for n in cells]
+    variants = {}
+    for label, extra in (("no slipstream", "propeller = false\n"),
+                         ("rotor alone", "fuselage = false\npropeller = false\n")):
+        key, tag = f"{full}, {label}", "_" + label.replace(" ", "_")
+        quantities[key], bet[key] = [], bet[full]
+        for n in cells:
+            grid_preset = preset_on_grid(classic, n, out, extra, tag)
+            quantities[key].append(flight(binary, grid_preset, {}, out / f"classic_start{tag}_{n}"))
+            print(f"{key}, {n} cells/R: {quantities[key][-1]:.4f} m", flush=True)
+        variants[label] = quantities[key]
+    for share, (a, b) in {"the slipstream's share": (quantities[full], variants["no slipstream"]),
+                          "the airframe's share": (variants["no slipstream"], variants["rotor alone"])}.items():
+        quantities[f"{full}: {share}"] = [x - y for x, y in zip(a, b)]
+        bet[f"{full}: {share}"] = None
+    with open(out / f"classic_start_{DEFAULT_CELLS}" / "trajectory.csv") as f:
+        rows = list(csv.DictReader(f))
+    preset = tomllib.loads(classic.read_text())
+    aircraft = tomllib.loads((classic.parent / preset["aircraft"]).read_text())
+    hub = aircraft["rotor"]["hub_height_m"]
+    for t in HELD_TIMES:
+        row = min(rows, key=lambda r: abs(float(r["t_s"]) - t))
+        condition = dict(rpm=row["rotor_rpm"], collective=row["theta0_deg"], shaft=row["phi_r_deg"],
+                         airspeed=row["airspeed_mps"], height=f"{hub + float(row['z_m']):.4f}")
+        label = (f"held at t = {t:g} s ({float(row['rotor_rpm']):.0f} rpm, {float(row['airspeed_mps']):.1f} m/s, "
+                 f"{float(condition['height']):.2f} m)")
+        reference = rotor(binary, classic, "bet", **condition)
+        for load, unit in (("thrust", "N"), ("torque", "N m")):
+            bet[f"{label} {load} [{unit}]"] = reference[f"{load}_n" if load == "thrust" else "torque_nm"]
+            quantities[f"{label} {load} [{unit}]"] = []
+        for n in cells:
+            saved = out / f"held_{t:g}_{n}.json"
+            if not saved.exists():
+                saved.write_text(json.dumps(rotor(binary, preset_on_grid(classic, n, out), "cfd", **condition)))
+            loads = json.loads(saved.read_text())
+            quantities[f"{label} thrust [N]"].append(loads["thrust_n"])
+            quantities[f"{label} torque [N m]"].append(loads["torque_nm"])
+            print(f"{label}, {n} cells/R: {loads['thrust_n']:.1f} N, {loads['torque_nm']:.2f} N m", flush=True)
+
+
 def gci(values, cells):
     """Roache's GCI on the three finest grids (values and cells per radius, coarse to fine)."""
     (f3, f2, f1), (n3, n2, n1) = values[-3:], cells[-3:]
@@ -145,7 +209,11 @@ def main():
     p.add_argument("binary", type=pathlib.Path, nargs="?")
     p.add_argument("out", type=pathlib.Path, nargs="?")
     p.add_argument("--grids", default="9,12,16", help="cells per rotor radius, coarse to fine")
+    p.add_argument("--cases", default="classic,jump,rotor",
+                   help="which of classic, jump (their takeoffs), rotor (hover, autorotation) and parts (the "
+                        "classic start with the rotor alone, and the rotor held along it)")
     p.add_argument("--figure", type=pathlib.Path)
+    p.add_argument("--histories", type=pathlib.Path, help="the classic start's histories on each grid, as PNG")
     p.add_argument("--report", type=pathlib.Path, help="a grid_convergence.json to report again")
     a = p.parse_args()
     if a.report:
@@ -153,6 +221,8 @@ def main():
         cells = saved["cells_per_radius"]
         values = {k: q["values"] for k, q in saved["quantities"].items()}
         report(cells, saved["bet"], values, a.report, a.figure)
+        if a.histories:
+            plot_histories(a.report.parent, a.histories)
         return
     if a.binary is None or a.out is None:
         p.error("BINARY and OUT, or --report")
@@ -160,29 +230,51 @@ def main():
     cells = [int(c) for c in a.grids.split(",")]
     if len(cells) < 3 or any(f / c < 1.3 for c, f in zip(cells, cells[1:])):
         raise SystemExit("three or more grids, each at least 1.3 times finer than the one before")
+    cases = a.cases.split(",")
+    unknown = set(cases) - {"classic", "jump", "rotor", "parts"}
+    if unknown:
+        raise SystemExit(f"unknown cases {sorted(unknown)}")
+    if "parts" in cases and DEFAULT_CELLS not in cells:
+        raise SystemExit(f"parts holds the rotor along the classic start on the default grid: give {DEFAULT_CELLS}")
     a.out.mkdir(parents=True, exist_ok=True)
     quantities, bet = {}, {}
     for name, preset in PRESETS.items():
-        optimum, heights = bet_optimum(binary, preset, a.out / f"{name}_bet_optimum")
-        for (label, params), height in zip([("start", {}), ("BET optimum", optimum)], heights):
-            key = f"{name} H(X), {label}"
-            quantities[key] = []
-            bet[key] = height
-            for n in cells:
-                grid_preset = preset_on_grid(preset, n, a.out)
-                tag = "start" if label == "start" else "optimum"
-                h = flight(binary, grid_preset, params, a.out / f"{name}_{tag}_{n}", fields=n == DEFAULT_CELLS)
-                quantities[key].append(h)
-                print(f"{key}, {n} cells/R: {h:.4f} m", flush=True)
+        if name in cases:
+            takeoffs(binary, name, preset, cells, a.out, quantities, bet)
+    if "rotor" in cases:
+        rotor_cases(binary, cells, a.out, quantities, bet)
+    if "parts" in cases:
+        parts(binary, cells, a.out, quantities, bet)
+    report(cells, bet, quantities, a.out / "grid_convergence.json", a.figure)
+    if a.histories:
+        plot_histories(a.out, a.histories)
+
+
+def takeoffs(binary, name, preset, cells, out, quantities, bet):
+    """H(X) of the preset's start procedure and of its BET optimum on each grid."""
+    optimum, heights = bet_optimum(binary, preset, out / f"{name}_bet_optimum")
+    for (label, params), height in zip([("start", {}), ("BET optimum", optimum)], heights):
+        key = f"{name} H(X), {label}"
+        quantities[key] = []
+        bet[key] = height
+        for n in cells:
+            grid_preset = preset_on_grid(preset, n, out)
+            tag = "start" if label == "start" else "optimum"
+            h = flight(binary, grid_preset, params, out / f"{name}_{tag}_{n}", fields=n == DEFAULT_CELLS)
+            quantities[key].append(h)
+            print(f"{key}, {n} cells/R: {h:.4f} m", flush=True)
+
+
+def rotor_cases(binary, cells, out, quantities, bet):
+    """The hover thrust and the autorotation speed on each grid, and the BET's."""
     classic = PRESETS["classic"]
-    bet_hover = rotor(binary, classic, "bet", **HOVER)["thrust_n"]
-    bet_auto = autorotation_rpm(binary, classic, "bet")
     quantities["hover thrust [N]"] = []
     quantities["autorotation rotor speed [rpm]"] = []
+    bet_auto = autorotation_rpm(binary, classic, "bet")
     for n in cells:
-        saved = a.out / f"rotor_{n}.json"
+        saved = out / f"rotor_{n}.json"
         if not saved.exists():
-            grid_preset = preset_on_grid(classic, n, a.out)
+            grid_preset = preset_on_grid(classic, n, out)
             thrust = rotor(binary, grid_preset, "cfd", **HOVER)["thrust_n"]
             rpm = autorotation_rpm(binary, grid_preset, "cfd", bet_auto)
             saved.write_text(json.dumps({"hover_thrust_n": thrust, "autorotation_rpm": rpm}))
@@ -191,8 +283,8 @@ def main():
         quantities["hover thrust [N]"].append(thrust)
         quantities["autorotation rotor speed [rpm]"].append(rpm)
         print(f"rotor, {n} cells/R: hover thrust {thrust:.1f} N, autorotation {rpm:.2f} rpm", flush=True)
-    bet.update({"hover thrust [N]": bet_hover, "autorotation rotor speed [rpm]": bet_auto})
-    report(cells, bet, quantities, a.out / "grid_convergence.json", a.figure)
+    bet["hover thrust [N]"] = rotor(binary, classic, "bet", **HOVER)["thrust_n"]
+    bet["autorotation rotor speed [rpm]"] = bet_auto
 
 
 def report(cells, bet, quantities, path, figure):
@@ -215,7 +307,9 @@ def report(cells, bet, quantities, path, figure):
     print("| quantity | " + " | ".join(f"{n} cells/R" for n in cells) + " | BET |")
     print("|---|" + "---|" * (len(cells) + 1))
     for k, q in report["quantities"].items():
-        print(f"| {k} | " + " | ".join(f"{v:.4g}" for v in q["values"]) + f" | {report['bet'][k]:.4g} |")
+        reference = report["bet"][k]
+        print(f"| {k} | " + " | ".join(f"{v:.4g}" for v in q["values"]) + " | "
+              + ("—" if reference is None else f"{reference:.4g}") + " |")
     for t, grids in enumerate(triplets):
         print(f"\nOn {', '.join(map(str, grids))} cells per radius (GCI of the {grids[-1]}):\n")
         print("| quantity | convergence | observed order (used) | extrapolated | "
@@ -241,23 +335,73 @@ def plot(report, path):
 
     cells = report["cells_per_radius"]
     qs = report["quantities"]
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7))
+    rows = -(-len(qs) // 3)
+    fig, axes = plt.subplots(rows, 3, figsize=(13, 3.5 * rows), squeeze=False)
     for ax, (k, q) in zip(axes.flat, qs.items()):
         h = [1 / n for n in cells]
         ax.plot(h, q["values"], "o-", label="flow")
         if q["convergence"] == "monotone":
             ax.plot([0], [q["extrapolated"]], "k*", ms=10,
                     label=f"Richardson (p = {q['order']:.2f}, taken as {q['order_used']:.2f})")
-        for name, v in report["bet"].items():
-            if name == k:
-                ax.axhline(v, color="gray", ls="--", label="BET")
+        if report["bet"][k] is not None:
+            ax.axhline(report["bet"][k], color="gray", ls="--", label="BET")
         ax.set_xlim(left=0)
         ax.set_xlabel("cell size / rotor radius")
-        ax.set_title(k, fontsize=10)
+        ax.set_title(k, fontsize=10 if len(k) < 45 else 8)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     for ax in axes.flat[len(qs):]:
         ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def plot_histories(out, path):
+    """The classic start on every grid in `out` (its folders classic_start_N): z(x), the rotor speed and the
+    rotor thrust against time, and each grid's difference from the finest one's."""
+    import csv
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    runs = {}
+    for folder in out.glob("classic_start_*"):
+        n = folder.name.removeprefix("classic_start_")
+        if n.isdigit() and (folder / "trajectory.csv").exists():
+            with open(folder / "trajectory.csv") as f:
+                rows = list(csv.DictReader(f))
+            runs[int(n)] = {k: np.array([float(r[k]) for r in rows])
+                            for k in ("t_s", "x_m", "z_m", "rotor_rpm", "rotor_thrust_n")}
+    if len(runs) < 2:
+        raise SystemExit(f"{out} holds fewer than two classic start flights")
+    finest = runs[max(runs)]
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7), sharex="col")
+    panels = [("x_m", "z_m", "height z [m]"), ("t_s", "rotor_rpm", "rotor speed [rpm]"),
+              ("t_s", "rotor_thrust_n", "rotor thrust [N]")]
+    for col, (xk, yk, label) in enumerate(panels):
+        for n, r in sorted(runs.items()):
+            axes[0, col].plot(r[xk], r[yk], lw=1.2, label=f"{n} cells/R")
+            if n != max(runs):
+                # On the finest grid's abscissa (times or distances, both rise through a flight).
+                diff = np.interp(finest[xk], r[xk], r[yk]) - finest[yk]
+                axes[1, col].plot(finest[xk], diff, lw=1.2, label=f"{n} − {max(runs)}")
+        axes[0, col].set_ylabel(label)
+        axes[1, col].set_ylabel(f"difference from {max(runs)} cells/R")
+        axes[1, col].set_xlabel("distance x [m]" if xk == "x_m" else "time t [s]")
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    # The flight path about the target, where H(X) is read.
+    axes[0, 0].set_xlim(140, 210)
+    axes[0, 0].set_ylim(-0.2, 3)
+    near = (finest["x_m"] > 140) & (finest["x_m"] < 210)
+    spread = [np.interp(finest["x_m"][near], r["x_m"], r["z_m"]) - finest["z_m"][near] for r in runs.values()]
+    axes[1, 0].set_ylim(min(map(np.min, spread)) - 0.05, max(map(np.max, spread)) + 0.05)
+    axes[1, 0].axvline(200, color="gray", ls="--")
+    fig.suptitle("Classic takeoff, start procedure, in the flow: where the grids part", fontsize=11)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
