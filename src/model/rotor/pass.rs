@@ -8,7 +8,12 @@ use crate::model::section::{BATCH, Batch};
 use crate::real::Real;
 
 impl BetRotor {
-    /// One integration pass over the disc at given flap harmonics.
+    /// One integration pass over the disc at given flap harmonics, in the processor's widest vectors that
+    /// give the same bits: AVX2 where it has it (four elements to an instruction where the batch loops
+    /// vectorize), SSE2 otherwise. Both run the same additions, multiplications, divisions and square roots in
+    /// the same order, each rounded as IEEE 754 says; no fused multiply-add is switched on (it rounds once
+    /// where the others round twice), so a flight's numbers do not depend on the machine
+    /// (`tests::the_avx2_pass_gives_the_baseline_bits`).
     pub(super) fn pass<T: Real>(
         &self,
         c: &RotorCondition<T>,
@@ -16,18 +21,43 @@ impl BetRotor {
         v_disc: T,
         flap: [T; 2],
     ) -> Pass<T> {
-        self.pass_over(
-            c,
-            d,
-            v_disc,
-            flap,
-            (&self.azimuth, &self.stations),
-            |_, _, _| {},
-        )
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, all `pass_avx2` needs.
+            return unsafe { self.pass_avx2(c, d, v_disc, flap) };
+        }
+        self.pass_baseline(c, d, v_disc, flap)
+    }
+
+    /// The pass in the target's baseline instructions (SSE2 on x86-64).
+    fn pass_baseline<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        flap: [T; 2],
+    ) -> Pass<T> {
+        let stations = (&self.azimuth[..], &self.stations[..]);
+        self.pass_over(c, d, v_disc, flap, stations, |_, _, _| {})
+    }
+
+    /// The pass compiled for AVX2 (`pass_over` and all it calls are inlined into it).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn pass_avx2<T: Real>(
+        &self,
+        c: &RotorCondition<T>,
+        d: &DiscVelocity<T>,
+        v_disc: T,
+        flap: [T; 2],
+    ) -> Pass<T> {
+        let stations = (&self.azimuth[..], &self.stations[..]);
+        self.pass_over(c, d, v_disc, flap, stations, |_, _, _| {})
     }
 
     /// A pass over the given azimuth (sin ψ, cos ψ) and radial (r, weight, lifting) stations; `visit` sees every
     /// element as (azimuth index, station index, element).
+    #[inline(always)]
     pub(super) fn pass_over<T: Real>(
         &self,
         c: &RotorCondition<T>,
@@ -183,4 +213,119 @@ pub(super) struct Pass<T> {
     /// First-harmonic flap moment (cos ψ, sin ψ components), and its Jacobian in (a₁, b₁).
     pub(super) flap_moment: [T; 2],
     pub(super) jacobian: [[f64; 2]; 2],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{BetRotor, RotorCondition, RotorSpec};
+    use super::Pass;
+    use crate::model::airfoil::Airfoil;
+    use crate::model::atmosphere::Air;
+    use crate::real::{Dual, Real};
+
+    /// The default aircraft's rotor (`presets/aircraft/g600.toml`).
+    fn rotor() -> BetRotor {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/airfoils");
+        let polars: Vec<_> = [
+            "re3.0e5_m0.06",
+            "re6.0e5_m0.13",
+            "re1.0e6_m0.21",
+            "re1.5e6_m0.32",
+            "re2.0e6_m0.43",
+            "re2.5e6_m0.54",
+        ]
+        .map(|re| dir.join(format!("naca8h12_{re}.pol")))
+        .into();
+        let spec = RotorSpec {
+            blades: 2,
+            radius_m: 4.3,
+            chord_m: 0.2,
+            root_cutout_m: 0.65,
+            tip_loss_factor: 0.97,
+            inertia_kgm2: 260.0,
+            hub_height_m: 2.3,
+            polars: Vec::new(),
+            airfoil: "NACA 8-H-12".into(),
+        };
+        let airfoil = Airfoil::load("NACA 8-H-12", &polars, (4.3 - 0.65) / 0.2).unwrap();
+        BetRotor::new(spec, airfoil, Air::default())
+    }
+
+    /// Every number of a pass, as bits: values and derivatives.
+    fn bits<T: Real>(p: &Pass<T>) -> Vec<u64> {
+        let mut out = Vec::new();
+        for v in p.loads.iter().chain(&p.flap_moment) {
+            out.push(v.re().to_bits());
+            out.extend((0..T::DERIVATIVES).map(|k| v.derivative(k).to_bits()));
+        }
+        out.extend(p.slopes.iter().flatten().map(|v| v.to_bits()));
+        out.extend(p.jacobian.iter().flatten().map(|v| v.to_bits()));
+        out
+    }
+
+    /// Conditions over the takeoff's range and beyond it: rotor speeds from a slow prerotation to an overspeed,
+    /// collective from negative to the stop, the shaft level to 24° back, hovering to 45 m/s and climbing or
+    /// sinking, inflow and flap from none to large (stalled and reversed elements included).
+    fn conditions() -> Vec<(RotorCondition, [f64; 2], f64)> {
+        let mut out = Vec::new();
+        for (i, rpm) in [120.0, 260.0, 380.0, 520.0].into_iter().enumerate() {
+            for (j, collective) in [-2.0f64, 1.5, 4.0, 12.0].into_iter().enumerate() {
+                for (k, speed) in [0.0, 9.0, 22.0, 45.0].into_iter().enumerate() {
+                    let shaft = 6.0 * (i + j) as f64 % 24.0;
+                    let climb = [-3.0, 0.0, 2.0, 5.0][(j + k) % 4];
+                    out.push((
+                        RotorCondition {
+                            omega: rpm * std::f64::consts::PI / 30.0,
+                            collective: collective.to_radians(),
+                            shaft_tilt: shaft.to_radians(),
+                            velocity: [speed, climb],
+                            height: 2.3 + 3.0 * k as f64,
+                        },
+                        [0.02 * (k as f64 - 1.5), 0.015 * (j as f64 - 1.5)],
+                        [0.0, 1.0, 3.0, 8.0][(i + k) % 4],
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_avx2_pass_gives_the_baseline_bits() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("this processor has no AVX2: the baseline pass is the only one");
+            return;
+        }
+        let rotor = rotor();
+        for (c, flap, v_disc) in conditions() {
+            let d = BetRotor::disc_velocity(&c);
+            let base = rotor.pass_baseline(&c, &d, v_disc, flap);
+            // SAFETY: the processor has AVX2 (checked above).
+            let wide = unsafe { rotor.pass_avx2(&c, &d, v_disc, flap) };
+            assert_eq!(
+                bits(&base),
+                bits(&wide),
+                "at {c:?}, flap {flap:?}, inflow {v_disc}"
+            );
+            // The same in dual numbers, the derivatives in the rotor speed and the collective.
+            let seed = |v: f64, k: usize| {
+                let mut x = Dual::<2>::from(v);
+                x.du[k] = 1.0;
+                x
+            };
+            let cd = RotorCondition {
+                omega: seed(c.omega, 0),
+                collective: seed(c.collective, 1),
+                shaft_tilt: c.shaft_tilt.into(),
+                velocity: c.velocity.map(Dual::from),
+                height: c.height.into(),
+            };
+            let (dd, flap_d) = (BetRotor::disc_velocity(&cd), flap.map(Dual::from));
+            let base = rotor.pass_baseline(&cd, &dd, v_disc.into(), flap_d);
+            // SAFETY: as above.
+            let wide = unsafe { rotor.pass_avx2(&cd, &dd, v_disc.into(), flap_d) };
+            assert_eq!(bits(&base), bits(&wide), "dual numbers at {c:?}");
+        }
+    }
 }
