@@ -2,6 +2,9 @@
 //! optimize, stop, drop a broken preset on the window. The numbers it shows are checked against the headless
 //! study, which the rest of the suite checks against physics.
 
+mod common;
+
+use common::scratch;
 use egui::{Key, Modifiers, Pos2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -17,13 +20,6 @@ use std::time::{Duration, Instant};
 
 fn presets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("presets")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gyrolab-gui-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// The window on the classic takeoff, 1440 × 900 points.

@@ -1,28 +1,16 @@
 //! Recordings made by `simulate --rrd` and `optimize --rrd`, decoded with the Rerun crate's own decoder: entity
 //! paths, timelines and row counts against the run that made them.
 
+mod common;
+
+use common::{gyrolab, scratch};
 use rerun::StoreKind;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::BufReader;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gyrolab-rrd-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn gyrolab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gyrolab"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
 
 /// What a recording holds: temporal rows and timelines per entity, static entities, and whether a blueprint came.
 #[derive(Default)]
@@ -336,7 +324,7 @@ fn without_a_viewer_the_run_says_so_and_goes_on() {
     let dir = scratch("noviewer");
     let o = Command::new(env!("CARGO_BIN_EXE_gyrolab"))
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("PATH", &dir) // no `rerun` to spawn (and none listening on a fresh machine)
+        .env("PATH", &*dir) // no `rerun` to spawn (and none listening on a fresh machine)
         .args([
             "--headless",
             "simulate",
