@@ -15,7 +15,7 @@ radius in the fine band, growing by 1.2 outside it up to half a radius) is scale
 radius in the band, a growth of 1.2^(1/r) and the coarsest cells 1 / (2 r) radii. The box, the band and the disc's
 thickness are fixed in radii, and the time step follows the cells (a fixed Courant number).
 
-    python3 scripts/grid_convergence.py BINARY OUT [--grids 9,12,16,21] [--cases classic,jump,rotor,parts]
+    python3 scripts/grid_convergence.py BINARY OUT [--grids 9,12,16,21] [--cases classic,jump,rotor,parts,held]
         [--figure PNG] [--histories PNG]
     python3 scripts/grid_convergence.py --report OUT/grid_convergence.json [--figure PNG] [--histories PNG]
 
@@ -24,8 +24,8 @@ scripts/plot_multi_fidelity.py --flights), rotor_N.json per grid and grid_conver
 what OUT already holds is read rather than run again, so that a grid can be added to a study. --report prints
 the tables (and draws the figure) again from grid_convergence.json without flying. --cases parts takes the classic
 start apart: flown without the propeller's slipstream and with the rotor alone in the flow (the differences are
-the slipstream's and the airframe's shares), and the rotor held on each grid at four instants of the default
-grid's flight (the loads the flight integrates). --histories draws where the grids part: the classic start's
+the slipstream's and the airframe's shares); --cases held holds the rotor on each grid at four instants of the
+default grid's flight (the loads the flight integrates). --histories draws where the grids part: the classic start's
 flight path, rotor speed and thrust on every grid OUT holds, and their differences from the finest.
 """
 import argparse
@@ -114,26 +114,19 @@ def autorotation_rpm(binary, preset, fidelity, guess=None):
     return a - qa * (b - a) / (qb - qa)
 
 
-# The instants of the default grid's classic start at which --parts holds the rotor: accelerating on the ground
+# The instants of the default grid's classic start at which --cases held holds the rotor: accelerating on the ground
 # (t = 4, 8, 11 s) and climbing (14 s).
 HELD_TIMES = (4.0, 8.0, 11.0, 14.0)
 
 
 def parts(binary, cells, out, quantities, bet):
     """The classic start taken apart. Flown with the propeller's slipstream out of the flow (the airframe still
-    in it), and with the rotor alone: the differences are the slipstream's and the airframe's shares of H(X).
-    And the rotor held on each grid at the default grid's classic start at HELD_TIMES (its rotor speed, airspeed,
-    tilt, collective and hub height then, the climb rate not held): the flow's rotor loads along the takeoff,
-    which the flight integrates."""
-    import csv
-    import tomllib
-
+    in it), and with the rotor alone: the differences are the slipstream's and the airframe's shares of H(X)."""
     classic = PRESETS["classic"]
     full = "classic H(X), start"
     if full not in quantities:
         bet[full] = bet_optimum(binary, classic, out / "classic_bet_optimum")[1][0]
-        quantities[full] = [flight(binary, preset_on_grid(classic, n, out), {}, out / f"classic_start_{n}",
-                                   fields=n == DEFAULT_CELLS) for n in cells]
+        quantities[full] = [classic_start(binary, n, out) for n in cells]
     variants = {}
     for label, extra in (("no slipstream", "propeller = false\n"),
                          ("rotor alone", "fuselage = false\npropeller = false\n")):
@@ -148,6 +141,24 @@ def parts(binary, cells, out, quantities, bet):
                           "the airframe's share": (variants["no slipstream"], variants["rotor alone"])}.items():
         quantities[f"{full}: {share}"] = [x - y for x, y in zip(a, b)]
         bet[f"{full}: {share}"] = None
+
+
+def classic_start(binary, cells, out):
+    """H(X) of the classic start on `cells` per radius (its flow at the field times on the default grid)."""
+    classic = PRESETS["classic"]
+    return flight(binary, preset_on_grid(classic, cells, out), {}, out / f"classic_start_{cells}",
+                  fields=cells == DEFAULT_CELLS)
+
+
+def held(binary, cells, out, quantities, bet):
+    """The rotor held on each grid at the default grid's classic start at HELD_TIMES (its rotor speed, airspeed,
+    tilt, collective and hub height then, the climb rate not held): the flow's rotor loads along the takeoff,
+    which the flight integrates. Minutes a case where a flight takes an hour, so it reaches finer grids."""
+    import csv
+    import tomllib
+
+    classic = PRESETS["classic"]
+    classic_start(binary, DEFAULT_CELLS, out)
     with open(out / f"classic_start_{DEFAULT_CELLS}" / "trajectory.csv") as f:
         rows = list(csv.DictReader(f))
     preset = tomllib.loads(classic.read_text())
@@ -210,8 +221,9 @@ def main():
     p.add_argument("out", type=pathlib.Path, nargs="?")
     p.add_argument("--grids", default="9,12,16", help="cells per rotor radius, coarse to fine")
     p.add_argument("--cases", default="classic,jump,rotor",
-                   help="which of classic, jump (their takeoffs), rotor (hover, autorotation) and parts (the "
-                        "classic start with the rotor alone, and the rotor held along it)")
+                   help="which of classic, jump (their takeoffs), rotor (hover, autorotation), parts (the "
+                        "classic start without the slipstream and with the rotor alone) and held (the rotor held "
+                        "along the default grid's classic start)")
     p.add_argument("--figure", type=pathlib.Path)
     p.add_argument("--histories", type=pathlib.Path, help="the classic start's histories on each grid, as PNG")
     p.add_argument("--report", type=pathlib.Path, help="a grid_convergence.json to report again")
@@ -231,11 +243,9 @@ def main():
     if len(cells) < 3 or any(f / c < 1.3 for c, f in zip(cells, cells[1:])):
         raise SystemExit("three or more grids, each at least 1.3 times finer than the one before")
     cases = a.cases.split(",")
-    unknown = set(cases) - {"classic", "jump", "rotor", "parts"}
+    unknown = set(cases) - {"classic", "jump", "rotor", "parts", "held"}
     if unknown:
         raise SystemExit(f"unknown cases {sorted(unknown)}")
-    if "parts" in cases and DEFAULT_CELLS not in cells:
-        raise SystemExit(f"parts holds the rotor along the classic start on the default grid: give {DEFAULT_CELLS}")
     a.out.mkdir(parents=True, exist_ok=True)
     quantities, bet = {}, {}
     for name, preset in PRESETS.items():
@@ -245,6 +255,8 @@ def main():
         rotor_cases(binary, cells, a.out, quantities, bet)
     if "parts" in cases:
         parts(binary, cells, a.out, quantities, bet)
+    if "held" in cases:
+        held(binary, cells, a.out, quantities, bet)
     report(cells, bet, quantities, a.out / "grid_convergence.json", a.figure)
     if a.histories:
         plot_histories(a.out, a.histories)
