@@ -29,7 +29,8 @@ impl BetRotor {
         self.pass_baseline(c, d, v_disc, flap)
     }
 
-    /// The pass in the target's baseline instructions (SSE2 on x86-64).
+    /// The pass in the target's baseline instructions (SSE2 on x86-64), and inlined into `pass_avx2` in AVX2.
+    #[inline(always)]
     fn pass_baseline<T: Real>(
         &self,
         c: &RotorCondition<T>,
@@ -41,7 +42,7 @@ impl BetRotor {
         self.pass_over(c, d, v_disc, flap, stations, |_, _, _| {})
     }
 
-    /// The pass compiled for AVX2 (`pass_over` and all it calls are inlined into it).
+    /// The pass compiled for AVX2 (the baseline's code and all it calls are inlined into it).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn pass_avx2<T: Real>(
@@ -51,8 +52,7 @@ impl BetRotor {
         v_disc: T,
         flap: [T; 2],
     ) -> Pass<T> {
-        let stations = (&self.azimuth[..], &self.stations[..]);
-        self.pass_over(c, d, v_disc, flap, stations, |_, _, _| {})
+        self.pass_baseline(c, d, v_disc, flap)
     }
 
     /// A pass over the given azimuth (sin ψ, cos ψ) and radial (r, weight, lifting) stations; `visit` sees every
