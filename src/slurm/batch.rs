@@ -116,8 +116,9 @@ impl<'f> Batch<'f> {
                 }
                 match self.exit_code(i, round) {
                     Some(0) => {
+                        // A failed run ends with its tasks gone from the queue, as a stopped one does.
                         let value = self.collect(i, round).inspect_err(|_| {
-                            let _ = commands::scancel(&job);
+                            let _ = cancel(&job);
                         })?;
                         progress(Progress::Finished {
                             slot: i,
@@ -127,7 +128,7 @@ impl<'f> Batch<'f> {
                         states[i] = TaskState::Done;
                     }
                     Some(2) => {
-                        let _ = commands::scancel(&job);
+                        let _ = cancel(&job);
                         return Err(Error::run(format!(
                             "a task of the cluster could not fly the study ({}): {}",
                             self.dir.display(),
