@@ -3,14 +3,13 @@
 
 mod common;
 
-use common::{gyrolab, scratch};
+use common::{gyrolab, gyrolab_command, scratch};
 use rerun::StoreKind;
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::BufReader;
 use std::path::Path;
-use std::process::Command;
 
 /// What a recording holds: temporal rows and timelines per entity, static entities, and whether a blueprint came.
 #[derive(Default)]
@@ -322,19 +321,17 @@ fn a_failed_run_leaves_no_recording() {
 #[test]
 fn without_a_viewer_the_run_says_so_and_goes_on() {
     let dir = scratch("noviewer");
-    let o = Command::new(env!("CARGO_BIN_EXE_gyrolab"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .env("PATH", &*dir) // no `rerun` to spawn (and none listening on a fresh machine)
-        .args([
-            "--headless",
-            "simulate",
-            "presets/classic.toml",
-            "--out",
-            dir.join("out").to_str().unwrap(),
-            "--viewer",
-        ])
-        .output()
-        .expect("runs");
+    let o = gyrolab_command(&[
+        "--headless",
+        "simulate",
+        "presets/classic.toml",
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--viewer",
+    ])
+    .env("PATH", &*dir) // no `rerun` to spawn (and none listening on a fresh machine)
+    .output()
+    .expect("runs");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     let line = err

@@ -223,7 +223,8 @@ mod tests {
     use crate::model::atmosphere::Air;
     use crate::real::{Dual, Real};
 
-    /// The default aircraft's rotor (`presets/aircraft/g600.toml`).
+    /// A rotor with the default aircraft's geometry and section (its numbers written out: the test compares
+    /// two compilations of one pass, which any rotor serves).
     fn rotor() -> BetRotor {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/airfoils");
         let polars: Vec<_> = [
