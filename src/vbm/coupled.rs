@@ -12,6 +12,7 @@
 use super::blades::Blades;
 use super::rotor_box::{
     GridReport, Sizing, disc_forward, disc_thickness, rotor_blades, rotor_loads, rotor_zone,
+    stable_step,
 };
 use super::settings::FlowSettings;
 use crate::flow::{Boundaries, Boundary, Flow, Grid, Solid};
@@ -314,9 +315,7 @@ impl<'a> CoupledFlow<'a> {
             if let Some(zone) = &self.propeller {
                 zone.apply(&mut self.flow, self.density, &self.propeller_forces);
             }
-            let dt = self
-                .flow
-                .stable_step(self.courant)
+            let dt = stable_step(&self.flow, self.courant, self.aircraft.air.speed_of_sound)?
                 .min(t - self.flow.time());
             self.flow.step(dt)?;
         }

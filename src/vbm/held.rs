@@ -2,7 +2,7 @@
 //! and the top are open, and the ground, when it is inside the box, is a no-slip wall moving back at the ground
 //! speed. The rotor is a zone of virtual blades on the shaft plane, tilted back by the shaft angle.
 
-use super::rotor_box::{Sizing, disc_forward, rotor_blades, rotor_loads, rotor_zone};
+use super::rotor_box::{Sizing, disc_forward, rotor_blades, rotor_loads, rotor_zone, stable_step};
 use super::settings::FlowSettings;
 use crate::flow::{Boundaries, Boundary, Flow};
 use crate::flow::{Zone, cross, dot};
@@ -27,6 +27,8 @@ pub struct HeldRotor<'a> {
     forces: Vec<[f64; 3]>,
     flap: [f64; 2],
     courant: f64,
+    /// The air's speed of sound [m/s]: a flow faster than it has diverged.
+    speed_of_sound: f64,
     wind_speed: f64,
 }
 
@@ -105,6 +107,7 @@ impl<'a> HeldRotor<'a> {
             free_inflow: -dot(wind, axis),
             flap: [0.0; 2],
             courant: settings.courant,
+            speed_of_sound: air.speed_of_sound,
             wind_speed: dot(wind, wind).sqrt(),
         })
     }
@@ -117,7 +120,7 @@ impl<'a> HeldRotor<'a> {
         self.flap = loads.flap;
         self.flow.clear_force();
         self.zone.apply(&mut self.flow, self.density, &self.forces);
-        let dt = self.flow.stable_step(self.courant);
+        let dt = stable_step(&self.flow, self.courant, self.speed_of_sound)?;
         self.flow.step(dt)?;
         Ok((
             rotor_loads(&loads, self.forward, self.left, self.free_inflow),

@@ -4,7 +4,7 @@
 
 use super::blades::{Blades, ZoneLoads};
 use super::settings::FlowSettings;
-use crate::flow::{Disc, Zone, dot};
+use crate::flow::{Disc, Flow, Zone, dot};
 use crate::flow::{Grid, Line};
 use crate::model::rotor::{BetRotor, RotorLoads};
 
@@ -199,5 +199,43 @@ pub fn rotor_loads(
         flap_b1: l.flap[1],
         induced_velocity: l.inflow - free_inflow,
         force: [l.force[0], l.force[2]],
+    }
+}
+
+/// The flow's stable step [s], or an error where the flow has run away: a step under the Courant step of air
+/// moving at the speed of sound means a flow faster than sound somewhere, where this incompressible model has no
+/// meaning and the step would shrink without end, the run with it (a hovering rotor's wake blew up so at an
+/// outflow face on fine cells).
+pub fn stable_step(flow: &Flow, courant: f64, speed_of_sound: f64) -> Result<f64, String> {
+    let dt = flow.stable_step(courant);
+    let floor = courant * flow.grid().smallest_cell() / speed_of_sound;
+    if dt >= floor {
+        Ok(dt)
+    } else {
+        Err(format!(
+            "the flow diverged at t = {:.3} s: it moves faster than sound (a step of {dt:.1e} s, under the \
+             {floor:.1e} s of air at {speed_of_sound:.0} m/s): refine the grid or lower the Courant number",
+            flow.time()
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stable_step;
+    use crate::flow::{Boundaries, Boundary, Flow, Grid};
+
+    /// A flow at a gale's speed steps; the same flow faster than sound is a diverged run, named as one.
+    #[test]
+    fn a_flow_faster_than_sound_is_diverged() {
+        let grid = Grid::uniform([8, 8, 8], 0.5, [0.0; 3]);
+        let open = [Boundary::Outflow; 2];
+        let mut flow = Flow::new(grid, Boundaries([open; 3]), 1.5e-5).expect("a flow");
+        flow.set_velocity(0, |_| 30.0);
+        let gale = stable_step(&flow, 1.0, 340.0).expect("a step");
+        assert!((gale - 0.5 / 30.0).abs() < 1e-12, "{gale}");
+        flow.set_velocity(0, |_| 400.0);
+        let error = stable_step(&flow, 1.0, 340.0).expect_err("diverged");
+        assert!(error.contains("faster than sound"), "{error}");
     }
 }
