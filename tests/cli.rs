@@ -364,6 +364,25 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
     assert!((h - 4.3 / 3.0).abs() < 1e-12, "{grid}");
     let cells = grid["cells"].as_u64().unwrap() as f64;
     assert!(cells > 5e3 && cells < 5e4, "{grid}");
+    // In the flow the flight steps by the preset's `flow_time_step_s` (0.05 s), in the BET by its
+    // `time_step_s` (0.1 s).
+    let bet = dir.join("bet");
+    let o = simulate(&study, &bet, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for (out, step) in [(dir.join("one"), 0.05), (bet, 0.1)] {
+        let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        let t: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .take(3)
+            .map(|l| l.split(',').next().unwrap().parse().unwrap())
+            .collect();
+        assert!(
+            (t[1] - t[0] - step).abs() < 1e-9 && (t[2] - t[1] - step).abs() < 1e-9,
+            "{}: {t:?}",
+            out.display()
+        );
+    }
     // With the fuselage a solid in the flow and the propeller's slipstream in it, the flight differs.
     let dressed = dir.join("dressed");
     std::fs::create_dir_all(&dressed).unwrap();
@@ -532,7 +551,7 @@ fn a_bet_then_cfd_optimization_goes_on_in_the_flow_solver_from_the_bet_optimum()
 fn a_diverging_run_fails_with_its_reason() {
     let dir = scratch("diverge");
     let study = write_study(&dir, &aircraft_text(), |s| {
-        s.replace("time_step_s = 0.05", "time_step_s = 1.5")
+        s.replace("\ntime_step_s = 0.1 ", "\ntime_step_s = 1.5 ")
     });
     let o = simulate(&study, &dir.join("out"), &[]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));

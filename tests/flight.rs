@@ -222,101 +222,86 @@ fn objective_is_smooth_in_every_parameter() {
     }
 }
 
-/// The flight's flap solve was made cheaper (each evaluation starts from the one before, the loads are carried
-/// to the last Newton step to first order, the Jacobian is exact) with the model unchanged: H(X) of both
-/// presets' start procedures and of their BET optima stays within 1 mm of what the earlier solver (two Newton
-/// steps from linear theory with an approximate Jacobian, then a pass; commit 47049a4) gave. That solver was
-/// itself some 0.5 mm short of the converged flap solve at the optima, the new one about 0.1 mm.
-#[test]
-fn the_faster_flap_solve_keeps_h_within_a_millimetre() {
-    type Case<'a> = (&'a str, &'a [(&'a str, f64)], f64);
-    let cases: [Case; 4] = [
-        ("classic", &[], 0.5046034337835863),
+/// The presets' start procedures and their BET optima (safety limits on), as `(preset, parameters set)`.
+fn start_and_optima() -> [(&'static str, Vec<(&'static str, f64)>); 4] {
+    [
+        ("classic", vec![]),
         (
             "classic",
-            &[
-                ("D1", 5.425909248471249),
+            vec![
+                ("D1", 5.421677203557959),
                 ("F1", 20.0),
-                ("F2", 4.558974704220706),
+                ("F2", 4.563695654101687),
             ],
-            3.3886861805287642,
         ),
-        ("jump", &[], 2.9121290110079143),
+        ("jump", vec![]),
         (
             "jump",
-            &[
-                ("D1", 3.0229043106371773),
-                ("D2", 1.5054322574812071),
-                ("D3", 8.787072104970733),
-                ("D4", 10.111698520529865),
-                ("F1", 20.0),
-                ("F2", 6.243556723775462),
-                ("F3", 5.944653311172899),
+            vec![
+                ("D1", 2.892145504605295),
+                ("D2", 1.9824851281707447),
+                ("D3", 4.0572665247773125),
+                ("D4", 5.354378788728191),
+                ("F1", 20.000000000000025),
+                ("F2", 6.201002451058849),
+                ("F3", 5.780264713966203),
             ],
-            15.52895868979063,
         ),
-    ];
-    for (name, set, earlier) in cases {
-        let h = bet_height(name, set);
+    ]
+}
+
+/// H(X) of both presets' start procedures and of their optima is converged in the time step: flown at the
+/// preset's step and at an eighth of it, within 0.3 mm (measured: 0.002 and 0.22 mm for the classic at its
+/// 0.1 s, 0.03 and 0.16 mm for the jump at its 0.04 s). The step the gear lets go in (or touches down in) is
+/// flown in two, to the event and on from it (`sim`); before, a step across the liftoff's corner left the jump's
+/// start 5.5 mm from its converged H(X) at 0.04 s and made H(X) wiggle as the liftoff moved along the step grid.
+#[test]
+fn h_is_converged_in_the_time_step() {
+    for (name, set) in start_and_optima() {
+        let at = |refine: f64| {
+            let mut s = study(name);
+            s.setup.time_step_s /= refine;
+            bet_height_of(&s, &set)
+        };
+        let (h, fine) = (at(1.0), at(8.0));
         eprintln!(
-            "{name} {set:?}: H {h:.6} m, {:+.3} mm from the earlier solver",
-            1e3 * (h - earlier)
+            "{name} {set:?}: H {h:.6} m, {:+.3} mm from an eighth of the step",
+            1e3 * (h - fine)
         );
-        assert!((h - earlier).abs() < 1e-3, "{name}: {h} against {earlier}");
+        assert!((h - fine).abs() < 3e-4, "{name}: {h} against {fine}");
     }
 }
 
-/// H(X) of the preset `name` flown by the BET with the parameters `set` overridden.
-fn bet_height(name: &str, set: &[(&str, f64)]) -> f64 {
-    let mut s = study(name);
-    let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
-    s.set_parameters(&overrides).unwrap();
-    s.objective(&s.parameter_values(), Fidelity::Bet, None)
-        .unwrap()
-}
-
-/// The rotor's pass was made faster by computing its blade elements in batches (the same operations in the
-/// same order) and the propeller's induced velocity by a secant where Newton's slope was a few per cent off (the
-/// same root, to 1e-12 of it): H(X) of both presets' start procedures and of their optima (safety limits on)
-/// stays what the element-by-element pass gave (commit ed957fc), within a micrometre where the issue asked for
-/// a millimetre.
+/// Regression: H(X) of both presets' starts and optima as this solver flies them, to a micrometre, so that a
+/// change meant to be only faster shows if it moves them. What the earlier speed work kept: the batched rotor pass
+/// gave the element-by-element pass's H(X) to 2.4e-12 m, the warm-started flap solve was within 1 mm of the
+/// cold one; the liftoff's split step then moved the jump's start by -5.4 mm (the time-step error it removed)
+/// and the classic's, at twice the step, by under 0.2 mm.
 #[test]
-fn the_batched_pass_keeps_h_where_it_was() {
-    type Case<'a> = (&'a str, &'a [(&'a str, f64)], f64);
-    let cases: [Case; 4] = [
-        ("classic", &[], 0.5045638803032937),
-        (
-            "classic",
-            &[
-                ("D1", 5.4334676991723665),
-                ("F1", 20.0),
-                ("F2", 4.5609523813709405),
-            ],
-            3.389123711560204,
-        ),
-        ("jump", &[], 2.9120835052240666),
-        (
-            "jump",
-            &[
-                ("D1", 2.8956972443573887),
-                ("D2", 1.9728547172439794),
-                ("D3", 3.9539268005596018),
-                ("D4", 5.326183357441828),
-                ("F1", 20.00000000000001),
-                ("F2", 6.208077646557728),
-                ("F3", 5.792823613576223),
-            ],
-            15.22939215069275,
-        ),
+fn h_stays_where_it_was() {
+    let heights = [
+        0.5045311080738119,
+        3.3889349383891423,
+        2.9066360057313503,
+        15.227136871029654,
     ];
-    for (name, set, before) in cases {
-        let h = bet_height(name, set);
+    for ((name, set), before) in start_and_optima().into_iter().zip(heights) {
+        let h = bet_height_of(&study(name), &set);
         eprintln!(
-            "{name} {set:?}: H {h:.9} m, {:+.2e} m from the element-by-element pass",
+            "{name} {set:?}: H {h:.9} m, {:+.2e} m from before",
             h - before
         );
         assert!((h - before).abs() < 1e-6, "{name}: {h} against {before}");
     }
+}
+
+/// H(X) of study `s` flown by the BET with the parameters `set` overridden.
+fn bet_height_of(s: &Study, set: &[(&str, f64)]) -> f64 {
+    let mut s = s.clone();
+    let overrides: Vec<(String, f64)> = set.iter().map(|&(n, v)| (n.to_string(), v)).collect();
+    s.set_parameters(&overrides).unwrap();
+    s.objective(&s.parameter_values(), Fidelity::Bet, None)
+        .unwrap()
 }
 
 /// The local executor flies a batch into ordered slots, each the value the study gives that point alone, and

@@ -89,7 +89,7 @@ fn flight_gradients_agree_with_central_differences() {
     }
 }
 
-/// The presets' own start points put ramp ends on step boundaries (4 s, 2 s, 4 s on steps of 0.05 and
+/// The presets' own start points put ramp ends on step boundaries (4 s, 2 s, 4 s on steps of 0.1 and
 /// 0.04 s), where H(X) has a corner of a fraction of a percent in those parameters: the dual flight's gradient
 /// is the one on the side where the kink comes later, as a forward difference sees it.
 #[test]

@@ -290,7 +290,7 @@ fn a_failed_run_leaves_no_recording() {
                     .display()
                     .to_string(),
             )
-            .replace("time_step_s = 0.05", "time_step_s = 1.5");
+            .replace("\ntime_step_s = 0.1 ", "\ntime_step_s = 1.5 ");
     std::fs::write(&preset, text).unwrap();
     let rrd = dir.join("x.rrd");
     let o = gyrolab(&[

@@ -222,8 +222,21 @@ fn counts_and_files_from_input_are_checked_before_anything_is_allocated() {
         ],
         "`flow.cells_per_radius`",
     );
+    let still = write_study(&dir, &aircraft_text(), |s| {
+        s.replace("flow_time_step_s = 0.05", "flow_time_step_s = 0")
+    });
+    refused(
+        &[
+            "--headless",
+            "simulate",
+            still.to_str().unwrap(),
+            "--out",
+            out,
+        ],
+        "`simulation.flow_time_step_s`",
+    );
     let long = write_study(&dir, &aircraft_text(), |s| {
-        s.replace("time_step_s = 0.05", "time_step_s = 1e-4")
+        s.replace("\ntime_step_s = 0.1 ", "\ntime_step_s = 1e-4 ")
             .replace("max_time_s = 60.0", "max_time_s = 3600")
             .replace("after_target_s = 6.0", "after_target_s = 3600")
     });

@@ -91,10 +91,24 @@ impl GearSpec {
     /// Vertical ground reaction for the wheels' height `z` and vertical speed `vz` [N]. Never negative: the ground
     /// pushes, it does not pull.
     pub fn normal_force<T: Real>(&self, z: T, vz: T) -> T {
-        if z.re() >= 0.0 {
-            return T::from(0.0);
+        if self.in_contact(z.re(), vz.re()) {
+            self.push(z, vz)
+        } else {
+            T::from(0.0)
         }
-        (z * -self.stiffness_n_per_m - vz * self.damping_ns_per_m).max(T::from(0.0))
+    }
+
+    /// What the spring and damper would push with at height `z` and vertical speed `vz` [N] (negative: they
+    /// would pull, and the wheels leave the ground).
+    pub fn push<T: Real>(&self, z: T, vz: T) -> T {
+        z * -self.stiffness_n_per_m - vz * self.damping_ns_per_m
+    }
+
+    /// Whether the ground pushes: the wheels below the runway and the spring and damper pushing. The force is
+    /// continuous where the push reaches zero (a liftoff) and jumps where the wheels meet the runway sinking (a
+    /// touchdown): the flight steps to both (`sim`).
+    pub fn in_contact(&self, z: f64, vz: f64) -> bool {
+        z < 0.0 && self.push(z, vz) > 0.0
     }
 
     /// Horizontal friction for the normal force and the ground speed [N], with the runway surface's (rolling,

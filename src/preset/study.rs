@@ -97,17 +97,32 @@ struct PitchFile {
 #[serde(deny_unknown_fields)]
 struct SimulationFile {
     time_step_s: f64,
+    /// The step of a flight in the flow solver, where it is not `time_step_s`: the blade forces are held over
+    /// a step while the flow runs under them, so its size belongs to the flow's coupling, not to the BET's
+    /// integration.
+    #[serde(default)]
+    flow_time_step_s: Option<f64>,
     max_time_s: f64,
     after_target_s: f64,
 }
 
+impl SimulationFile {
+    fn flow_time_step_s(&self) -> f64 {
+        self.flow_time_step_s.unwrap_or(self.time_step_s)
+    }
+}
+
 impl Bounded for SimulationFile {
     fn bounds(&self) -> Vec<Bound> {
-        vec![
+        let mut bounds = vec![
             Bound::new("time_step_s", self.time_step_s, 1e-4, 10.0, "s"),
             Bound::new("max_time_s", self.max_time_s, 1.0, 3600.0, "s"),
             Bound::new("after_target_s", self.after_target_s, 0.0, 3600.0, "s"),
-        ]
+        ];
+        if let Some(step) = self.flow_time_step_s {
+            bounds.push(Bound::new("flow_time_step_s", step, 1e-4, 10.0, "s"));
+        }
+        bounds
     }
 }
 
@@ -195,6 +210,7 @@ pub fn study_from_text(text: PresetText) -> Result<Study> {
         cfd_max_iterations,
         multi,
         flow: file.flow,
+        flow_time_step_s: s.flow_time_step_s(),
         field_times_s,
         conditions: file.conditions,
         safety: file.safety,
@@ -275,22 +291,27 @@ fn flatten(key: &str, value: &toml::Value, out: &mut Vec<(String, String)>) {
 /// Most points of the propeller-pitch schedule.
 const MAX_LIST: usize = 1000;
 
-/// A flight of at most `MAX_STEPS` steps: the time limit over the step.
+/// A flight of at most `MAX_STEPS` steps, in the BET and in the flow: the time limit over each step.
 fn check_steps(text: &PresetText, s: &SimulationFile) -> Result<()> {
-    let steps = (s.max_time_s / s.time_step_s).ceil();
-    if steps <= MAX_STEPS as f64 {
-        return Ok(());
+    for (key, step) in [
+        ("time_step_s", s.time_step_s),
+        ("flow_time_step_s", s.flow_time_step_s()),
+    ] {
+        let steps = (s.max_time_s / step).ceil();
+        if steps > MAX_STEPS as f64 {
+            return Err(text.error(
+                &format!("simulation.{key}"),
+                format!(
+                    "{} s in steps of {step} s is {steps:.0} steps, more than the {MAX_STEPS} a flight may \
+                     take (about {:.0} s of BET flight): lengthen the step or shorten \
+                     `simulation.max_time_s`",
+                    s.max_time_s,
+                    steps * 2e-5
+                ),
+            ));
+        }
     }
-    Err(text.error(
-        "simulation.time_step_s",
-        format!(
-            "{} s in steps of {} s is {steps:.0} steps, more than the {MAX_STEPS} a flight may take \
-             (about {:.0} s of BET flight): lengthen the step or shorten `simulation.max_time_s`",
-            s.max_time_s,
-            s.time_step_s,
-            steps * 2e-5
-        ),
-    ))
+    Ok(())
 }
 
 /// The propeller-pitch schedule: finite points, pitch in range, times increasing.

@@ -251,11 +251,20 @@ impl<T: Real> Simulator<'_, T> {
                     fs = self.derivative(aero, ts, &ys).0;
                 }
             }
-            let y1 = self.rk4_step(aero, ts, &ys, &fs, -ts + t1);
+            let mut y1 = self.rk4_step(aero, ts, &ys, &fs, -ts + t1);
+            // The gear's force has a corner where the wheels leave the runway and a jump where they meet it:
+            // a step across either would lose RK4's order there and make H(X) wiggle as the event moves along
+            // the step grid. Such a step is flown again in two, to the event and on from it.
+            if let Some(s) = self.contact_event(aero, (ts, &ys, &fs), (t1, &y1)) {
+                let te = ts + s * (-ts + t1);
+                let ym = self.rk4_step(aero, ts, &ys, &fs, te - ts);
+                let fm = self.derivative(aero, te, &ym).0;
+                y1 = self.rk4_step(aero, te, &ym, &fm, -te + t1);
+            }
             if let Some(i) = y1.iter().position(|v| !v.is_finite()) {
                 return Err(Error::run(format!(
-                    "the simulation diverged at t = {t1:.3} s (state {} is not finite); reduce \
-                     simulation.time_step_s (now {dt} s)",
+                    "the simulation diverged at t = {t1:.3} s (state {} is not finite); reduce the \
+                     time step (now {dt} s: simulation.time_step_s, in the flow flow_time_step_s)",
                     ["x", "z", "vx", "vz", "rotor speed", "inflow"][i]
                 )));
             }
@@ -319,6 +328,38 @@ impl<T: Real> Simulator<'_, T> {
 }
 
 impl<T: Real> Simulator<'_, T> {
+    /// Where in the step from (t0, y0) with y0' = f0 to (t1, y1) the ground's push starts or ends, as a
+    /// fraction of the step, if it does. The wheels are in contact while both their depth below the runway
+    /// and the spring and damper's push are positive: contact ends where the first of the two reaches zero,
+    /// and begins where the last of them does. Each is located on its Hermite cubic through both ends.
+    fn contact_event(
+        &self,
+        aero: &impl Aerodynamics<T>,
+        (t0, y0, f0): (T, &State<T>, &State<T>),
+        (t1, y1): (f64, &State<T>),
+    ) -> Option<T> {
+        let gear = &self.aircraft.gear;
+        let was = gear.in_contact(y0[1].re(), y0[3].re());
+        if was == gear.in_contact(y1[1].re(), y1[3].re()) {
+            return None;
+        }
+        let f1 = self.derivative(aero, T::from(t1), y1).0;
+        let h = t1 - t0.re();
+        // (value, rate) at both ends of the depth below the runway and of the push.
+        let depth = |y: &State<T>| (-y[1], -y[3]);
+        let push = |y: &State<T>, f: &State<T>| (gear.push(y[1], y[3]), gear.push(y[3], f[3]));
+        let ends = [(depth(y0), depth(y1)), (push(y0, f0), push(y1, &f1))];
+        let fractions = ends
+            .into_iter()
+            .filter(|((a, _), (b, _))| (a.re() > 0.0) != (b.re() > 0.0))
+            .map(|((p0, d0), (p1, d1))| crossing_fraction(p0, d0, p1, d1, h, 0.0));
+        if was {
+            fractions.min_by(|a, b| a.re().total_cmp(&b.re()))
+        } else {
+            fractions.max_by(|a, b| a.re().total_cmp(&b.re()))
+        }
+    }
+
     /// Where the flight is at fraction `s` of the step of length `dt` from (t, y) to y1: position by cubic
     /// Hermite interpolation, velocity by linear interpolation, airspeed from it.
     fn crossing(&self, t: f64, dt: f64, y: &State<T>, y1: &State<T>, s: T) -> Crossing<T> {

@@ -167,7 +167,8 @@ impl Study {
             }
             Fidelity::Cfd => {
                 let mut flow = self.flow_for(params)?;
-                self.fly_with(params, setup, stop, &mut flow, |_, _| {})
+                let setup = self.in_the_flow(setup);
+                self.fly_with(params, &setup, stop, &mut flow, |_, _| {})
             }
         }
     }
@@ -196,7 +197,7 @@ impl Study {
                 let mut views = FlowViews::new(&self.field_times_s);
                 self.fly_with(
                     params,
-                    &self.setup,
+                    &self.in_the_flow(&self.setup),
                     Some(stop),
                     &mut flow,
                     |sample, flow| {
@@ -215,6 +216,14 @@ impl Study {
             evaluation: &evaluation,
         });
         Ok(evaluation)
+    }
+
+    /// `setup` as a flight in the flow solver flies it: at the study's step for the flow.
+    fn in_the_flow(&self, setup: &FlightSetup) -> FlightSetup {
+        FlightSetup {
+            time_step_s: self.flow_time_step_s,
+            ..setup.clone()
+        }
     }
 
     /// The flow a flight in the flow solver flies in: a box of air that travels with the aircraft, spun up for

@@ -104,6 +104,8 @@ pub struct Study {
     pub multi: Management,
     /// The flow solver's grid and settings (preset `[flow]`), for flights with the CFD fidelity.
     pub flow: FlowSettings,
+    /// The step of a flight in the flow solver [s] (preset `simulation.flow_time_step_s`, else the BET's).
+    pub flow_time_step_s: f64,
     /// Flight times at which a flight in the flow solver hands out its whole flow (`RunEvent::FlowSnapshot`),
     /// increasing [s].
     pub field_times_s: Vec<f64>,
