@@ -3,17 +3,18 @@
 table building, the flight to 10 s past X, the files written), for one or more builds run interleaved, so that
 a machine's drift affects them alike. Prints the median and the 10th percentile of each.
 
-Usage: python3 scripts/process_time.py [--runs N] BIN [BIN ...]   (from anywhere; e.g. target/release/gyrolab
-and a copy of an earlier build)
+Usage: python3 scripts/process_time.py [--runs N] BIN[=CHECKOUT] ...   (from anywhere; e.g. target/release/gyrolab
+and a copy of an earlier build; a build given a CHECKOUT flies that checkout's preset, e.g. an earlier commit's
+`git archive COMMIT presets assets` unpacked, where the preset changed between them)
 """
 import argparse
+import pathlib
 import statistics
 import subprocess
 import tempfile
 import time
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
 def main():
@@ -25,10 +26,11 @@ def main():
     with tempfile.TemporaryDirectory() as out:
         for _ in range(args.runs):
             for b in args.bins:
+                binary, _, checkout = b.partition("=")
                 start = time.perf_counter()
                 subprocess.run(
-                    [b, "--headless", "simulate", "presets/classic.toml", "--out", out],
-                    cwd=ROOT,
+                    [pathlib.Path(binary).resolve(), "--headless", "simulate", "presets/classic.toml", "--out", out],
+                    cwd=checkout or ROOT,
                     stdout=subprocess.DEVNULL,
                     stderr=subprocess.DEVNULL,
                     check=True,

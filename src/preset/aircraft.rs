@@ -79,22 +79,14 @@ pub fn load_aircraft(path: &Path) -> Result<Aircraft> {
     let (r, p) = (&f.rotor, &f.propeller);
     let rotor_files = polars("rotor.polars", &r.polars)?;
     let prop_files = polars("propeller.polars", &p.polars)?;
-    // The two sections' polars are read and tabulated side by side: a twentieth of a whole `simulate`.
-    let (rotor_airfoil, prop_airfoil) = std::thread::scope(|scope| {
-        let rotor = scope.spawn(|| {
-            Airfoil::load(
-                &r.airfoil,
-                &rotor_files,
-                (r.radius_m - r.root_cutout_m) / r.chord_m,
-            )
-        });
-        let prop = Airfoil::load(&p.airfoil, &prop_files, 0.5 * p.diameter_m / p.chord_m);
-        let rotor = rotor
-            .join()
-            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (rotor, prop)
-    });
-    let (rotor_airfoil, prop_airfoil) = (rotor_airfoil?, prop_airfoil?);
+    // One section after the other: a thread to tabulate them side by side cost a `simulate` process more
+    // (its start, its heap, the other core's page tables flushed at the exit) than it saved.
+    let rotor_airfoil = Airfoil::load(
+        &r.airfoil,
+        &rotor_files,
+        (r.radius_m - r.root_cutout_m) / r.chord_m,
+    )?;
+    let prop_airfoil = Airfoil::load(&p.airfoil, &prop_files, 0.5 * p.diameter_m / p.chord_m)?;
     let propeller =
         Propeller::new(f.propeller, prop_airfoil, air).map_err(|e| text.error("propeller", e))?;
     let aircraft = Aircraft {
