@@ -14,10 +14,18 @@ FIG = ROOT / "docs" / "figures"
 
 
 def read_csv(path):
-    """A CSV file as columns of floats, by header name."""
+    """A CSV file as columns by header name: floats where every value is a number, else the texts (the trim's
+    `trimmed` and `reason`)."""
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+    def column(k):
+        try:
+            return [float(r[k]) for r in rows]
+        except ValueError:
+            return [r[k] for r in rows]
+
+    return {k: column(k) for k in rows[0]}
 
 
 def run(*args):

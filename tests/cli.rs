@@ -397,7 +397,7 @@ fn a_flight_in_the_flow_solver_ignores_the_thread_count_and_writes_its_fields_wh
         with_both.is_finite() && with_both != without,
         "{with_both} against {without}"
     );
-    // Snapshots at the first steps at or after 0 and 2.5 s (the preset's steps are 0.05 s).
+    // Snapshots at the first steps at or after 0 and 2.5 s (the preset's steps in the flow are 0.05 s).
     let flight = fields.join("simulation");
     for t in ["000.00", "002.50"] {
         let vti = std::fs::read_to_string(flight.join(format!("flow_t{t}.vti"))).unwrap();
