@@ -197,6 +197,36 @@ fn hot_and_high_lengthens_the_run_and_lowers_the_aircraft() {
     assert!(h(&hot_jump) < h(&sea_jump) - 0.3);
 }
 
+/// Hot and high, the jump's start breaks two safety limits (the rotor floor, which rises to 352 rpm there, by
+/// 5.5 rpm, and the touchdown: its wheels come back down): the optimizer must leave that start for a safe
+/// procedure. With the flights' own gradients it used to stall there after two iterations, where the
+/// touchdown margin's corner stops an exact derivative; its search now goes on with differences where the
+/// limits are broken, and reaches what differences alone reach (6.79 m).
+#[test]
+fn the_hot_and_high_jump_leaves_its_unsafe_start_for_a_safe_optimum() {
+    let dir = scratch("hot-and-high-jump");
+    let o = gyrolab(&[
+        "--headless",
+        "optimize",
+        "presets/jump.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--condition",
+        "elevation_m=1500",
+        "--condition",
+        "temperature_c=30",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    let optimum = &result["optimized"];
+    let h = optimum["objective_m"].as_f64().unwrap();
+    assert!(h > 6.5, "H(X) {h} m: {}", stderr(&o));
+    for limit in optimum["safety"]["limits"].as_array().unwrap() {
+        assert_eq!(limit["holds"], true, "{limit}");
+    }
+}
+
 /// Uphill 2 % adds a retarding force of 2 % of the weight (118 N); long grass doubles the rolling friction (0.04
 /// to 0.08 of the load on the wheels). Each lengthens the run. At a given ground speed the aircraft's other forces
 /// are those of the still-air run (the same airspeed), so the added force takes ΔF/m off its acceleration there:

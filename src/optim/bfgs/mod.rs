@@ -35,6 +35,9 @@ const UNMET_FLOOR: f64 = 1e-12;
 const PLATEAU: f64 = 1e-6;
 /// Scaled margin within which a state constraint counts as active at the optimum (a hundredth of its scale).
 const ACTIVE_STATE: f64 = 1e-2;
+/// Scaled violation above which the limits count as broken: a carried gradient's failed search there is no
+/// plateau (the same hundredth of a scale).
+const BROKEN: f64 = ACTIVE_STATE;
 
 /// The current iterate, with what is known about it.
 struct Iterate {
@@ -72,6 +75,9 @@ struct Search<'a> {
     /// The point at the whole step of the line search under way, for its second-order correction.
     full_step: Option<Vec<f64>>,
     settings: &'a Settings,
+    /// Whether the gradients the values carry are taken (the settings ask for them, and no search along them
+    /// has failed where the limits were broken).
+    carried_gradients: bool,
     cancel: &'a AtomicBool,
     tally: Tally<'a>,
 }
@@ -139,6 +145,7 @@ pub fn optimize_batches(
         weights: vec![0.0; problem.state.len()],
         full_step: None,
         settings,
+        carried_gradients: settings.gradient == Gradient::Analytic,
         cancel,
         tally: Tally::new(observer),
     };
@@ -217,7 +224,7 @@ impl Search<'_> {
     /// The gradients at the iterate: those its value carried where the settings take them, else
     /// finite differences (the noise measured first, the first time they are needed).
     fn gradients_at(&mut self, it: &mut Iterate) -> Phase<Vec<Vec<f64>>> {
-        if self.settings.gradient == Gradient::Analytic
+        if self.carried_gradients
             && let Some(g) = self.tally.gradient_at(&it.z)
         {
             it.carried = true;
@@ -277,11 +284,22 @@ impl Search<'_> {
             let Some((z1, p1)) = accepted else {
                 // Before giving up: the curvature model may have gone stale (retry from steepest descent), then
                 // the noise may be larger here than where it was measured (measure it again, with new steps).
-                // A gradient the value carried is neither stale nor noisy: the search failing along it is the
-                // plateau, where what is left to gain is below what its small error can point to.
+                // A gradient the value carried is neither stale nor noisy: where the limits hold, the search
+                // failing along it is the plateau, where what is left to gain is below what its small error can
+                // point to. Where they are broken it is no optimum but a corner the exact derivative does not
+                // see past (a margin whose worst point is a touchdown): the run goes on with differences, whose
+                // step, sized by the noise, spans it.
                 self.tally.iteration -= 1;
                 if it.carried {
-                    return Err(StopReason::LineSearch);
+                    if merit::violation(&it.p) <= BROKEN {
+                        return Err(StopReason::LineSearch);
+                    }
+                    self.carried_gradients = false;
+                    hessian = None;
+                    g = self.gradients_at(it)?;
+                    it.grads = Some(g.clone());
+                    pg = self.stationarity(&it.p, &g, &it.z);
+                    continue;
                 }
                 if hessian.take().is_some() {
                     continue;
