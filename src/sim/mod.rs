@@ -345,7 +345,8 @@ impl<T: Real> Simulator<'_, T> {
         }
         let f1 = self.derivative(aero, T::from(t1), y1).0;
         let h = t1 - t0.re();
-        // (value, rate) at both ends of the depth below the runway and of the push.
+        // (value, rate) at both ends of the depth below the runway and of the push; the push is linear in
+        // (z, vz), so its rate is the push of (vz, az).
         let depth = |y: &State<T>| (-y[1], -y[3]);
         let push = |y: &State<T>, f: &State<T>| (gear.push(y[1], y[3]), gear.push(y[3], f[3]));
         let ends = [(depth(y0), depth(y1)), (push(y0, f0), push(y1, &f1))];

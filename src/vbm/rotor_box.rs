@@ -214,7 +214,8 @@ pub fn stable_step(flow: &Flow, courant: f64, speed_of_sound: f64) -> Result<f64
     } else {
         Err(format!(
             "the flow diverged at t = {:.3} s: it moves faster than sound (a step of {dt:.1e} s, under the \
-             {floor:.1e} s of air at {speed_of_sound:.0} m/s): refine the grid or lower the Courant number",
+             {floor:.1e} s of air at {speed_of_sound:.0} m/s): lower `flow.courant`, or widen the box (a wake can blow \
+             up where it leaves an open face, the sooner on finer cells)",
             flow.time()
         ))
     }
