@@ -40,7 +40,8 @@ pub fn read_input(path: &Path, what: &str, limit: u64) -> Result<String> {
             meta.len()
         )));
     }
-    let mut bytes = Vec::new();
+    // Sized from the metadata, the file is read in one call rather than in growing chunks.
+    let mut bytes = Vec::with_capacity(meta.len() as usize + 1);
     std::fs::File::open(path)
         .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
         .map_err(|e| fail(format!("cannot read {what}: {e}")))?;
@@ -92,19 +93,28 @@ pub fn kind(t: &std::fs::FileType) -> &'static str {
     }
 }
 
-/// Creates the output folder (and parents) and checks that files can be written in it.
-pub fn prepare_dir(dir: &Path) -> Result<()> {
-    let fail =
-        |e: String| Error::in_file(dir, None, format!("output folder cannot be written: {e}"));
+/// The error of an output folder that cannot be written.
+pub fn unwritable_dir(dir: &Path, why: impl std::fmt::Display) -> Error {
+    Error::in_file(dir, None, format!("output folder cannot be written: {why}"))
+}
+
+/// Creates the output folder (and parents), refusing anything there that is not a folder.
+pub fn create_dir(dir: &Path) -> Result<()> {
     if let Ok(meta) = std::fs::metadata(dir)
         && !meta.is_dir()
     {
-        return Err(fail(format!("it is {}", kind(&meta.file_type()))));
+        return Err(unwritable_dir(dir, format!("it is {}", kind(&meta.file_type()))));
     }
-    std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
+    std::fs::create_dir_all(dir).map_err(|e| unwritable_dir(dir, e))
+}
+
+/// Creates the output folder (and parents) and checks that files can be written in it.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    let fail = |e: std::io::Error| unwritable_dir(dir, e);
+    create_dir(dir)?;
     let probe = dir.join(format!(".gyrolab-probe-{}", std::process::id()));
-    std::fs::write(&probe, b"").map_err(|e| fail(e.to_string()))?;
-    std::fs::remove_file(&probe).map_err(|e| fail(e.to_string()))?;
+    std::fs::write(&probe, b"").map_err(fail)?;
+    std::fs::remove_file(&probe).map_err(fail)?;
     Ok(())
 }
 

@@ -255,20 +255,19 @@ impl PostStall {
     }
 }
 
-/// Adds the lift slope at each node of a table that spans -180°..180°: central differences, wrapping around.
-fn node_slopes(values: Vec<(f64, f64)>) -> Vec<[f64; 4]> {
+/// Writes the nodes of one polar's table that spans -180°..180° (`values`, at every `TABLE_STEP`) with their
+/// slopes (central differences, wrapping around) into every `stride`-th entry of `nodes`, the interleaved
+/// table of all polars.
+fn write_nodes(values: &[(f64, f64)], nodes: &mut [[f64; 4]], stride: usize) {
     let n = values.len();
-    (0..n)
-        .map(|k| {
-            // The first and last nodes are the same angle (±180°): their neighbours are k + 1 and n - 2 or 1.
-            let prev = if k == 0 { n - 2 } else { k - 1 };
-            let next = if k == n - 1 { 1 } else { k + 1 };
-            let slope = |v: fn(&(f64, f64)) -> f64| {
-                (v(&values[next]) - v(&values[prev])) * 0.5 * INV_TABLE_STEP
-            };
-            [values[k].0, values[k].1, slope(|v| v.0), slope(|v| v.1)]
-        })
-        .collect()
+    for (k, node) in nodes.iter_mut().step_by(stride).enumerate().take(n) {
+        // The first and last nodes are the same angle (±180°): their neighbours are k + 1 and n - 2 or 1.
+        let prev = if k == 0 { n - 2 } else { k - 1 };
+        let next = if k == n - 1 { 1 } else { k + 1 };
+        let slope =
+            |v: fn(&(f64, f64)) -> f64| (v(&values[next]) - v(&values[prev])) * 0.5 * INV_TABLE_STEP;
+        *node = [values[k].0, values[k].1, slope(|v| v.0), slope(|v| v.1)];
+    }
 }
 
 /// Section coefficients at one (α, Re), with their slopes for Newton iterations.
@@ -319,20 +318,15 @@ impl Airfoil {
             }
         }
         let cd_max = (1.11 + 0.018 * aspect_ratio).min(2.0);
-        let tables: Vec<Vec<[f64; 4]>> = polars
-            .iter()
-            .map(|p| {
-                let at = p.extension(cd_max);
-                node_slopes(
-                    (0..TABLE_LEN)
-                        .map(|k| at(-PI + k as f64 * TABLE_STEP))
-                        .collect(),
-                )
-            })
-            .collect();
-        let nodes = (0..TABLE_LEN)
-            .flat_map(|k| tables.iter().map(move |t| t[k]))
-            .collect();
+        // Built in place, interleaved (angle-major): no table per polar to copy, no growing vector.
+        let mut nodes = vec![[0.0; 4]; TABLE_LEN * polars.len()];
+        let mut values = Vec::with_capacity(TABLE_LEN);
+        for (j, p) in polars.iter().enumerate() {
+            let at = p.extension(cd_max);
+            values.clear();
+            values.extend((0..TABLE_LEN).map(|k| at(-PI + k as f64 * TABLE_STEP)));
+            write_nodes(&values, &mut nodes[j..], polars.len());
+        }
         let reynolds: Vec<f64> = polars.iter().map(|p| p.reynolds).collect();
         let inv_gap = reynolds
             .iter()

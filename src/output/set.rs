@@ -9,10 +9,10 @@
 
 use crate::checksum::fnv1a64_hex;
 use crate::error::{Error, Result};
-use crate::files::{kind, prepare_dir, rename_onto, replaceable, write_json};
+use crate::files::{create_dir, kind, rename_onto, replaceable, unwritable_dir, write_json};
 use serde_json::{Value, json};
 use std::fs::File;
-use std::io::Write as _;
+use std::os::unix::fs::FileExt as _;
 use std::path::{Path, PathBuf};
 
 /// The lock file of an output folder; it holds the holder's process id and command.
@@ -34,9 +34,9 @@ pub struct ResultSet {
 impl ResultSet {
     /// Takes `dir` for a run of `command` that will publish the files `names` (checked now: none may be a
     /// folder, a link or a device). Creates it if need be, locks it, removes dead runs' staging folders and
-    /// makes this run's.
+    /// makes this run's (which proves the folder writable).
     pub fn open(dir: &Path, command: &str, names: &[&str]) -> Result<ResultSet> {
-        prepare_dir(dir)?;
+        create_dir(dir)?;
         for name in names {
             replaceable(&dir.join(name)).map_err(|e| Error::in_file(&dir.join(name), None, e))?;
         }
@@ -48,7 +48,7 @@ impl ResultSet {
                 format!("cannot lock the output folder: {e}"),
             )
         };
-        let mut lock = std::fs::OpenOptions::new()
+        let lock = std::fs::OpenOptions::new()
             .read(true)
             .write(true)
             .create(true)
@@ -74,17 +74,15 @@ impl ResultSet {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(fail(e)),
         }
-        lock.set_len(0).map_err(fail)?;
-        writeln!(lock, "process {}, {command}", std::process::id()).map_err(fail)?;
+        // Overwritten, then cut to length: truncating to nothing first would free the file's block and
+        // allocate it again, which costs more than the rest of opening the set.
+        let holder = format!("process {}, {command}\n", std::process::id());
+        lock.write_all_at(holder.as_bytes(), 0).map_err(fail)?;
+        lock.set_len(holder.len() as u64).map_err(fail)?;
         remove_staging(dir);
         let staging = dir.join(format!("{STAGING}{}", std::process::id()));
-        std::fs::create_dir(&staging).map_err(|e| {
-            Error::in_file(
-                &staging,
-                None,
-                format!("cannot make the staging folder: {e}"),
-            )
-        })?;
+        std::fs::create_dir(&staging)
+            .map_err(|e| unwritable_dir(dir, format!("cannot make the staging folder: {e}")))?;
         Ok(ResultSet {
             dir: dir.to_path_buf(),
             staging,
