@@ -20,7 +20,7 @@ fn classic() -> gyrolab::Study {
 fn takeoff_box(grid: Grid) -> Flow {
     let wind = [20.0, 0.0, 0.0];
     let boundaries = Boundaries([
-        [Boundary::Inflow(wind), Boundary::Outflow],
+        [Boundary::Inflow(wind), Boundary::Outflow(wind)],
         [Boundary::Slip, Boundary::Slip],
         [Boundary::Wall(wind), Boundary::Slip],
     ]);

@@ -103,7 +103,10 @@ pub fn create_dir(dir: &Path) -> Result<()> {
     if let Ok(meta) = std::fs::metadata(dir)
         && !meta.is_dir()
     {
-        return Err(unwritable_dir(dir, format!("it is {}", kind(&meta.file_type()))));
+        return Err(unwritable_dir(
+            dir,
+            format!("it is {}", kind(&meta.file_type())),
+        ));
     }
     std::fs::create_dir_all(dir).map_err(|e| unwritable_dir(dir, e))
 }

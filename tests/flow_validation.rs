@@ -298,7 +298,7 @@ fn hovering_actuator_disc_follows_momentum_theory() {
     let thrust = 2.0 * density * PI * radius * radius * v_h * v_h;
     let h = radius / 6.0;
     let grid = Grid::uniform([30, 30, 48], h, [-2.5, -2.5, -5.5]);
-    let open = Boundary::Outflow;
+    let open = Boundary::Outflow([0.0; 3]);
     let boundaries = Boundaries([[open; 2], [open; 2], [open; 2]]);
     let mut flow = Flow::new(grid.clone(), boundaries, 0.01).unwrap();
     let disc = Disc {
@@ -754,6 +754,35 @@ fn a_diverging_flow_is_an_error_not_a_result() {
     assert!(message.contains("diverged at t ="), "{message}");
 }
 
+/// Air driven along a duct between two open (outflow) faces by a uniform force g comes in from still air and
+/// leaves as a jet: an open face's pressure is that of the still air outside less the dynamic pressure of what
+/// it draws in, so the pressure falls by ½u² at the entry, and the flow settles where that drop takes what the
+/// force gives over the duct's length L: u = √(2 g L) (Bernoulli; slip walls, nearly inviscid). At a fixed zero
+/// pressure on both faces nothing would hold it back: u = g t without end (10 s: 20 m/s against 2).
+#[test]
+fn a_duct_between_open_faces_settles_at_the_bernoulli_speed() {
+    let (n, length, g) = (16, 1.0, 2.0);
+    let grid = Grid::uniform([n, 4, 4], length / n as f64, [0.0; 3]);
+    let slip = [Boundary::Slip; 2];
+    let boundaries = Boundaries([[Boundary::Outflow([0.0; 3]); 2], slip, slip]);
+    let mut flow = Flow::new(grid, boundaries, 1e-6).unwrap();
+    flow.set_uniform_force(0, g);
+    let mut t = 0.0;
+    while t < 10.0 {
+        let dt = flow.stable_step(0.5).min(0.05);
+        flow.step(dt).unwrap();
+        t += dt;
+    }
+    let bernoulli = (2.0 * g * length).sqrt();
+    for i in [1, n / 2, n] {
+        let u = flow.centre_velocity(i, 2, 2)[0];
+        assert!(
+            (u - bernoulli).abs() < 1e-4 * bernoulli,
+            "cell {i}: {u} m/s against {bernoulli}"
+        );
+    }
+}
+
 /// A sphere in a uniform stream at Re = U D / ν = 100 (steady, with a standing wake), as an immersed solid 8 cells
 /// across: the drag the penalization takes out of the air against the body-fitted simulations of Johnson & Patel
 /// (1999), C_D = 1.087, and no flow through the solid. At 8 cells across, the boundary layer (about D / √Re thick)
@@ -768,7 +797,7 @@ fn an_immersed_sphere_has_the_drag_of_a_sphere() {
     let stream = [speed, 0.0, 0.0];
     let slip = Boundary::Slip;
     let boundaries = Boundaries([
-        [Boundary::Inflow(stream), Boundary::Outflow],
+        [Boundary::Inflow(stream), Boundary::Outflow(stream)],
         [slip, slip],
         [slip, slip],
     ]);

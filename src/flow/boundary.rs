@@ -16,8 +16,11 @@ pub enum Boundary {
     Slip,
     /// Flow entering with this velocity [m/s].
     Inflow([f64; 3]),
-    /// Flow leaving: the velocity's normal gradient and the pressure are zero on the face.
-    Outflow,
+    /// An open face to air moving outside with this velocity [m/s] (the relative wind; zero for still air):
+    /// where the flow leaves, its velocity's normal gradient and its pressure are zero on the face; where it
+    /// enters, it comes with the outside air's velocity along the face and the outside air's total pressure
+    /// ([`OutflowPressure`]).
+    Outflow([f64; 3]),
 }
 
 /// The faces of the box: `[direction][low, high]`.
@@ -44,7 +47,7 @@ impl Boundaries {
     /// The pressure conditions for the Poisson solver.
     pub fn pressure_ends(&self) -> [Ends; 3] {
         let end = |b: Boundary| match b {
-            Boundary::Outflow => End::Dirichlet,
+            Boundary::Outflow(_) => End::Dirichlet,
             _ => End::Neumann,
         };
         [0, 1, 2].map(|d| match self.0[d] {
@@ -71,7 +74,7 @@ impl Boundaries {
         if self.is_periodic(c) {
             return (first, last);
         }
-        let outflow = |side: usize| self.0[c][side] == Boundary::Outflow;
+        let outflow = |side: usize| matches!(self.0[c][side], Boundary::Outflow(_));
         (
             if outflow(0) { 0 } else { first },
             if outflow(1) { grid.n[c] } else { last },
@@ -80,11 +83,12 @@ impl Boundaries {
 
     /// Fills the ghost values (and boundary-face values) of velocity component `c`. `shear` (one value per
     /// padded z layer, or empty) is added to the normal velocity of an inflow face normal to x: a wind profile.
-    pub fn fill_velocity(&self, grid: &Grid, c: usize, f: &mut Field, shear: &[f64]) {
+    pub fn fill_velocity(&self, grid: &Grid, c: usize, u: &mut [Field; 3], shear: &[f64]) {
         for d in 0..3 {
             let n = grid.n[d];
             for side in 0..2 {
                 let b = self.0[d][side];
+                let f = &mut u[c];
                 // (layer set, layer read, sign or value rule)
                 if d == c {
                     let (face, inner) = if side == 0 { (0, 1) } else { (n, n - 1) };
@@ -104,7 +108,7 @@ impl Boundaries {
                         }
                         Boundary::Wall(v) | Boundary::Inflow(v) => set_layer(f, d, face, v[c]),
                         Boundary::Slip => set_layer(f, d, face, 0.0),
-                        Boundary::Outflow => copy_layer(f, d, inner, face, 1.0, 0.0),
+                        Boundary::Outflow(_) => copy_layer(f, d, inner, face, 1.0, 0.0),
                     }
                     if side == 1 && b != Boundary::Periodic {
                         copy_layer(f, d, n, n + 1, 1.0, 0.0);
@@ -119,8 +123,9 @@ impl Boundaries {
                         Boundary::Wall(v) | Boundary::Inflow(v) => {
                             copy_layer(f, d, inner, ghost, -1.0, 2.0 * v[c])
                         }
-                        Boundary::Slip | Boundary::Outflow => {
-                            copy_layer(f, d, inner, ghost, 1.0, 0.0)
+                        Boundary::Slip => copy_layer(f, d, inner, ghost, 1.0, 0.0),
+                        Boundary::Outflow(outside) => {
+                            fill_tangential_outflow(u, c, d, side, n, outside[c])
                         }
                     }
                 }
@@ -128,20 +133,33 @@ impl Boundaries {
         }
     }
 
-    /// Fills the ghost cells of the pressure: mirrored at walls and inflow, opposite at an outflow (zero on the
-    /// face), copied across periodic faces.
-    pub fn fill_pressure(&self, grid: &Grid, p: &mut Field) {
-        self.fill_centred(grid, p, -1.0);
+    /// The pressure on each outflow face from the normal velocity `u` there (see [`OutflowPressure`]).
+    pub fn outflow_pressure(&self, grid: &Grid, u: &[Field; 3]) -> OutflowPressure {
+        let mut faces: [[Vec<f64>; 2]; 3] = Default::default();
+        for (d, sides) in faces.iter_mut().enumerate() {
+            for (side, face) in sides.iter_mut().enumerate() {
+                let Boundary::Outflow(outside) = self.0[d][side] else {
+                    continue;
+                };
+                let f = &u[d];
+                let index = if side == 0 { 0 } else { grid.n[d] };
+                // Outward is down the axis at the low face, up it at the high one.
+                let outward = if side == 0 { -1.0 } else { 1.0 };
+                let mut values = vec![0.0; layer_len(f, d)];
+                for (n, at) in layer(f.dims, d, index) {
+                    if outward * f.data[n] < 0.0 {
+                        values[at] = 0.5 * (outside[d].powi(2) - f.data[n].powi(2));
+                    }
+                }
+                *face = values;
+            }
+        }
+        OutflowPressure { faces }
     }
 
-    /// Fills the ghost cells of a cell-centred quantity that is mirrored at every non-periodic face (the eddy
-    /// viscosity).
-    pub fn fill_mirrored(&self, grid: &Grid, f: &mut Field) {
-        self.fill_centred(grid, f, 1.0);
-    }
-
-    /// Ghost cells copied across periodic faces, mirrored elsewhere, times `outflow` at an outflow.
-    fn fill_centred(&self, grid: &Grid, p: &mut Field, outflow: f64) {
+    /// Fills the ghost cells of the pressure: mirrored at walls and inflow, copied across periodic faces, and
+    /// at an outflow such that the face has the pressure `outflow`.
+    pub fn fill_pressure(&self, grid: &Grid, p: &mut Field, outflow: &OutflowPressure) {
         for d in 0..3 {
             let n = grid.n[d];
             for (side, ghost, inner) in [(0, 0, 1), (1, n + 1, n)] {
@@ -150,11 +168,117 @@ impl Boundaries {
                         let from = if side == 0 { n } else { 1 };
                         copy_layer(p, d, from, ghost, 1.0, 0.0)
                     }
-                    Boundary::Outflow => copy_layer(p, d, inner, ghost, outflow, 0.0),
+                    Boundary::Outflow(_) => {
+                        let face = &outflow.faces[d][side];
+                        let shift = (ghost as isize - inner as isize) * p.stride(d) as isize;
+                        for (n, at) in layer(p.dims, d, ghost) {
+                            let src = (n as isize - shift) as usize;
+                            p.data[n] = 2.0 * face.get(at).copied().unwrap_or(0.0) - p.data[src];
+                        }
+                    }
                     _ => copy_layer(p, d, inner, ghost, 1.0, 0.0),
                 }
             }
         }
+    }
+
+    /// Fills the ghost cells of a cell-centred quantity that is mirrored at every non-periodic face (the eddy
+    /// viscosity).
+    pub fn fill_mirrored(&self, grid: &Grid, f: &mut Field) {
+        for d in 0..3 {
+            let n = grid.n[d];
+            for (side, ghost, inner) in [(0, 0, 1), (1, n + 1, n)] {
+                let from = match self.0[d][side] {
+                    Boundary::Periodic if side == 0 => n,
+                    Boundary::Periodic => 1,
+                    _ => inner,
+                };
+                copy_layer(f, d, from, ghost, 1.0, 0.0);
+            }
+        }
+    }
+}
+
+/// The kinematic pressure on the outflow faces [m²/s²], per face a value at each point of its layer (x fastest
+/// of the two directions across it, ghosts included): zero where the flow leaves and ½ (V_n² − u_n²) where it
+/// enters, V the outside air's velocity. That is the outside air's total pressure, ½ |V|² over a static zero,
+/// less the dynamic pressure of what enters with V's velocity along the face (OpenFOAM's `totalPressure` with
+/// `pressureInletOutletVelocity`): a face can only draw air in by the pressure drop that accelerates it, so
+/// what enters brings no more energy than the outside air has. At a fixed zero pressure, a vortex at the face
+/// draws ever more in: a hover wake reaching the box's bottom blew up that way on fine grids.
+#[derive(Debug, Default)]
+pub struct OutflowPressure {
+    /// `[direction][low, high]`, empty where the face is no outflow.
+    faces: [[Vec<f64>; 2]; 3],
+}
+
+impl OutflowPressure {
+    /// The outflow faces with data, each as (direction, side, values).
+    pub fn faces(&self) -> impl Iterator<Item = (usize, usize, &[f64])> {
+        self.faces.iter().enumerate().flat_map(|(d, sides)| {
+            sides
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| !v.is_empty())
+                .map(move |(side, v)| (d, side, v.as_slice()))
+        })
+    }
+}
+
+/// The two directions across `d`, the faster first.
+pub(super) fn across(d: usize) -> (usize, usize) {
+    match d {
+        0 => (1, 2),
+        1 => (0, 2),
+        _ => (0, 1),
+    }
+}
+
+/// The points of a layer across `d`.
+fn layer_len(f: &Field, d: usize) -> usize {
+    let (a, b) = across(d);
+    f.dims[a] * f.dims[b]
+}
+
+/// The ghosts of tangential component `c` at the outflow face `side` of direction `d` (with `n` cells): where the
+/// face lets air out, the component does not change across it; where it draws air in (the normal velocity on the
+/// face beside the ghost, summed over the two faces it lies between, points inwards), the air brings the outside
+/// air's velocity `outside` along the face: the face value is that, the ghost its reflection of the inner value.
+/// Left to change freely there, as where it leaves, the inflow's tangential velocity is set by nothing and grows.
+fn fill_tangential_outflow(
+    u: &mut [Field; 3],
+    c: usize,
+    d: usize,
+    side: usize,
+    n: usize,
+    outside: f64,
+) {
+    let (ghost, inner, face) = if side == 0 { (0, 1, 0) } else { (n + 1, n, n) };
+    let outward = if side == 0 { -1.0 } else { 1.0 };
+    let (normal, f) = (&u[d], &u[c]);
+    let stride = f.stride(d) as isize;
+    let along = normal.stride(c);
+    let last = normal.data.len() - 1;
+    let values: Vec<(usize, f64)> = layer(f.dims, d, ghost)
+        .map(|(at, _)| {
+            let from = (at as isize + (inner as isize - ghost as isize) * stride) as usize;
+            let on_face = (at as isize + (face as isize - ghost as isize) * stride) as usize;
+            let normal_here = normal.data[on_face] + normal.data[(on_face + along).min(last)];
+            let entering = outward * normal_here < 0.0;
+            let inner_value = f.data[from];
+            (
+                at,
+                if entering {
+                    2.0 * outside - inner_value
+                } else {
+                    inner_value
+                },
+            )
+        })
+        .collect();
+    let f = &mut u[c];
+    for (at, v) in values {
+        f.data[at] = v;
     }
 }
 
@@ -175,20 +299,25 @@ fn copy_layer(f: &mut Field, d: usize, from: usize, to: usize, scale: f64, offse
 /// Calls `action(field, index)` for every point of layer `index` along `d` (ghosts of the other directions
 /// included).
 fn for_layer(f: &mut Field, d: usize, index: usize, mut action: impl FnMut(&mut Field, usize)) {
-    let dims = f.dims;
-    let (a, b) = match d {
-        0 => (1, 2),
-        1 => (0, 2),
-        _ => (0, 1),
-    };
-    for q in 0..dims[b] {
-        for r in 0..dims[a] {
+    for (n, _) in layer(f.dims, d, index) {
+        action(f, n);
+    }
+}
+
+/// The points of layer `index` along `d` in a field of `dims` (ghosts of the other directions included): each
+/// as its index in the field and its place in the layer (the faster direction across `d` fastest).
+fn layer(dims: [usize; 3], d: usize, index: usize) -> impl Iterator<Item = (usize, usize)> {
+    let (a, b) = across(d);
+    (0..dims[b]).flat_map(move |q| {
+        (0..dims[a]).map(move |r| {
             let mut ijk = [0; 3];
             ijk[d] = index;
             ijk[a] = r;
             ijk[b] = q;
-            let n = f.index(ijk[0], ijk[1], ijk[2]);
-            action(f, n);
-        }
-    }
+            (
+                ijk[0] + dims[0] * (ijk[1] + dims[1] * ijk[2]),
+                r + dims[a] * q,
+            )
+        })
+    })
 }

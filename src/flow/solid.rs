@@ -231,7 +231,7 @@ mod tests {
         let wind = [3.0, 0.0, 0.0];
         let run = |full: bool| {
             let boundaries = Boundaries([
-                [Boundary::Inflow(wind), Boundary::Outflow],
+                [Boundary::Inflow(wind), Boundary::Outflow(wind)],
                 [Boundary::Periodic; 2],
                 [Boundary::Slip; 2],
             ]);

@@ -5,7 +5,7 @@
 //! projection onto divergence-free fields at each stage. One file because it is one algorithm, a time step:
 //! the momentum stencil, the eddy viscosity and the projection that the step runs in turn.
 
-use super::boundary::{Boundaries, Boundary};
+use super::boundary::{Boundaries, Boundary, OutflowPressure, across};
 use super::grid::{Field, Grid};
 use super::momentum::{Spacings, Terms};
 use super::pressure::Poisson;
@@ -187,7 +187,7 @@ impl Flow {
             }
         }
         self.boundaries
-            .fill_velocity(g, c, &mut self.u[c], &self.inflow_shear);
+            .fill_velocity(g, c, &mut self.u, &self.inflow_shear);
     }
 
     /// Sets the body force to zero (before the zones add theirs for a step).
@@ -246,6 +246,9 @@ impl Flow {
             self.update_eddy_viscosity(cs);
         }
         for stage in 0..3 {
+            // The outflow faces' pressure from the velocity the stage starts from: in a steady flow the one it
+            // ends with (the predicted velocity, which has not felt the pressure, would be off by its gradient).
+            let outflow = self.boundaries.outflow_pressure(&self.grid, &self.u);
             for c in 0..3 {
                 if self.smagorinsky.is_some() {
                     self.momentum_rhs::<true>(c);
@@ -269,9 +272,9 @@ impl Flow {
                     solid.penalize(c, &mut self.u[c]);
                 }
                 self.boundaries
-                    .fill_velocity(&self.grid, c, &mut self.u[c], &self.inflow_shear);
+                    .fill_velocity(&self.grid, c, &mut self.u, &self.inflow_shear);
             }
-            self.project(alpha * dt);
+            self.project(alpha * dt, &outflow);
             self.time += alpha * dt;
         }
         if !self
@@ -358,8 +361,8 @@ impl Flow {
     }
 
     /// Makes u divergence-free: ∇²φ = ∇·u / τ, u ← u − τ ∇φ, where τ = α dt of the stage; φ is the stage's
-    /// pressure.
-    fn project(&mut self, tau: f64) {
+    /// pressure, `outflow` on the outflow faces.
+    fn project(&mut self, tau: f64, outflow: &OutflowPressure) {
         let g = &self.grid;
         let [nx, ny, _] = g.n;
         let inverse = &self.inverse;
@@ -388,6 +391,23 @@ impl Flow {
                     }
                 });
         }
+        // A face's pressure φ_f enters the end cell's second difference through its ghost, 2 φ_f − φ: the solver
+        // takes φ_f = 0, so the rest moves to the right-hand side.
+        let rhs = self.poisson.rhs_mut();
+        for (d, side, face) in outflow.faces() {
+            let cell = if side == 0 { 1 } else { g.n[d] };
+            let weight =
+                2.0 * inverse[d].width[cell] * inverse[d].gap[if side == 0 { 0 } else { g.n[d] }];
+            let padded = self.p.dims;
+            let (a, b) = across(d);
+            for q in 1..=g.n[b] {
+                for r in 1..=g.n[a] {
+                    let mut ijk = [0; 3];
+                    (ijk[d], ijk[a], ijk[b]) = (cell - 1, r - 1, q - 1);
+                    rhs[ijk[0] + nx * (ijk[1] + ny * ijk[2])] -= weight * face[r + padded[a] * q];
+                }
+            }
+        }
         self.poisson.solve();
         let solution = self.poisson.solution();
         let dims = self.p.dims;
@@ -402,7 +422,7 @@ impl Flow {
                     layer[start..start + nx].copy_from_slice(row);
                 }
             });
-        self.boundaries.fill_pressure(g, &mut self.p);
+        self.boundaries.fill_pressure(g, &mut self.p, outflow);
         for c in 0..3 {
             let (first, last) = self.boundaries.projected_faces(g, c);
             let gaps = &inverse[c].gap;
@@ -429,7 +449,7 @@ impl Flow {
                     }
                 });
             self.boundaries
-                .fill_velocity(g, c, &mut self.u[c], &self.inflow_shear);
+                .fill_velocity(g, c, &mut self.u, &self.inflow_shear);
         }
     }
 

@@ -264,8 +264,9 @@ fn write_nodes(values: &[(f64, f64)], nodes: &mut [[f64; 4]], stride: usize) {
         // The first and last nodes are the same angle (±180°): their neighbours are k + 1 and n - 2 or 1.
         let prev = if k == 0 { n - 2 } else { k - 1 };
         let next = if k == n - 1 { 1 } else { k + 1 };
-        let slope =
-            |v: fn(&(f64, f64)) -> f64| (v(&values[next]) - v(&values[prev])) * 0.5 * INV_TABLE_STEP;
+        let slope = |v: fn(&(f64, f64)) -> f64| {
+            (v(&values[next]) - v(&values[prev])) * 0.5 * INV_TABLE_STEP
+        };
         *node = [values[k].0, values[k].1, slope(|v| v.0), slope(|v| v.1)];
     }
 }

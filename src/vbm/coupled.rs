@@ -63,7 +63,7 @@ impl<'a> CoupledFlow<'a> {
     ) -> Result<CoupledFlow<'a>, String> {
         let (rotor, air) = (&aircraft.rotor, &aircraft.air);
         let grid = Self::grid(aircraft, settings)?;
-        let open = Boundary::Outflow;
+        let open = Boundary::Outflow([0.0; 3]);
         let boundaries = Boundaries([[open, open], [open, open], [open, open]]);
         let mut flow = Flow::new(grid.clone(), boundaries, air.viscosity / air.density)?;
         flow.set_smagorinsky(Some(settings.smagorinsky));
@@ -290,12 +290,18 @@ impl<'a> CoupledFlow<'a> {
         self.place_ground();
         // The air enters at its velocity relative to the box: the wind less the box's speed.
         let inflow = [hub_wind[0] - self.frame_speed, 0.0, 0.0];
+        // The open faces draw in the air round the box, which moves relative to it with the wind less the box's
+        // speed and climb.
+        let open = Boundary::Outflow([inflow[0], 0.0, hub_wind[1] - climb]);
         let front = if inflow[0] < -0.5 {
             Boundary::Inflow(inflow)
         } else {
-            Boundary::Outflow
+            open
         };
         self.flow.set_boundary(0, 1, front);
+        for (d, side) in [(0, 0), (1, 0), (1, 1), (2, 0), (2, 1)] {
+            self.flow.set_boundary(d, side, open);
+        }
         if self.wind.headwind_mps != 0.0 {
             // The steady wind's profile over the ground, relative to the hub's.
             let wind = &self.wind;

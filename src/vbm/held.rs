@@ -62,23 +62,23 @@ impl<'a> HeldRotor<'a> {
         let top = if wind[2] < 0.0 {
             Boundary::Inflow(wind)
         } else {
-            Boundary::Outflow
+            Boundary::Outflow(wind)
         };
         let bottom = if ground_inside {
             Boundary::Wall([-vx, 0.0, 0.0])
         } else {
-            Boundary::Outflow
+            Boundary::Outflow(wind)
         };
         // Below a walking pace the wind is no wind: the front is open like the sides and the top, so that a
         // hovering rotor draws its air from all round and its wake leaves along the ground.
         let front = if vx > CALM {
             Boundary::Inflow(wind)
         } else {
-            Boundary::Outflow
+            Boundary::Outflow(wind)
         };
         let boundaries = Boundaries([
-            [Boundary::Outflow, front],
-            [Boundary::Outflow, Boundary::Outflow],
+            [Boundary::Outflow(wind), front],
+            [Boundary::Outflow(wind), Boundary::Outflow(wind)],
             [bottom, top],
         ]);
         let mut flow = Flow::new(grid.clone(), boundaries, air.viscosity / air.density)?;

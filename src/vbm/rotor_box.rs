@@ -204,8 +204,8 @@ pub fn rotor_loads(
 
 /// The flow's stable step [s], or an error where the flow has run away: a step under the Courant step of air
 /// moving at the speed of sound means a flow faster than sound somewhere, where this incompressible model has no
-/// meaning and the step would shrink without end, the run with it (a hovering rotor's wake blew up so at an
-/// outflow face on fine cells).
+/// meaning and the step would shrink without end, the run with it (a hovering rotor's wake once blew up so at
+/// an outflow face on fine cells, before the faces held the outside air's total pressure).
 pub fn stable_step(flow: &Flow, courant: f64, speed_of_sound: f64) -> Result<f64, String> {
     let dt = flow.stable_step(courant);
     let floor = courant * flow.grid().smallest_cell() / speed_of_sound;
@@ -214,8 +214,7 @@ pub fn stable_step(flow: &Flow, courant: f64, speed_of_sound: f64) -> Result<f64
     } else {
         Err(format!(
             "the flow diverged at t = {:.3} s: it moves faster than sound (a step of {dt:.1e} s, under the \
-             {floor:.1e} s of air at {speed_of_sound:.0} m/s): lower `flow.courant`, or widen the box (a wake can blow \
-             up where it leaves an open face, the sooner on finer cells)",
+             {floor:.1e} s of air at {speed_of_sound:.0} m/s): lower `flow.courant`, or widen the box",
             flow.time()
         ))
     }
@@ -230,7 +229,7 @@ mod tests {
     #[test]
     fn a_flow_faster_than_sound_is_diverged() {
         let grid = Grid::uniform([8, 8, 8], 0.5, [0.0; 3]);
-        let open = [Boundary::Outflow; 2];
+        let open = [Boundary::Outflow([0.0; 3]); 2];
         let mut flow = Flow::new(grid, Boundaries([open; 3]), 1.5e-5).expect("a flow");
         flow.set_velocity(0, |_| 30.0);
         let gale = stable_step(&flow, 1.0, 340.0).expect("a step");
