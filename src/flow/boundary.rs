@@ -145,10 +145,13 @@ impl Boundaries {
                 let index = if side == 0 { 0 } else { grid.n[d] };
                 // Outward is down the axis at the low face, up it at the high one.
                 let outward = if side == 0 { -1.0 } else { 1.0 };
+                // The outside air's speed into the box through the face: where it moves out (the face downstream),
+                // what a wake's eddy draws back in comes from air at rest across the face.
+                let coming_in = (-outward * outside[d]).max(0.0);
                 let mut values = vec![0.0; layer_len(f, d)];
                 for (n, at) in layer(f.dims, d, index) {
                     if outward * f.data[n] < 0.0 {
-                        values[at] = 0.5 * (outside[d].powi(2) - f.data[n].powi(2));
+                        values[at] = 0.5 * (coming_in.powi(2) - f.data[n].powi(2));
                     }
                 }
                 *face = values;
@@ -200,9 +203,10 @@ impl Boundaries {
 }
 
 /// The kinematic pressure on the outflow faces [m²/s²], per face a value at each point of its layer (x fastest
-/// of the two directions across it, ghosts included): zero where the flow leaves and ½ (V_n² − u_n²) where it
-/// enters, V the outside air's velocity. That is the outside air's total pressure, ½ |V|² over a static zero,
-/// less the dynamic pressure of what enters with V's velocity along the face (OpenFOAM's `totalPressure` with
+/// of the two directions across it, ghosts included): zero where the flow leaves and ½ (V_in² − u_n²) where it
+/// enters, V_in the outside air's velocity into the box through the face (zero where the outside air moves
+/// out). That is the outside air's total pressure over a static zero, less the dynamic pressure of what enters
+/// with the outside air's velocity along the face (OpenFOAM's `totalPressure` with
 /// `pressureInletOutletVelocity`): a face can only draw air in by the pressure drop that accelerates it, so
 /// what enters brings no more energy than the outside air has. At a fixed zero pressure, a vortex at the face
 /// draws ever more in: a hover wake reaching the box's bottom blew up that way on fine grids.
