@@ -259,30 +259,28 @@ fn fill_tangential_outflow(
 ) {
     let (ghost, inner, face) = if side == 0 { (0, 1, 0) } else { (n + 1, n, n) };
     let outward = if side == 0 { -1.0 } else { 1.0 };
-    let (normal, f) = (&u[d], &u[c]);
+    // The normal component read, the tangential one written in place (its ghost layer, from its inner layer).
+    let (normal, f) = if d < c {
+        let (low, high) = u.split_at_mut(c);
+        (&low[d], &mut high[0])
+    } else {
+        let (low, high) = u.split_at_mut(d);
+        (&high[0], &mut low[c])
+    };
     let stride = f.stride(d) as isize;
     let along = normal.stride(c);
     let last = normal.data.len() - 1;
-    let values: Vec<(usize, f64)> = layer(f.dims, d, ghost)
-        .map(|(at, _)| {
-            let from = (at as isize + (inner as isize - ghost as isize) * stride) as usize;
-            let on_face = (at as isize + (face as isize - ghost as isize) * stride) as usize;
-            let normal_here = normal.data[on_face] + normal.data[(on_face + along).min(last)];
-            let entering = outward * normal_here < 0.0;
-            let inner_value = f.data[from];
-            (
-                at,
-                if entering {
-                    2.0 * outside - inner_value
-                } else {
-                    inner_value
-                },
-            )
-        })
-        .collect();
-    let f = &mut u[c];
-    for (at, v) in values {
-        f.data[at] = v;
+    for (at, _) in layer(f.dims, d, ghost) {
+        let from = (at as isize + (inner as isize - ghost as isize) * stride) as usize;
+        let on_face = (at as isize + (face as isize - ghost as isize) * stride) as usize;
+        let normal_here = normal.data[on_face] + normal.data[(on_face + along).min(last)];
+        let entering = outward * normal_here < 0.0;
+        let inner_value = f.data[from];
+        f.data[at] = if entering {
+            2.0 * outside - inner_value
+        } else {
+            inner_value
+        };
     }
 }
 
