@@ -80,17 +80,12 @@ pub trait Real:
         self * (180.0 / std::f64::consts::PI)
     }
     fn is_finite(self) -> bool;
-    /// The number a function of a few inputs is computed in when its derivatives in the parameters are wanted
-    /// only at its end: derivatives in [`LOCAL_INPUTS`] local inputs (`Dual<3>`), carried to the parameters'
-    /// afterwards by [`Real::chained`] (a blade element's forces: three inputs, where the parameters are up to
-    /// eight). A plain number for a plain number.
-    type Local: Real;
     /// The `k`-th derivative (zero for a plain number, or past the number's own).
     fn derivative(self, k: usize) -> f64;
     /// `value` as the `k`-th of a function's independent inputs (a plain number: `value`).
     fn input(value: f64, k: usize) -> Self;
     /// The number `value` whose derivatives are Σ slopes_k · inputs_k′: the chain rule through a function whose
-    /// slopes in its inputs were found otherwise (in [`Real::Local`] numbers). A plain number: `value`.
+    /// slopes in its inputs were found otherwise (a blade element's, in values). A plain number: `value`.
     fn chained(value: f64, slopes: &[f64], inputs: &[Self]) -> Self;
     /// The derivatives alone, with a zero value: how a root found on the values takes its derivatives from the
     /// residual there, `root - residual.perturbation() / slope`, its value untouched.
@@ -99,12 +94,8 @@ pub trait Real:
     }
 }
 
-/// How many inputs a [`Real::Local`] number carries derivatives in.
-pub const LOCAL_INPUTS: usize = 3;
-
 impl Real for f64 {
     const DERIVATIVES: usize = 0;
-    type Local = f64;
     #[inline(always)]
     fn derivative(self, _: usize) -> f64 {
         0.0
@@ -309,7 +300,6 @@ impl<const N: usize> SubAssign for Dual<N> {
 
 impl<const N: usize> Real for Dual<N> {
     const DERIVATIVES: usize = N;
-    type Local = Dual<LOCAL_INPUTS>;
     #[inline(always)]
     fn derivative(self, k: usize) -> f64 {
         self.du.get(k).copied().unwrap_or(0.0)

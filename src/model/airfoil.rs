@@ -280,6 +280,10 @@ pub struct Coefficients<T = f64> {
     /// steps (`section::Section::slopes`).
     pub cl_alpha: f64,
     pub cd_alpha: f64,
+    /// The interpolant's own derivatives ∂(c_l, c_d)/∂(α, Re), constant between table nodes: what the
+    /// dual numbers of `cl` and `cd` carry, for a caller that computes in values and chains them itself
+    /// (`section::Section::forces_batch`).
+    pub partials: [[f64; 2]; 2],
 }
 
 /// A section: its polars at several Reynolds numbers, extended and tabulated.
@@ -363,7 +367,15 @@ impl Airfoil {
         } else {
             (alpha - alpha.re()) + wrapped
         };
-        let pos = ((a + PI) * INV_TABLE_STEP).clamp(0.0, (TABLE_LEN - 1) as f64 - 1e-9);
+        let unclamped = (a + PI) * INV_TABLE_STEP;
+        let last = (TABLE_LEN - 1) as f64 - 1e-9;
+        let pos = unclamped.clamp(0.0, last);
+        // ∂(position)/∂α: a clamped position is a constant, as in `Real::clamp`.
+        let by_alpha = if (0.0..=last).contains(&unclamped.re()) {
+            INV_TABLE_STEP
+        } else {
+            0.0
+        };
         // Through i32, whose conversions are single instructions (the position is below 1441).
         let node = pos.re() as i32;
         let s = pos - f64::from(node);
@@ -385,21 +397,39 @@ impl Airfoil {
             .iter()
             .map(|&r| usize::from(r <= re_value))
             .sum::<usize>();
-        let ([cl, cd], [cl_alpha, cd_alpha]) = if j == 0 {
-            (sample(0), slopes(0))
-        } else if j == n {
-            (sample(n - 1), slopes(n - 1))
+        // ∂(c_l, c_d)/∂α of one polar's interpolant: its nodes' difference.
+        let gaps = |j: usize| {
+            let (a, b) = (&self.nodes[k * n + j], &self.nodes[(k + 1) * n + j]);
+            [(b[0] - a[0]) * by_alpha, (b[1] - a[1]) * by_alpha]
+        };
+        let ([cl, cd], [cl_alpha, cd_alpha], partials) = if j == 0 || j == n {
+            let j = j.min(n - 1);
+            let [cl_by_alpha, cd_by_alpha] = gaps(j);
+            (
+                sample(j),
+                slopes(j),
+                [[cl_by_alpha, 0.0], [cd_by_alpha, 0.0]],
+            )
         } else {
             let w = (re - self.reynolds[j - 1]) * self.inv_gap[j - 1];
             let (lo, hi) = (sample(j - 1), sample(j));
             let (lo_slope, hi_slope) = (slopes(j - 1), slopes(j));
+            let (lo_gap, hi_gap) = (gaps(j - 1), gaps(j));
             let w_value = w.re();
+            let gap = self.inv_gap[j - 1];
+            let partial = |q: usize| {
+                [
+                    lo_gap[q] + w_value * (hi_gap[q] - lo_gap[q]),
+                    (hi[q].re() - lo[q].re()) * gap,
+                ]
+            };
             (
                 [lo[0] + (hi[0] - lo[0]) * w, lo[1] + (hi[1] - lo[1]) * w],
                 [
                     lo_slope[0] + w_value * (hi_slope[0] - lo_slope[0]),
                     lo_slope[1] + w_value * (hi_slope[1] - lo_slope[1]),
                 ],
+                [partial(0), partial(1)],
             )
         };
         Coefficients {
@@ -407,6 +437,7 @@ impl Airfoil {
             cd,
             cl_alpha,
             cd_alpha,
+            partials,
         }
     }
 }

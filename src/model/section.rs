@@ -4,7 +4,7 @@
 use super::airfoil::Airfoil;
 use super::atmosphere::Air;
 use super::inflow_angle::{in_kernel_range, inflow_angle, inflow_angle_kernel};
-use crate::real::Real;
+use crate::real::{Dual, Real};
 
 /// A blade section: its tables, chord and air.
 #[derive(Debug, Clone, Copy)]
@@ -46,44 +46,48 @@ pub const BATCH: usize = 16;
 /// What that buys depends on the core (2.2× on the rotor loads of one EPYC, nothing measurable on a Zen 4: the
 /// README's speed section). The numbers are those of [`Section::forces`], operation for operation.
 #[derive(Debug, Clone, Copy)]
-pub struct Batch<T> {
+pub struct Batch {
     pub len: usize,
     /// The velocities the elements meet: in the disc plane (U_T) and through it, down (U_P) [m/s].
-    pub ut: [T; BATCH],
-    pub up: [T; BATCH],
+    pub ut: [f64; BATCH],
+    pub up: [f64; BATCH],
     /// Whether each element lies inside the tip-loss radius (its lift counts).
     pub lifting: [bool; BATCH],
-    pub alpha: [T; BATCH],
-    pub speed: [T; BATCH],
-    pub cl: [T; BATCH],
-    pub cd: [T; BATCH],
+    pub alpha: [f64; BATCH],
+    pub speed: [f64; BATCH],
+    pub cl: [f64; BATCH],
+    pub cd: [f64; BATCH],
     pub cl_alpha: [f64; BATCH],
     pub cd_alpha: [f64; BATCH],
-    pub normal: [T; BATCH],
-    pub retarding: [T; BATCH],
+    pub normal: [f64; BATCH],
+    pub retarding: [f64; BATCH],
     /// ∂(normal force)/∂U_P and ∂(retarding force)/∂U_P, values ([`Section::slopes`]).
     pub normal_slope: [f64; BATCH],
     pub retarding_slope: [f64; BATCH],
+    /// Where asked for, the exact ∂(normal, retarding force)/∂(θ, U_T, U_P) of each element: what a flight in
+    /// dual numbers carries to its parameters. A fourth slot, zero, makes each a vector register's width.
+    pub partials: [[[f64; 4]; 2]; BATCH],
 }
 
-impl<T: Real> Default for Batch<T> {
+impl Default for Batch {
     fn default() -> Self {
-        let zero = T::from(0.0);
+        let zero = [0.0; BATCH];
         Batch {
             len: 0,
-            ut: [zero; BATCH],
-            up: [zero; BATCH],
+            ut: zero,
+            up: zero,
             lifting: [false; BATCH],
-            alpha: [zero; BATCH],
-            speed: [zero; BATCH],
-            cl: [zero; BATCH],
-            cd: [zero; BATCH],
-            cl_alpha: [0.0; BATCH],
-            cd_alpha: [0.0; BATCH],
-            normal: [zero; BATCH],
-            retarding: [zero; BATCH],
-            normal_slope: [0.0; BATCH],
-            retarding_slope: [0.0; BATCH],
+            alpha: zero,
+            speed: zero,
+            cl: zero,
+            cd: zero,
+            cl_alpha: zero,
+            cd_alpha: zero,
+            normal: zero,
+            retarding: zero,
+            normal_slope: zero,
+            retarding_slope: zero,
+            partials: [[[0.0; 4]; 2]; BATCH],
         }
     }
 }
@@ -111,9 +115,12 @@ impl Section<'_> {
     }
 
     /// Every element of `batch` (its `len`, `ut`, `up` and `lifting` set) at pitch `theta`: the forces of
-    /// [`Section::forces`] and their slopes in U_P.
+    /// [`Section::forces`] and their slopes in U_P, and with `partials` their exact derivatives in (θ, U_T, U_P).
+    /// Those are the chain rule through the element written out (the speed, the inflow angle, the table's
+    /// interpolant, the compressibility factor, the loads): the derivatives the element in dual numbers
+    /// carries, to round-off (`tests::the_partials_are_the_dual_numbers`), at a fraction of its cost.
     #[inline(always)]
-    pub fn forces_batch<T: Real>(&self, theta: T, b: &mut Batch<T>) {
+    pub fn forces_batch(&self, theta: f64, b: &mut Batch, partials: bool) {
         let n = b.len.min(BATCH);
         for k in 0..n {
             let (ut, up) = (b.ut[k], b.up[k]);
@@ -121,25 +128,80 @@ impl Section<'_> {
             b.alpha[k] = theta - inflow_angle_kernel(up, ut);
         }
         for k in 0..n {
-            if !in_kernel_range(b.up[k].re(), b.ut[k].re()) {
+            if !in_kernel_range(b.up[k], b.ut[k]) {
                 b.alpha[k] = theta - b.up[k].atan2(b.ut[k]);
             }
         }
         for k in 0..n {
-            (b.cl[k], b.cl_alpha[k], b.cd[k], b.cd_alpha[k]) =
-                self.coefficients(b.alpha[k], b.speed[k], b.lifting[k]);
+            if partials {
+                let c;
+                (c, b.partials[k]) =
+                    self.with_partials(b.alpha[k], (b.ut[k], b.up[k], b.speed[k]), b.lifting[k]);
+                (b.cl[k], b.cl_alpha[k], b.cd[k], b.cd_alpha[k]) = c;
+            } else {
+                (b.cl[k], b.cl_alpha[k], b.cd[k], b.cd_alpha[k]) =
+                    self.coefficients(b.alpha[k], b.speed[k], b.lifting[k]);
+            }
         }
         for k in 0..n {
             let (ut, up, speed, cl, cd) = (b.ut[k], b.up[k], b.speed[k], b.cl[k], b.cd[k]);
             (b.normal[k], b.retarding[k]) = self.loads(speed, cl, cd, ut, up);
-            (b.normal_slope[k], b.retarding_slope[k]) = self.slopes_of(
-                ut.re(),
-                up.re(),
-                speed.re(),
-                (cl.re(), b.cl_alpha[k]),
-                (cd.re(), b.cd_alpha[k]),
-            );
+            (b.normal_slope[k], b.retarding_slope[k]) =
+                self.slopes_of(ut, up, speed, (cl, b.cl_alpha[k]), (cd, b.cd_alpha[k]));
         }
+    }
+
+    /// [`Section::coefficients`] of the element at `alpha` in the velocities (U_T, U_P) of magnitude `speed`,
+    /// and ∂(normal, retarding force)/∂(θ, U_T, U_P) of its [`Section::loads`].
+    #[inline(always)]
+    fn with_partials(
+        &self,
+        alpha: f64,
+        (ut, up, speed): (f64, f64, f64),
+        lifting: bool,
+    ) -> ((f64, f64, f64, f64), [[f64; 4]; 2]) {
+        let k = self.airfoil.coefficients(alpha, speed * self.re_per_speed);
+        // α = θ - atan2(U_P, U_T) and V = |(U_T, U_P)|, in (θ, U_T, U_P).
+        let inv_speed = 1.0 / speed;
+        let d_speed = [0.0, ut * inv_speed, up * inv_speed];
+        let inv_v2 = inv_speed * inv_speed;
+        let d_alpha = [1.0, up * inv_v2, -ut * inv_v2];
+        let chain = |[by_alpha, by_re]: [f64; 2]| {
+            let by_speed = by_re * self.re_per_speed;
+            [
+                by_alpha * d_alpha[0] + by_speed * d_speed[0],
+                by_alpha * d_alpha[1] + by_speed * d_speed[1],
+                by_alpha * d_alpha[2] + by_speed * d_speed[2],
+            ]
+        };
+        let dcd = chain(k.partials[1]);
+        let (cl, cl_alpha, dcl) = match (lifting, self.air.lift_factor(Dual::<1>::input(speed, 0)))
+        {
+            (false, _) => (0.0, 0.0, [0.0; 3]),
+            (true, None) => (k.cl, k.cl_alpha, chain(k.partials[0])),
+            (true, Some(factor)) => {
+                let (raw, by_speed) = (chain(k.partials[0]), k.cl * factor.du[0]);
+                let mut dcl = [0.0; 3];
+                for q in 0..3 {
+                    dcl[q] = raw[q] * factor.re + by_speed * d_speed[q];
+                }
+                (k.cl * factor.re, k.cl_alpha * factor.re, dcl)
+            }
+        };
+        let cd = k.cd;
+        // F_n = q (c_l U_T - c_d U_P), F_ret = q (c_l U_P + c_d U_T), q = ½ ρ c V.
+        let q = speed * self.half_rho_c;
+        let (normal, retarding) = (cl * ut - cd * up, cl * up + cd * ut);
+        let (dut, dup) = ([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        let mut partials = [[0.0; 4]; 2];
+        for i in 0..3 {
+            let dq = d_speed[i] * self.half_rho_c;
+            partials[0][i] =
+                dq * normal + q * (dcl[i] * ut + cl * dut[i] - dcd[i] * up - cd * dup[i]);
+            partials[1][i] =
+                dq * retarding + q * (dcl[i] * up + cl * dup[i] + dcd[i] * ut + cd * dut[i]);
+        }
+        ((cl, cl_alpha, cd, k.cd_alpha), partials)
     }
 
     /// c_l and its slope (zero outboard of the tip-loss radius, scaled for compressibility), c_d and its slope at

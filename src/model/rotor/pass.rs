@@ -85,32 +85,32 @@ impl BetRotor {
             // Sums over the span of the normal and retarding forces and their moments, and of their slopes in
             // U_P times 1, r and r²: the flap derivatives follow from these (∂U_P/∂(a₁, b₁) is linear in r).
             // The slopes are values only (`section::Section::slopes`).
-            // The elements are computed in local numbers (derivatives in θ, U_T, U_P: `Real::Local`), and
-            // each sum's derivatives in the parameters are made once per azimuth from its slopes in the five
-            // numbers the elements' pitch and velocities come from: θ, Ω, U_T's base, U_P's base and β'.
+            // The elements are computed in values, with their partial derivatives in (θ, U_T, U_P) in a flight
+            // in dual numbers, and each sum's derivatives in the parameters are made once per azimuth from its
+            // slopes in the five numbers the elements' pitch and velocities come from: θ, Ω, U_T's base, U_P's
+            // base and β'.
             let (omega_value, beta_rate_value) = (omega.re(), beta_rate.re());
             let mut sums = [0.0; 4]; // Σ F_n w, Σ F_ret w, Σ F_ret w r, Σ F_n w r
             // For F_n and F_ret: Σ w ∂F/∂(θ, U_T, U_P) times 1, r and r².
-            let mut local = [[[0.0; 3]; 3]; 2];
+            let mut local = [[[0.0; 4]; 3]; 2];
             let (mut n0, mut n1, mut n2, mut t0, mut t1, mut t2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
             for (first, span) in stations.chunks(BATCH).enumerate() {
                 batch.len = span.len();
                 for (k, &(r, _, lifting)) in span.iter().enumerate() {
-                    batch.ut[k] = T::Local::input(omega_value * r + ut_base.re(), 1);
-                    batch.up[k] =
-                        T::Local::input(up_base.re() + omega_value * r * beta_rate_value, 2);
+                    batch.ut[k] = omega_value * r + ut_base.re();
+                    batch.up[k] = up_base.re() + omega_value * r * beta_rate_value;
                     batch.lifting[k] = lifting;
                 }
-                section.forces_batch(T::Local::input(theta.re(), 0), &mut batch);
+                section.forces_batch(theta.re(), &mut batch, T::DERIVATIVES > 0);
                 for (k, &(r, w, _)) in span.iter().enumerate() {
                     let (f_n, f_ret) = (batch.normal[k], batch.retarding[k]);
                     visit(
                         i,
                         first * BATCH + k,
                         &Element {
-                            alpha: batch.alpha[k].re(),
-                            up: batch.up[k].re(),
-                            normal_force: f_n.re(),
+                            alpha: batch.alpha[k],
+                            up: batch.up[k],
+                            normal_force: f_n,
                         },
                     );
                     let (wr, wn, wt) = (
@@ -118,14 +118,13 @@ impl BetRotor {
                         batch.normal_slope[k] * w,
                         batch.retarding_slope[k] * w,
                     );
-                    sums[0] += f_n.re() * w;
-                    sums[1] += f_ret.re() * w;
-                    sums[2] += f_ret.re() * wr;
-                    sums[3] += f_n.re() * wr;
+                    sums[0] += f_n * w;
+                    sums[1] += f_ret * w;
+                    sums[2] += f_ret * wr;
+                    sums[3] += f_n * wr;
                     if T::DERIVATIVES > 0 {
-                        for ([plain, by_r, by_r2], f) in local.iter_mut().zip([f_n, f_ret]) {
-                            let d = [0, 1, 2].map(|q| f.derivative(q));
-                            for q in 0..3 {
+                        for ([plain, by_r, by_r2], d) in local.iter_mut().zip(&batch.partials[k]) {
+                            for q in 0..4 {
                                 plain[q] += w * d[q];
                                 by_r[q] += wr * d[q];
                                 by_r2[q] += wr * r * d[q];
@@ -143,7 +142,7 @@ impl BetRotor {
             // U_T = Ω r + U_T base and U_P = U_P base + Ω r β': the slopes of a sum weighted by r^k in (θ, Ω,
             // U_T base, U_P base, β') from the local sums weighted by r^k and r^(k+1).
             let sources = [theta, omega, ut_base, up_base, beta_rate];
-            let slopes = |[plain, by_r]: [[f64; 3]; 2]| {
+            let slopes = |[plain, by_r]: [[f64; 4]; 2]| {
                 [
                     plain[0],
                     by_r[1] + beta_rate_value * by_r[2],
@@ -159,8 +158,9 @@ impl BetRotor {
                 slopes([ret_r, ret_r2]),
                 slopes([n_r, n_r2]),
             ];
-            let [fn_sum, fret_sum, q_sum, m_sum] =
-                [0, 1, 2, 3].map(|q| T::chained(sums[q], &sum_slopes[q], &sources));
+            // Written out: `array::map`'s closure is not inlined into the AVX2 pass.
+            let chained = |q: usize| T::chained(sums[q], &sum_slopes[q], &sources);
+            let (fn_sum, fret_sum, q_sum, m_sum) = (chained(0), chained(1), chained(2), chained(3));
             // Σ g ∂U_P/∂(a₁, b₁) for a sum Σ g of slopes times 1 (g0) and r (g1).
             let dup_dbeta_value = dup_dbeta.re();
             let along = |g0: f64, g1: f64, k: usize| {
@@ -327,6 +327,62 @@ mod tests {
             // SAFETY: as above.
             let wide = unsafe { rotor.pass_avx2(&cd, &dd, v_disc.into(), flap_d) };
             assert_eq!(bits(&base), bits(&wide), "dual numbers at {c:?}");
+        }
+    }
+
+    /// The elements' partial derivatives in (θ, U_T, U_P), written out in `Section::forces_batch`, are those of
+    /// the element in dual numbers to round-off: over pitches, speeds and inflows that reach stalled, reversed
+    /// and non-lifting elements, Reynolds numbers below, inside and above the polars', and air at sea level and
+    /// at 3000 m (its compressibility factor).
+    #[test]
+    fn the_partials_are_the_dual_numbers() {
+        use crate::model::atmosphere::Atmosphere;
+        use crate::model::section::{BATCH, Batch};
+        let rotor = rotor();
+        for air in [rotor.air, Atmosphere::standard_at(3000.0).air()] {
+            let rotor = rotor.with_air(air);
+            let section = rotor.section();
+            for theta in [-2.0f64, 4.0, 12.0, 30.0].map(f64::to_radians) {
+                for lifting in [true, false] {
+                    let velocities: Vec<(f64, f64)> = [-20.0, 3.0, 60.0, 220.0]
+                        .into_iter()
+                        .flat_map(|ut| [-30.0, -2.0, 0.5, 15.0, 40.0].map(|up| (ut, up)))
+                        .collect();
+                    for chunk in velocities.chunks(BATCH) {
+                        let mut batch = Batch {
+                            len: chunk.len(),
+                            ..Batch::default()
+                        };
+                        for (k, &(ut, up)) in chunk.iter().enumerate() {
+                            (batch.ut[k], batch.up[k], batch.lifting[k]) = (ut, up, lifting);
+                        }
+                        section.forces_batch(theta, &mut batch, true);
+                        for (k, &(ut, up)) in chunk.iter().enumerate() {
+                            let e = section.forces(
+                                Dual::<3>::input(theta, 0),
+                                Dual::<3>::input(ut, 1),
+                                Dual::<3>::input(up, 2),
+                                lifting,
+                            );
+                            for (which, f) in [e.normal, e.retarding].into_iter().enumerate() {
+                                let value = [batch.normal[k], batch.retarding[k]][which];
+                                assert_eq!(value.to_bits(), f.re.to_bits(), "value at {ut}, {up}");
+                                // Scale: the force's size per unit of each input (θ in radians).
+                                let scale = f.du.iter().fold(f.re.abs(), |m, d| m.max(d.abs()));
+                                for q in 0..3 {
+                                    let got = batch.partials[k][which][q];
+                                    assert!(
+                                        (got - f.du[q]).abs() <= 1e-11 * scale.max(1.0),
+                                        "∂F{which}/∂x{q} at θ {theta}, U_T {ut}, U_P {up}, \
+                                         lifting {lifting}: {got} against {}",
+                                        f.du[q]
+                                    );
+                                }
+                            }
+                        }
+                    }
+                }
+            }
         }
     }
 }
