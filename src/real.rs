@@ -195,6 +195,14 @@ impl<const N: usize> From<f64> for Dual<N> {
 }
 
 impl<const N: usize> Dual<N> {
+    /// `value` with derivatives not known (NaN): whatever is computed from it shows that it depends on it.
+    pub fn unknown(value: f64) -> Self {
+        Dual {
+            re: value,
+            du: [f64::NAN; N],
+        }
+    }
+
     /// f(self) given f's value and slope there: the chain rule.
     #[inline(always)]
     fn chain(self, value: f64, slope: f64) -> Self {

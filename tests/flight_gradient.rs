@@ -103,3 +103,107 @@ fn on_the_step_grid_the_gradient_is_the_later_kinks() {
         assert!(margins < 1e-2, "{preset}: margins, worst {margins:.2e}");
     }
 }
+
+/// The margins and H(X), value and gradient, of the flight flown whole in dual numbers to the horizon after the
+/// target; and whether the rotor's lowest speed after liftoff comes after the target crossing.
+fn whole_dual_flight<const N: usize>(
+    study: &gyrolab::study::Study,
+    x: &[f64],
+) -> (Vec<gyrolab::real::Dual<N>>, bool) {
+    use gyrolab::real::{Dual, Real};
+    let setup = gyrolab::sim::FlightSetup {
+        after_target_s: Some(study.safety.horizon_s),
+        ..study.setup.clone()
+    };
+    let procedure = study.procedure_of((0..N).map(|i| Dual::<N>::input(x[i], i)).collect());
+    let simulator = gyrolab::sim::Simulator {
+        aircraft: &study.aircraft,
+        setup: &setup,
+        procedure: &procedure,
+        stop: None,
+    };
+    let flight = simulator
+        .run(&mut gyrolab::model::aero::BetFlight::new(
+            &study.aircraft.rotor,
+        ))
+        .expect("flies");
+    let objective = flight
+        .height_at_target(setup.target_distance_m, setup.max_time_s)
+        .expect("reaches the target");
+    let (liftoff, target) = (
+        flight.liftoff.expect("lifts off").t.re,
+        flight.target.expect("reaches").t.re,
+    );
+    let lowest = flight
+        .samples
+        .iter()
+        .filter(|s| s.t > liftoff)
+        .min_by(|a, b| a.rotor_rpm().re.total_cmp(&b.rotor_rpm().re))
+        .expect("samples after liftoff");
+    let margins = study.safety_limits().margins(&flight);
+    (
+        std::iter::once(objective)
+            .chain(margins.iter().map(|m| m.margin))
+            .collect(),
+        lowest.t > target,
+    )
+}
+
+/// The optimizer's flight carries its dual numbers past the target only as far as a margin needs them (the
+/// horizon is flown in plain numbers): its values and gradients are those of the flight flown whole in dual
+/// numbers, bit for bit. At the start points the rotor's lowest speed comes before the target; at the jump's
+/// optimum with the safety limits (the rotor floor active) it comes after, and the dual numbers are carried to it.
+#[test]
+fn the_gradient_carried_as_far_as_needed_is_the_whole_dual_flights() {
+    let jump_optimum = [
+        2.8921455, 1.9824851, 4.0572663, 5.3543786, 20.0, 6.2010024, 5.7802647,
+    ];
+    let mut carried_past_target = false;
+    for (preset, points) in [
+        ("presets/classic.toml", vec![None]),
+        ("presets/jump.toml", vec![None, Some(jump_optimum.to_vec())]),
+    ] {
+        let study = gyrolab::load_study(Path::new(preset)).expect("preset loads");
+        for point in points {
+            let x = point.unwrap_or_else(|| study.parameter_values());
+            let value = study.value_and_gradient(&x, None).expect("flies");
+            let (whole, after) = match x.len() {
+                3 => {
+                    let (w, a) = whole_dual_flight::<3>(&study, &x);
+                    (
+                        w.iter().map(|d| (d.re, d.du.to_vec())).collect::<Vec<_>>(),
+                        a,
+                    )
+                }
+                7 => {
+                    let (w, a) = whole_dual_flight::<7>(&study, &x);
+                    (w.iter().map(|d| (d.re, d.du.to_vec())).collect(), a)
+                }
+                n => panic!("{preset}: {n} parameters"),
+            };
+            carried_past_target |= after;
+            let gradient = value.gradient.expect("a gradient");
+            let values: Vec<f64> = std::iter::once(value.objective)
+                .chain(value.margins)
+                .collect();
+            assert_eq!(values.len(), whole.len(), "{preset}");
+            for (k, (v, g)) in values.iter().zip(&gradient).enumerate() {
+                assert_eq!(
+                    v.to_bits(),
+                    whole[k].0.to_bits(),
+                    "{preset} at {x:?}: value {k}"
+                );
+                let bits = |d: &[f64]| d.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(g),
+                    bits(&whole[k].1),
+                    "{preset} at {x:?}: gradient {k}"
+                );
+            }
+        }
+    }
+    assert!(
+        carried_past_target,
+        "a case whose margin needs the dual numbers past the target"
+    );
+}

@@ -58,6 +58,15 @@ impl<'a, T: Real> BetFlight<'a, T> {
             flap: Cell::new(None),
         }
     }
+
+    /// The same in plain numbers: how a flight in dual numbers goes on without them
+    /// ([`crate::sim::Flight::values`]).
+    pub fn values(&self) -> BetFlight<'a> {
+        BetFlight {
+            rotor: self.rotor,
+            flap: Cell::new(self.flap.get().map(|flap| flap.map(Real::re))),
+        }
+    }
 }
 
 impl<T: Real> Aerodynamics<T> for BetFlight<'_, T> {

@@ -216,19 +216,57 @@ impl<T: Real> Simulator<'_, T> {
         y0: State<T>,
         mut observe: impl FnMut(&Sample<T>, &A),
     ) -> Result<Trajectory<T>> {
+        let mut flight = self.start(aero, y0, &mut observe);
+        self.fly(aero, &mut flight, None, observe)?;
+        Ok(flight.into_trajectory())
+    }
+
+    /// A flight at its start in state `y0`, its first sample handed to `observe`.
+    pub fn start<A: Aerodynamics<T>>(
+        &self,
+        aero: &mut A,
+        y0: State<T>,
+        mut observe: impl FnMut(&Sample<T>, &A),
+    ) -> Flight<T> {
+        let (f, sample) = self.derivative(aero, T::from(0.0), &y0);
+        observe(&sample, aero);
+        Flight {
+            step: 0,
+            y: y0,
+            f,
+            last: None,
+            samples: vec![sample],
+            liftoff: None,
+            target: None,
+            kinks_passed: 0,
+            ended: false,
+        }
+    }
+
+    /// Flies `flight` on until it ends (the target, the horizon after it, the time limit) or, given `pause`,
+    /// until that comes first; every sample goes to `observe`.
+    pub fn fly<A: Aerodynamics<T>>(
+        &self,
+        aero: &mut A,
+        flight: &mut Flight<T>,
+        pause: Option<Pause>,
+        mut observe: impl FnMut(&Sample<T>, &A),
+    ) -> Result<()> {
         let sc = self.setup;
         let dt = sc.time_step_s;
-        let mut t = 0.0;
-        let mut y = y0;
-        let (mut f, mut sample) = self.derivative(aero, T::from(t), &y);
-        let mut samples = vec![sample];
-        observe(&sample, aero);
-        let mut liftoff = None;
-        let mut target = None;
         let steps = (sc.max_time_s / dt).ceil() as usize;
         let every = steps.div_ceil(MAX_SAMPLES).max(1);
-        let mut kinks = self.kinks().into_iter().peekable();
-        for step in 1..=steps {
+        let mut kinks = self
+            .kinks()
+            .into_iter()
+            .skip(flight.kinks_passed)
+            .peekable();
+        let (mut y, mut f) = (flight.y, flight.f);
+        let mut t = flight.step as f64 * dt;
+        for step in flight.step + 1..=steps {
+            if flight.ended {
+                break;
+            }
             if self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
                 return Err(Error::run("the flight was stopped"));
             }
@@ -237,6 +275,7 @@ impl<T: Real> Simulator<'_, T> {
             // moves across the step grid: integrate up to the kink and on from it.
             let (mut ts, mut ys, mut fs) = (T::from(t), y, f);
             while let Some((k, moving)) = kinks.next_if(|k| k.0.re() < t1) {
+                flight.kinks_passed += 1;
                 if k.re() > ts.re() {
                     ys = self.rk4_step(aero, ts, &ys, &fs, k - ts);
                     ts = k;
@@ -288,42 +327,123 @@ impl<T: Real> Simulator<'_, T> {
                 }
             })
             .map_err(Error::run)?;
+            let sample;
             (f, sample) = self.derivative(aero, T::from(t1), &y1);
-            if liftoff.is_none() && y[1].re() < 0.0 && y1[1].re() >= 0.0 {
+            if flight.liftoff.is_none() && y[1].re() < 0.0 && y1[1].re() >= 0.0 {
                 // The wheels' height crosses zero upward: locate it with z' = vz.
                 let s = crossing_fraction(y[1], y[3], y1[1], f[1], dt, 0.0);
-                liftoff = Some(self.crossing(t, dt, &y, &y1, s));
+                flight.liftoff = Some(self.crossing(t, dt, &y, &y1, s));
             }
-            if target.is_none() && y1[0].re() >= sc.target_distance_m {
+            if flight.target.is_none() && y1[0].re() >= sc.target_distance_m {
                 let s = crossing_fraction(y[0], y[2], y1[0], y1[2], dt, sc.target_distance_m);
-                target = Some(Crossing {
+                flight.target = Some(Crossing {
                     x: T::from(sc.target_distance_m),
                     ..self.crossing(t, dt, &y, &y1, s)
                 });
             }
             if step % every == 0 {
-                samples.push(sample);
+                flight.samples.push(sample);
+                flight.last = None;
+            } else {
+                flight.last = Some(sample);
             }
             observe(&sample, aero);
-            t = t1;
-            y = y1;
-            if let Some(c) = target {
+            (t, y) = (t1, y1);
+            (flight.step, flight.y, flight.f) = (step, y, f);
+            if let Some(c) = flight.target {
                 match sc.after_target_s {
-                    None => break,
-                    Some(extra) if t >= c.t.re() + extra => break,
+                    None => flight.ended = true,
+                    Some(extra) if t >= c.t.re() + extra => flight.ended = true,
                     _ => {}
                 }
             }
+            match pause {
+                Some(Pause::AtTarget) if flight.target.is_some() => return Ok(()),
+                Some(Pause::At(time)) if t >= time => return Ok(()),
+                _ => {}
+            }
         }
-        // The last step is kept whatever the decimation.
-        if samples.last().is_some_and(|s| s.t < sample.t) {
-            samples.push(sample);
+        flight.ended = true;
+        Ok(())
+    }
+}
+
+/// Where [`Simulator::fly`] is to stop before the flight's end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pause {
+    /// Once the target distance is crossed (at the step that crosses it).
+    AtTarget,
+    /// At the first step at or after this time [s].
+    At(f64),
+}
+
+/// A flight under way: everything its next step starts from, and the samples so far. A flight in dual numbers
+/// can go on in plain ones from here ([`Flight::values`]), bit for bit as the plain flight would: a gradient
+/// need be carried only as far as something asks for it.
+#[derive(Debug, Clone)]
+pub struct Flight<T = f64> {
+    /// The steps flown, the state after the last and its derivative.
+    step: usize,
+    y: State<T>,
+    f: State<T>,
+    /// The last step's sample, where the decimation did not keep it.
+    last: Option<Sample<T>>,
+    samples: Vec<Sample<T>>,
+    liftoff: Option<Crossing<T>>,
+    target: Option<Crossing<T>>,
+    /// How many of the procedure's kinks are behind.
+    kinks_passed: usize,
+    ended: bool,
+}
+
+impl<T: Real> Flight<T> {
+    /// Whether it has ended (no step is left to fly).
+    pub fn ended(&self) -> bool {
+        self.ended
+    }
+
+    /// The samples so far.
+    pub fn samples(&self) -> &[Sample<T>] {
+        &self.samples
+    }
+
+    pub fn liftoff(&self) -> Option<Crossing<T>> {
+        self.liftoff
+    }
+
+    pub fn target(&self) -> Option<Crossing<T>> {
+        self.target
+    }
+
+    /// The flight from here on in plain numbers, with none of the samples so far.
+    pub fn values(&self) -> Flight {
+        let crossing = |c: Crossing<T>| Crossing {
+            t: c.t.re(),
+            x: c.x.re(),
+            z: c.z.re(),
+            airspeed: c.airspeed.re(),
+        };
+        Flight {
+            step: self.step,
+            y: self.y.map(Real::re),
+            f: self.f.map(Real::re),
+            last: None,
+            samples: Vec::new(),
+            liftoff: self.liftoff.map(crossing),
+            target: self.target.map(crossing),
+            kinks_passed: self.kinks_passed,
+            ended: self.ended,
         }
-        Ok(Trajectory {
-            samples,
-            liftoff,
-            target,
-        })
+    }
+
+    /// The flown trajectory (the last step kept whatever the decimation).
+    pub fn into_trajectory(mut self) -> Trajectory<T> {
+        self.samples.extend(self.last);
+        Trajectory {
+            samples: self.samples,
+            liftoff: self.liftoff,
+            target: self.target,
+        }
     }
 }
 

@@ -5,17 +5,21 @@ use super::Study;
 use super::events::{RunEvent, Sink};
 use super::fidelity::Fidelity;
 use super::flight::FlightId;
-use super::safety::Margin;
+use super::safety::{Margin, Watched};
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
 use crate::real::{Dual, Real};
-use crate::sim::{FlightSetup, Sample, Simulator, Trajectory};
+use crate::sim::{FlightSetup, Pause, Sample, Simulator, Trajectory};
 use crate::vbm::{CoupledFlow, GridReport};
 use std::sync::atomic::AtomicBool;
 
 /// Most parameters a flight in dual numbers carries derivatives for.
 pub const MAX_DUAL_PARAMETERS: usize = 8;
+
+/// How much further a flight's dual numbers are carried at a time past the target, where a margin needs them
+/// [s].
+const CARRY_ON_S: f64 = 1.0;
 
 /// Flight time between the flow planes a coupled flight reports [s].
 const FLOW_PLANE_INTERVAL_S: f64 = 0.5;
@@ -115,28 +119,70 @@ impl Study {
         }
     }
 
+    /// The flight in dual numbers to the target, then on to the horizon in plain numbers from where it is there;
+    /// the dual numbers are carried further, a second at a time, only as far as a margin's worst value needs
+    /// them. A plain sample enters the margins with unknown (NaN) derivatives, so a margin that depends on one
+    /// shows it. The values, and the derivatives of what they depend on, are the whole flight's in dual numbers
+    /// bit for bit (`tests/flight_gradient.rs`); the horizon, half the flight, costs what a
+    /// plain flight's does.
     fn dual_value<const N: usize>(
         &self,
         params: &[f64],
         stop: Option<&AtomicBool>,
     ) -> Result<Value> {
         let setup = self.value_setup();
-        let values = (0..N).map(|i| Dual::<N>::input(params[i], i)).collect();
-        let procedure = self.procedure_of(values);
+        let procedure = self.procedure_of((0..N).map(|i| Dual::<N>::input(params[i], i)).collect());
         let simulator = Simulator {
             aircraft: &self.aircraft,
             setup: &setup,
             procedure: &procedure,
             stop,
         };
-        let trajectory = simulator.run(&mut BetFlight::new(&self.aircraft.rotor))?;
-        let objective = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
+        let mut aero = BetFlight::new(&self.aircraft.rotor);
+        let y0 = simulator.initial_state(&aero);
+        let mut flight = simulator.start(&mut aero, y0, |_, _| {});
+        simulator.fly(&mut aero, &mut flight, Some(Pause::AtTarget), |_, _| {})?;
+        let objective = match flight.target() {
+            Some(crossing) => crossing.z,
+            // Short of the target: the trajectory's error says where the flight was.
+            None => flight
+                .clone()
+                .into_trajectory()
+                .height_at_target(setup.target_distance_m, setup.max_time_s)?,
+        };
         let margins: Vec<Dual<N>> = if self.safety.enforce {
-            self.safety_limits()
-                .margins(&trajectory)
-                .iter()
-                .map(|m| m.margin)
-                .collect()
+            let plain_procedure = self.procedure_of(params.to_vec());
+            let plain = Simulator {
+                aircraft: &self.aircraft,
+                setup: &setup,
+                procedure: &plain_procedure,
+                stop,
+            };
+            let mut horizon = flight.values();
+            plain.fly(&mut aero.values(), &mut horizon, None, |_, _| {})?;
+            let horizon = horizon.into_trajectory();
+            let limits = self.safety_limits();
+            loop {
+                let mut watched = Watched::default();
+                watched.extend(flight.samples(), |v| v);
+                let carried = watched.last_time();
+                let beyond = horizon.samples.partition_point(|s| s.t <= carried);
+                watched.extend(&horizon.samples[beyond..], Dual::unknown);
+                let margins: Vec<Dual<N>> = limits
+                    .margins_of(
+                        &watched,
+                        flight.liftoff().map(|c| c.t),
+                        flight.target().map(|c| c.t),
+                    )
+                    .iter()
+                    .map(|m| m.margin)
+                    .collect();
+                if flight.ended() || margins.iter().all(|m| m.du.iter().all(|d| !d.is_nan())) {
+                    break margins;
+                }
+                let on = Pause::At(carried + CARRY_ON_S);
+                simulator.fly(&mut aero, &mut flight, Some(on), |_, _| {})?;
+            }
         } else {
             Vec::new()
         };

@@ -174,14 +174,32 @@ impl SafetyLimits {
     /// Every limit's margin in `flight`, read up to the horizon after its target crossing (to its end if it
     /// has none).
     pub fn margins<T: Real>(&self, flight: &Trajectory<T>) -> Vec<Margin<T>> {
-        let end = flight
-            .target
-            .map_or(T::from(f64::INFINITY), |c| c.t + self.safety.horizon_s);
-        let samples: Vec<&Sample<T>> = flight.samples.iter().collect();
-        let liftoff = flight.liftoff.map_or(T::from(f64::INFINITY), |c| c.t);
+        let mut watched = Watched::default();
+        watched.extend(&flight.samples, |v| v);
+        self.margins_of(
+            &watched,
+            flight.liftoff.map(|c| c.t),
+            flight.target.map(|c| c.t),
+        )
+    }
+
+    /// Every limit's margin over the `watched` quantities of a flight that lifted off at `liftoff` and crossed
+    /// the target at `target` (times).
+    pub fn margins_of<T: Real>(
+        &self,
+        watched: &Watched<T>,
+        liftoff_at: Option<T>,
+        target_at: Option<T>,
+    ) -> Vec<Margin<T>> {
+        let end = target_at.map_or(T::from(f64::INFINITY), |t| t + self.safety.horizon_s);
+        let liftoff = liftoff_at.unwrap_or(T::from(f64::INFINITY));
         let start = T::from(f64::NEG_INFINITY);
-        let rpm = || Series::of(&samples, Sample::rotor_rpm);
-        let height = Series::of(&samples, Sample::height);
+        let series = |values: &Vec<T>| Series {
+            times: &watched.times,
+            values: values.clone(),
+        };
+        let rpm = || series(&watched.rpm);
+        let height = series(&watched.height);
         let e = &self.envelope;
         self.in_force()
             .into_iter()
@@ -193,7 +211,7 @@ impl SafetyLimits {
                     }
                     // Never off the ground, never back on it: the margin of a flight that just lifts off is
                     // its hop's height, near zero too.
-                    Limit::Touchdown if flight.liftoff.is_none() => {
+                    Limit::Touchdown if liftoff_at.is_none() => {
                         (0.0, T::from(f64::NAN), T::from(0.0))
                     }
                     Limit::Touchdown => {
@@ -205,12 +223,12 @@ impl SafetyLimits {
                         (e.rotor_max_rpm, w, -w + e.rotor_max_rpm)
                     }
                     Limit::Teeter => {
-                        let w = Series::of(&samples, teeter_deg).highest_between(start, end);
+                        let w = series(&watched.teeter).highest_between(start, end);
                         (e.teeter_stop_deg, w, -w + e.teeter_stop_deg)
                     }
                     Limit::HeightAfterTarget => {
                         let h = self.safety.min_height_m.unwrap_or(0.0);
-                        let from = flight.target.map_or(T::from(f64::INFINITY), |c| c.t);
+                        let from = target_at.unwrap_or(T::from(f64::INFINITY));
                         let w = height.lowest_between(from, end);
                         (h, w, w - h)
                     }
@@ -231,20 +249,40 @@ fn teeter_deg<T: Real>(s: &Sample<T>) -> T {
     s.rotor.flap_a1.hypot(s.rotor.flap_b1).to_degrees()
 }
 
-/// A quantity over the watched samples, as times and values.
-struct Series<T> {
+/// The quantities the limits watch, sample by sample.
+#[derive(Debug, Clone, Default)]
+pub struct Watched<T> {
     times: Vec<f64>,
-    values: Vec<T>,
+    rpm: Vec<T>,
+    height: Vec<T>,
+    teeter: Vec<T>,
 }
 
-impl<T: Real> Series<T> {
-    fn of(samples: &[&Sample<T>], q: fn(&Sample<T>) -> T) -> Series<T> {
-        Series {
-            times: samples.iter().map(|s| s.t).collect(),
-            values: samples.iter().map(|s| q(s)).collect(),
+impl<T: Real> Watched<T> {
+    /// Adds the quantities of `samples`, each made a `T` by `number` (a flight flown on in plain numbers
+    /// after one in dual numbers).
+    pub fn extend<S: Real>(&mut self, samples: &[Sample<S>], number: impl Fn(S) -> T) {
+        for s in samples {
+            self.times.push(s.t);
+            self.rpm.push(number(s.rotor_rpm()));
+            self.height.push(number(s.height()));
+            self.teeter.push(number(teeter_deg(s)));
         }
     }
 
+    /// The time of the last sample (none: minus infinity).
+    pub fn last_time(&self) -> f64 {
+        self.times.last().copied().unwrap_or(f64::NEG_INFINITY)
+    }
+}
+
+/// A quantity over the watched samples, as times and values.
+struct Series<'a, T> {
+    times: &'a [f64],
+    values: Vec<T>,
+}
+
+impl<T: Real> Series<'_, T> {
     /// The value at time `t` by linear interpolation between the samples around it (the nearest end's outside
     /// them).
     fn at(&self, t: T) -> T {

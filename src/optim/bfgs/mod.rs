@@ -40,6 +40,7 @@ const ACTIVE_STATE: f64 = 1e-2;
 const BROKEN: f64 = ACTIVE_STATE;
 
 /// The current iterate, with what is known about it.
+#[derive(Clone)]
 struct Iterate {
     z: Vec<f64>,
     /// The minimized value (the objective, or its negative when maximizing), then the state constraints'
@@ -59,6 +60,11 @@ struct Iterate {
 impl Iterate {
     fn f(&self) -> f64 {
         self.p[0]
+    }
+
+    /// Every state constraint holds, to the hundredth of its scale that counts as holding.
+    fn holds(&self) -> bool {
+        self.p[1..].iter().all(|&c| c <= BROKEN)
     }
 }
 
@@ -80,6 +86,8 @@ struct Search<'a> {
     carried_gradients: bool,
     cancel: &'a AtomicBool,
     tally: Tally<'a>,
+    /// The best iterate where every state constraint held: what a run that ends where one is broken hands back.
+    best_holding: Option<Iterate>,
 }
 
 /// Optimizes `objective` from `x0` (which must be feasible), its batches of points evaluated in parallel on
@@ -148,6 +156,7 @@ pub fn optimize_batches(
         carried_gradients: settings.gradient == Gradient::Analytic,
         cancel,
         tally: Tally::new(observer),
+        best_holding: None,
     };
     let p0 = search
         .evaluate_now(std::slice::from_ref(&z0), Purpose::Start)
@@ -169,6 +178,13 @@ pub fn optimize_batches(
     };
     if search.tally.history.is_empty() {
         search.record_iteration(&it);
+    }
+    // A merit search may end a little outside a limit it follows (a corner its linearization does not see past):
+    // the safe procedure it passed is the answer then.
+    if !it.holds()
+        && let Some(best) = search.best_holding.take()
+    {
+        it = best;
     }
     if !matches!(
         stop,
@@ -360,6 +376,9 @@ impl Search<'_> {
 
     /// Records the iterate as the end of the current iteration; returns its projected-gradient norm.
     fn record_iteration(&mut self, it: &Iterate) -> f64 {
+        if it.holds() && self.best_holding.as_ref().is_none_or(|b| it.f() < b.f()) {
+            self.best_holding = Some(it.clone());
+        }
         let pg = it
             .grads
             .as_ref()
