@@ -1,7 +1,7 @@
 //! The workbench's frame time while an optimization runs in the background and while the playback plays, and
 //! the live preview's latency after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
 //! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
-//! under 16 ms while optimizing, a playback frame under 8 ms, a 25 × 25 landscape within 10 s, a preview shown within one 60 Hz frame (16 ms) of the edit, a Stop within a
+//! under 16 ms while optimizing, a playback frame under 8 ms, a 25 × 25 landscape within 10 s, a preview's H(X) shown within one 60 Hz frame (16 ms) of the edit (the whole flight, to the safety horizon, follows), a Stop within a
 //! fraction of a second.
 //!
 //! `cargo bench --bench gui` prints the distributions.
@@ -57,10 +57,10 @@ fn frames_while_optimizing(preset: &Path, tab: Tab) -> Vec<Duration> {
 }
 
 /// Drags D1 across its box at 60 frames a second, as a hand does; returns the preview's latency for each
-/// flight it showed.
-fn preview_latencies(preset: &Path) -> Vec<Duration> {
+/// flight it showed, to the frame that shows its H(X) and to the one that shows it whole.
+fn preview_latencies(preset: &Path) -> (Vec<Duration>, Vec<Duration>) {
     let mut h = harness(preset);
-    let mut latencies = Vec::new();
+    let (mut latencies, mut whole) = (Vec::new(), Vec::new());
     let (lo, hi) = {
         let p = &h.state().doc.as_ref().unwrap().loaded().parameters[0];
         (p.min, p.max)
@@ -72,18 +72,27 @@ fn preview_latencies(preset: &Path) -> Vec<Duration> {
         // (the preview thread requests it), so the latency is from the edit to the frame after the arrival.
         let edited = Instant::now();
         frame(&mut h);
+        let mut shown = false;
         while h.state().preview.is_busy() && edited.elapsed() < Duration::from_millis(100) {
             std::thread::sleep(Duration::from_micros(200));
             h.state_mut().preview.poll();
+            if !shown && h.state().preview.shows_newest() {
+                frame(&mut h);
+                latencies.push(edited.elapsed());
+                shown = true;
+            }
         }
         frame(&mut h);
         if !h.state().preview.is_busy() {
-            latencies.push(edited.elapsed());
+            if !shown {
+                latencies.push(edited.elapsed());
+            }
+            whole.push(edited.elapsed());
         }
         // Edits come at 60 a second.
         std::thread::sleep(Duration::from_millis(16).saturating_sub(edited.elapsed()));
     }
-    latencies
+    (latencies, whole)
 }
 
 /// From Stop, pressed after the optimizer's third iteration, to the frame that shows the kept result (which
@@ -202,10 +211,14 @@ fn main() {
     );
     report("frame while the landscape fills", frames);
     for preset in ["classic.toml", "jump.toml"] {
-        let latencies = preview_latencies(&presets.join(preset));
+        let (latencies, whole) = preview_latencies(&presets.join(preset));
         report(
-            &format!("preview latency, dragging D1 of {preset}"),
+            &format!("preview latency, dragging D1 of {preset}, to H(X) shown"),
             latencies,
+        );
+        report(
+            &format!("preview latency, dragging D1 of {preset}, to the whole flight shown"),
+            whole,
         );
     }
     report(

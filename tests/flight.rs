@@ -366,3 +366,48 @@ fn a_study_read_by_another_path_has_the_same_flight_checksum() {
     assert_ne!(relative.path, absolute.path);
     assert_eq!(relative.flight_checksum(), absolute.flight_checksum());
 }
+
+/// The preview's flight in two (as far as the target, then on to the horizon) is the flight flown whole: the
+/// same H(X) and the same samples to the last bit, the part to the target a prefix of the whole, its margins
+/// left for the whole flight.
+#[test]
+fn the_flight_shown_at_the_target_is_the_whole_flights_beginning() {
+    for name in ["classic", "jump"] {
+        let s = study(name);
+        let params = s.parameter_values();
+        let whole = s.evaluate(&params).unwrap();
+        let mut at_target = None;
+        let in_two = s.evaluate_in_two(&params, |e| at_target = Some(e)).unwrap();
+        let at_target = at_target.expect("the flight goes on past the target");
+        let t = |e: &gyrolab::study::Evaluation| -> Vec<(f64, [f64; 6])> {
+            e.trajectory
+                .samples
+                .iter()
+                .map(|s| (s.t, s.state))
+                .collect()
+        };
+        assert_eq!(
+            in_two.objective_m.to_bits(),
+            whole.objective_m.to_bits(),
+            "{name}"
+        );
+        assert_eq!(
+            at_target.objective_m.to_bits(),
+            whole.objective_m.to_bits(),
+            "{name}"
+        );
+        assert_eq!(t(&in_two), t(&whole), "{name}");
+        assert_eq!(in_two.margins, whole.margins, "{name}");
+        assert!(at_target.margins.is_empty(), "{name}");
+        let (part, all) = (t(&at_target), t(&whole));
+        let target_t = whole.trajectory.target.unwrap().t;
+        assert!(part.len() < all.len(), "{name}: the horizon is flown after");
+        // Every sample but the last, which the whole flight's decimation may leave out, is the whole's.
+        assert_eq!(part[..part.len() - 1], all[..part.len() - 1], "{name}");
+        let last = part.last().unwrap().0;
+        assert!(
+            last >= target_t && last - target_t <= s.setup.time_step_s,
+            "{name}: ends at X"
+        );
+    }
+}

@@ -399,34 +399,53 @@ fn parameter_fields(ui: &mut egui::Ui, doc: &mut Document, preview: &Preview) {
     }
     ui.separator();
     ui.strong("Preview (BET)");
-    match preview.latest.as_ref().map(|f| &f.result) {
-        None => {
-            ui.label("…");
-        }
-        Some(Err(e)) => {
+    let Some(flown) = &preview.latest else {
+        ui.label("…");
+        return;
+    };
+    match &flown.result {
+        Err(e) => {
             ui.colored_label(LIMIT, e);
         }
-        Some(Ok(e)) => {
+        Ok(e) => {
             let target = study.setup.target_distance_m;
             ui.label(format!("H({target:.0} m) = {:.3} m", e.objective_m));
             ui.label(match e.trajectory.liftoff {
                 Some(c) => format!("liftoff at {:.1} s, {:.0} m", c.t, c.x),
                 None => "no liftoff".into(),
             });
+            let so_far = if flown.whole { "" } else { " to X" };
             ui.label(format!(
-                "rotor {:.0}–{:.0} rpm",
+                "rotor {:.0}–{:.0} rpm{so_far}",
                 e.trajectory.min_rotor_rpm(),
                 e.trajectory.max_rotor_rpm()
             ));
-            super::widgets::safety_lines(ui, &e.margins, None);
+            if flown.whole {
+                super::widgets::safety_lines(ui, &e.margins, None);
+            } else {
+                // A line a limit, as the whole flight's will be, so that nothing moves when it arrives.
+                for limit in study.safety_limits().in_force() {
+                    ui.weak(format!(
+                        "{}: flying on to the horizon…",
+                        limit.key().replace('_', " ")
+                    ));
+                }
+            }
         }
     }
-    if let Some(l) = preview.latency {
-        ui.weak(format!(
-            "redrawn {:.0} ms after the edit",
-            l.as_secs_f64() * 1e3
-        ));
-    }
+    let ms = |l: std::time::Duration| l.as_secs_f64() * 1e3;
+    match (
+        preview.latency,
+        preview.whole_latency.filter(|_| flown.whole),
+    ) {
+        (Some(shown), Some(whole)) => ui.weak(format!(
+            "H(X) shown {:.0} ms after the edit, the whole flight {:.0} ms",
+            ms(shown),
+            ms(whole)
+        )),
+        (Some(shown), None) => ui.weak(format!("H(X) shown {:.0} ms after the edit", ms(shown))),
+        _ => ui.weak(""),
+    };
 }
 
 /// θ_P(t): the propeller-pitch schedule of the preset (not a design parameter).

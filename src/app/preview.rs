@@ -1,6 +1,8 @@
 //! The live preview: the BET flight of the procedure being edited, flown on threads of its own so that a drag
 //! never waits for it. Only the newest request is flown; requests that arrive while the threads are busy replace
-//! each other. Two threads take turns, so that an edit does not wait for the flight of the edit before it.
+//! each other. Two threads take turns, so that an edit does not wait for the flight of the edit before it. A
+//! flight is sent twice: as far as the target (H(X) and the path to it, shown while the rest is flown), then
+//! whole, to the safety limits' horizon.
 
 use crate::error::panic_message;
 use crate::study::{Evaluation, Study};
@@ -32,6 +34,8 @@ pub struct Flown {
     id: u64,
     pub params: Vec<f64>,
     pub result: Result<Evaluation, String>,
+    /// Whether it was flown to its end (else as far as the target, its margins not yet known).
+    pub whole: bool,
     asked: Instant,
 }
 
@@ -44,10 +48,12 @@ pub struct Preview {
     asked: u64,
     /// The newest flight received.
     pub latest: Option<Flown>,
-    /// From the edit to the first frame that shows its flight.
+    /// From the edit to the first frame that shows its flight (as far as the target, or whole where it ends
+    /// there), and to the first that shows it whole.
     pub latency: Option<Duration>,
-    /// Whether the newest request's flight has not arrived yet. An id, not the parameters: a change of the
-    /// conditions or the aircraft asks again for the same parameters.
+    pub whole_latency: Option<Duration>,
+    /// Whether the newest request's whole flight has not arrived yet. An id, not the parameters: a change of
+    /// the conditions or the aircraft asks again for the same parameters.
     pending: bool,
 }
 
@@ -92,19 +98,30 @@ impl Preview {
             if self.latest.as_ref().is_some_and(|l| l.id > flown.id) {
                 continue;
             }
-            if flown.id == self.asked {
-                self.pending = false;
+            let elapsed = flown.asked.elapsed();
+            if self.latest.as_ref().is_none_or(|l| l.id != flown.id) {
+                self.latency = Some(elapsed);
             }
-            self.latency = Some(flown.asked.elapsed());
+            if flown.whole {
+                self.whole_latency = Some(elapsed);
+                if flown.id == self.asked {
+                    self.pending = false;
+                }
+            }
             self.latest = Some(flown);
             arrived = true;
         }
         arrived
     }
 
-    /// Whether a requested flight has not arrived yet.
+    /// Whether a requested flight has not arrived whole yet.
     pub fn is_busy(&self) -> bool {
         self.pending
+    }
+
+    /// Whether the newest request's flight has arrived, as far as the target or whole.
+    pub fn shows_newest(&self) -> bool {
+        self.latest.as_ref().is_some_and(|l| l.id == self.asked)
     }
 }
 
@@ -141,20 +158,29 @@ fn fly_requests(shared: &(Mutex<Slot>, Condvar), results: &mpsc::Sender<Flown>) 
                 s = wake.wait(s).unwrap_or_else(PoisonError::into_inner);
             }
         };
-        // A panic in a flight is its error, and the thread goes on with the next request.
-        let result =
-            std::panic::catch_unwind(AssertUnwindSafe(|| request.study.evaluate(&request.params)))
-                .map_err(|payload| panic_message(payload.as_ref()))
-                .and_then(|r| r.map_err(|e| e.to_string()));
-        let flown = Flown {
-            id: request.id,
-            params: request.params,
-            result,
-            asked: request.asked,
+        let send = |result, whole| {
+            let flown = Flown {
+                id: request.id,
+                params: request.params.clone(),
+                result,
+                whole,
+                asked: request.asked,
+            };
+            let sent = results.send(flown).is_ok();
+            request.ctx.request_repaint();
+            sent
         };
-        if results.send(flown).is_err() {
+        // A panic in a flight is its error, and the thread goes on with the next request.
+        let result = std::panic::catch_unwind(AssertUnwindSafe(|| {
+            let at_target = |e| {
+                send(Ok(e), false);
+            };
+            request.study.evaluate_in_two(&request.params, at_target)
+        }))
+        .map_err(|payload| panic_message(payload.as_ref()))
+        .and_then(|r| r.map_err(|e| e.to_string()));
+        if !send(result, true) {
             return;
         }
-        request.ctx.request_repaint();
     }
 }

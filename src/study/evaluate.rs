@@ -54,6 +54,35 @@ impl Study {
         self.fly_with(params, &self.setup, None, &mut bet, |_, _| {})
     }
 
+    /// `evaluate`, handing `at_target` the flight as far as the target first (H(X) and the path to it, bit for
+    /// bit the whole flight's, without the margins, which need the horizon), so that the preview can show it
+    /// while the rest is flown.
+    pub fn evaluate_in_two(
+        &self,
+        params: &[f64],
+        at_target: impl FnOnce(Evaluation),
+    ) -> Result<Evaluation> {
+        let procedure = self.procedure(params);
+        let simulator = Simulator {
+            aircraft: &self.aircraft,
+            setup: &self.setup,
+            procedure: &procedure,
+            stop: None,
+        };
+        let mut bet = BetFlight::new(&self.aircraft.rotor);
+        let y0 = simulator.initial_state(&bet);
+        let mut flight = simulator.start(&mut bet, y0, |_, _| {});
+        simulator.fly(&mut bet, &mut flight, Some(Pause::AtTarget), |_, _| {})?;
+        if !flight.ended() {
+            let so_far = flight.clone().into_trajectory();
+            at_target(self.evaluation(params, &self.setup, so_far, Vec::new())?);
+        }
+        simulator.fly(&mut bet, &mut flight, None, |_, _| {})?;
+        let trajectory = flight.into_trajectory();
+        let margins = self.safety_limits().margins(&trajectory);
+        self.evaluation(params, &self.setup, trajectory, margins)
+    }
+
     /// H(X) of the procedure for `params` at `fidelity`, the flight stopping at the target distance; raising
     /// `stop` ends the flight with an error.
     pub fn objective(
@@ -317,6 +346,18 @@ impl Study {
         };
         let y0 = simulator.initial_state(aero);
         let trajectory = simulator.run_from(aero, y0, observe)?;
+        let margins = self.safety_limits().margins(&trajectory);
+        self.evaluation(params, setup, trajectory, margins)
+    }
+
+    /// The evaluation of the procedure for `params` flown with `setup` along `trajectory`.
+    fn evaluation(
+        &self,
+        params: &[f64],
+        setup: &FlightSetup,
+        trajectory: Trajectory,
+        margins: Vec<Margin>,
+    ) -> Result<Evaluation> {
         let objective_m = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
         let problem = self.problem();
         let constraint_slack = problem
@@ -325,7 +366,6 @@ impl Study {
             .map(|c| (c.name.clone(), c.slack(params)))
             .collect();
         let feasible = problem.is_feasible(params);
-        let margins = self.safety_limits().margins(&trajectory);
         Ok(Evaluation {
             params: params.to_vec(),
             trajectory,
