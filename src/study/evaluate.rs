@@ -6,6 +6,7 @@ use super::events::{RunEvent, Sink};
 use super::fidelity::Fidelity;
 use super::flight::FlightId;
 use super::safety::{Margin, Watched};
+use crate::control::Procedure;
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
@@ -63,12 +64,7 @@ impl Study {
         at_target: impl FnOnce(Evaluation),
     ) -> Result<Evaluation> {
         let procedure = self.procedure(params);
-        let simulator = Simulator {
-            aircraft: &self.aircraft,
-            setup: &self.setup,
-            procedure: &procedure,
-            stop: None,
-        };
+        let simulator = self.simulator(&procedure, &self.setup, None);
         let mut bet = BetFlight::new(&self.aircraft.rotor);
         let y0 = simulator.initial_state(&bet);
         let mut flight = simulator.start(&mut bet, y0, |_, _| {});
@@ -161,12 +157,7 @@ impl Study {
     ) -> Result<Value> {
         let setup = self.value_setup();
         let procedure = self.procedure_of((0..N).map(|i| Dual::<N>::input(params[i], i)).collect());
-        let simulator = Simulator {
-            aircraft: &self.aircraft,
-            setup: &setup,
-            procedure: &procedure,
-            stop,
-        };
+        let simulator = self.simulator(&procedure, &setup, stop);
         let mut aero = BetFlight::new(&self.aircraft.rotor);
         let y0 = simulator.initial_state(&aero);
         let mut flight = simulator.start(&mut aero, y0, |_, _| {});
@@ -181,12 +172,7 @@ impl Study {
         };
         let margins: Vec<Dual<N>> = if self.safety.enforce {
             let plain_procedure = self.procedure_of(params.to_vec());
-            let plain = Simulator {
-                aircraft: &self.aircraft,
-                setup: &setup,
-                procedure: &plain_procedure,
-                stop,
-            };
+            let plain = self.simulator(&plain_procedure, &setup, stop);
             let mut horizon = flight.values();
             plain.fly(&mut aero.values(), &mut horizon, None, |_, _| {})?;
             let horizon = horizon.into_trajectory();
@@ -305,12 +291,7 @@ impl Study {
     /// `spin_up_s` with the aircraft at rest before the start.
     fn flow_for(&self, params: &[f64]) -> Result<CoupledFlow<'_>> {
         let procedure = self.procedure(params);
-        let at_rest = Simulator {
-            aircraft: &self.aircraft,
-            setup: &self.setup,
-            procedure: &procedure,
-            stop: None,
-        };
+        let at_rest = self.simulator(&procedure, &self.setup, None);
         let start = at_rest.initial_state(&BetFlight::new(&self.aircraft.rotor));
         let hub = self.aircraft.rotor.spec.hub_height_m + start[1].max(0.0);
         let settings = &self.flow;
@@ -327,6 +308,21 @@ impl Study {
         Ok(flow)
     }
 
+    /// The study's aircraft flying `procedure` with `setup`; raising `stop` ends its flight with an error.
+    fn simulator<'a, T>(
+        &'a self,
+        procedure: &'a Procedure<T>,
+        setup: &'a FlightSetup,
+        stop: Option<&'a AtomicBool>,
+    ) -> Simulator<'a, T> {
+        Simulator {
+            aircraft: &self.aircraft,
+            setup,
+            procedure,
+            stop,
+        }
+    }
+
     /// Flies the procedure for `params` with `setup` and the rotor's loads from `aero`, handing each sample
     /// to `observe` with the aerodynamics as they are after its step.
     fn fly_with<A: Aerodynamics>(
@@ -338,12 +334,7 @@ impl Study {
         observe: impl FnMut(&Sample, &A),
     ) -> Result<Evaluation> {
         let procedure = self.procedure(params);
-        let simulator = Simulator {
-            aircraft: &self.aircraft,
-            setup,
-            procedure: &procedure,
-            stop,
-        };
+        let simulator = self.simulator(&procedure, setup, stop);
         let y0 = simulator.initial_state(aero);
         let trajectory = simulator.run_from(aero, y0, observe)?;
         let margins = self.safety_limits().margins(&trajectory);
