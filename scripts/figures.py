@@ -8,6 +8,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
+__all__ = ["BIN", "FIG", "ROOT", "plt", "read_csv", "run"]
+
 ROOT = Path(__file__).resolve().parent.parent
 BIN = ROOT / "target" / "release" / "gyrolab"
 FIG = ROOT / "docs" / "figures"

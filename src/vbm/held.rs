@@ -42,9 +42,20 @@ impl<'a> HeldRotor<'a> {
         settings: &FlowSettings,
     ) -> Result<HeldRotor<'a>, String> {
         let radius = rotor.spec.radius_m;
+        let ground_inside = condition.height < settings.below_radii * radius;
+        // A ground inside the box lies in the fine band, as a flight's does at the start: the wall jet the wake
+        // turns into along it is what the ground effect is made of (a rotor hovering one radius up, the ground
+        // in the cells growing outside a band 0.9 R deep, drew 2.6 % less induced velocity than with it inside).
+        let settings = &FlowSettings {
+            fine_below_radii: if ground_inside {
+                settings.fine_below_radii.max(condition.height / radius)
+            } else {
+                settings.fine_below_radii
+            },
+            ..*settings
+        };
         let sizing = Sizing::new(settings, radius)?;
         let h = sizing.h;
-        let ground_inside = condition.height < settings.below_radii * radius;
         if ground_inside && condition.height < 2.0 * h {
             return Err(format!(
                 "the hub is {:.2} m above the ground, under two cells of {h:.2} m: refine the grid",
