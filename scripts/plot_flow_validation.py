@@ -97,7 +97,7 @@ def main():
     z = [0.4 + 0.02 * i for i in range(131)]
     a.plot(z, [1.0 - (0.25 / v) ** 2 for v in z], "k--", label="Cheeseman & Bennett 1955")
     a.plot(z, [1.0 / (0.9926 + 0.03794 * (2.0 / v) ** 2) for v in z], "k:", label="Hayden 1976 (flight data)")
-    a.plot(ground["z_over_r"], ground["kappa_ratio"], "C0o", ms=8, label="virtual blades, 6 cells per radius")
+    a.plot(ground["z_over_r"], ground["kappa_ratio"], "C0o", ms=8, label="virtual blades, 16 cells per radius (default)")
     a.set(
         title="Hover in ground effect: induced power at a given thrust",
         xlabel="hub height z / R",
