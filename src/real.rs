@@ -80,10 +80,6 @@ pub trait Real:
         self * (180.0 / std::f64::consts::PI)
     }
     fn is_finite(self) -> bool;
-    /// The `k`-th derivative (zero for a plain number, or past the number's own).
-    fn derivative(self, k: usize) -> f64;
-    /// `value` as the `k`-th of a function's independent inputs (a plain number: `value`).
-    fn input(value: f64, k: usize) -> Self;
     /// The number `value` whose derivatives are Σ slopes_k · inputs_k′: the chain rule through a function whose
     /// slopes in its inputs were found otherwise (a blade element's, in values). A plain number: `value`.
     fn chained(value: f64, slopes: &[f64], inputs: &[Self]) -> Self;
@@ -96,14 +92,6 @@ pub trait Real:
 
 impl Real for f64 {
     const DERIVATIVES: usize = 0;
-    #[inline(always)]
-    fn derivative(self, _: usize) -> f64 {
-        0.0
-    }
-    #[inline(always)]
-    fn input(value: f64, _: usize) -> f64 {
-        value
-    }
     #[inline(always)]
     fn chained(value: f64, _: &[f64], _: &[f64]) -> f64 {
         value
@@ -195,6 +183,15 @@ impl<const N: usize> From<f64> for Dual<N> {
 }
 
 impl<const N: usize> Dual<N> {
+    /// `value` as the `k`-th of a function's independent inputs (past the number's N: a constant).
+    pub fn input(value: f64, k: usize) -> Self {
+        let mut du = [0.0; N];
+        if let Some(d) = du.get_mut(k) {
+            *d = 1.0;
+        }
+        Dual { re: value, du }
+    }
+
     /// `value` with derivatives not known (NaN): whatever is computed from it shows that it depends on it.
     pub fn unknown(value: f64) -> Self {
         Dual {
@@ -308,18 +305,6 @@ impl<const N: usize> SubAssign for Dual<N> {
 
 impl<const N: usize> Real for Dual<N> {
     const DERIVATIVES: usize = N;
-    #[inline(always)]
-    fn derivative(self, k: usize) -> f64 {
-        self.du.get(k).copied().unwrap_or(0.0)
-    }
-    #[inline(always)]
-    fn input(value: f64, k: usize) -> Self {
-        let mut du = [0.0; N];
-        if let Some(d) = du.get_mut(k) {
-            *d = 1.0;
-        }
-        Dual { re: value, du }
-    }
     #[inline(always)]
     fn chained(value: f64, slopes: &[f64], inputs: &[Self]) -> Self {
         let mut du = [0.0; N];

@@ -110,7 +110,7 @@ fn whole_dual_flight<const N: usize>(
     study: &gyrolab::study::Study,
     x: &[f64],
 ) -> (Vec<gyrolab::real::Dual<N>>, bool) {
-    use gyrolab::real::{Dual, Real};
+    use gyrolab::real::Dual;
     let setup = gyrolab::sim::FlightSetup {
         after_target_s: Some(study.safety.horizon_s),
         ..study.setup.clone()

@@ -10,7 +10,7 @@ use crate::control::Procedure;
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
-use crate::real::{Dual, Real};
+use crate::real::Dual;
 use crate::sim::{FlightSetup, Pause, Sample, Simulator, Trajectory};
 use crate::vbm::{CoupledFlow, GridReport};
 use std::sync::atomic::AtomicBool;

@@ -221,7 +221,7 @@ mod tests {
     use super::Pass;
     use crate::model::airfoil::Airfoil;
     use crate::model::atmosphere::Air;
-    use crate::real::{Dual, Real};
+    use crate::real::Dual;
 
     /// A rotor with the default aircraft's geometry and section (its numbers written out: the test compares
     /// two compilations of one pass, which any rotor serves).
@@ -253,11 +253,12 @@ mod tests {
     }
 
     /// Every number of a pass, as bits: values and derivatives.
-    fn bits<T: Real>(p: &Pass<T>) -> Vec<u64> {
+    fn bits<T: Copy + Into<Dual<2>>>(p: &Pass<T>) -> Vec<u64> {
         let mut out = Vec::new();
-        for v in p.loads.iter().chain(&p.flap_moment) {
-            out.push(v.re().to_bits());
-            out.extend((0..T::DERIVATIVES).map(|k| v.derivative(k).to_bits()));
+        for &v in p.loads.iter().chain(&p.flap_moment) {
+            let v: Dual<2> = v.into();
+            out.push(v.re.to_bits());
+            out.extend(v.du.map(f64::to_bits));
         }
         out.extend(p.slopes.iter().flatten().map(|v| v.to_bits()));
         out.extend(p.jacobian.iter().flatten().map(|v| v.to_bits()));
