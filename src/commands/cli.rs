@@ -161,6 +161,10 @@ pub enum Command {
         /// LO:HI:STEP in m/s.
         #[arg(long, value_parser = parse_range)]
         speeds: (f64, f64, f64),
+        /// Also trim the 6-DOF aircraft hands off (DIR/trim_6dof.csv) and write its modes of motion about each
+        /// trim (DIR/modes.csv).
+        #[arg(long)]
+        modes: bool,
         #[command(flatten)]
         conditions: ConditionArgs,
     },

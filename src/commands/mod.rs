@@ -107,8 +107,15 @@ pub fn run(cli: Cli) -> Result<()> {
             preset,
             out,
             speeds,
+            modes,
             conditions,
-        } => trim::run(&preset, &out, speeds, &conditions.condition, &signals),
+        } => trim::run(
+            &preset,
+            &out,
+            (speeds, modes),
+            &conditions.condition,
+            &signals,
+        ),
         Command::Rotor {
             preset,
             rpm,

@@ -1,11 +1,17 @@
-//! `trim`: steady level autorotation over a speed range; trim.csv, a row for every speed asked for.
+//! `trim`: steady level autorotation over a speed range; trim.csv, a row for every speed asked for. With
+//! `--modes`, the 6-DOF aircraft's hands-off trim at each of them (trim_6dof.csv) and its modes (modes.csv).
 
 use super::aircraft_with_conditions;
 use super::signals::Signals;
+use crate::control::pilot::PilotSpec;
 use crate::error::{Error, Result};
 use crate::files::write_atomic;
-use crate::output::{ResultSet, trim_csv};
-use crate::study::trim::{minimum_level_speed, trim_sweep};
+use crate::model::Aircraft;
+use crate::output::{ResultSet, level_flight_csv, modes_csv, trim_csv};
+use crate::sim::SixDof;
+use crate::study::level_flight::{HandsOff, level_flight_sweep};
+use crate::study::modes::{linearize, modes};
+use crate::study::trim::{TrimPoint, minimum_level_speed, trim_sweep};
 use std::path::Path;
 
 /// Trims at LO, LO + STEP, ... up to HI (their count was checked when `--speeds` was read). Fails only when no
@@ -13,13 +19,23 @@ use std::path::Path;
 pub fn run(
     preset: &Path,
     out: &Path,
-    (lo, hi, step): (f64, f64, f64),
+    ((lo, hi, step), with_modes): ((f64, f64, f64), bool),
     conditions: &[(String, String)],
     signals: &Signals,
 ) -> Result<()> {
     let (ac, _) = aircraft_with_conditions(preset, conditions)?;
+    // The 6-DOF model is checked before anything is flown: a preset without its tables says so at once.
+    let six_dof = with_modes
+        .then(|| SixDof::new(&ac, PilotSpec::default()))
+        .transpose()
+        .map_err(|e| Error::input(format!("{}: {e}", preset.display())))?;
     let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
-    let set = ResultSet::open(out, "trim", &["trim.csv"])?;
+    let files: &[&str] = if with_modes {
+        &["trim.csv", "trim_6dof.csv", "modes.csv"]
+    } else {
+        &["trim.csv"]
+    };
+    let set = ResultSet::open(out, "trim", files)?;
     let speeds: Vec<f64> = (0..n).map(|i| lo + i as f64 * step).collect();
     let points = signals.check(trim_sweep(&ac, &speeds, signals.cancel().abort))?;
     let trimmed = points.iter().filter(|p| p.is_ok()).count();
@@ -37,6 +53,9 @@ pub fn run(
         &set.staging().join("trim.csv"),
         trim_csv(&speeds, &points).as_bytes(),
     )?;
+    if let Some(model) = &six_dof {
+        write_modes(&ac, model, (&speeds, &points), set.staging(), signals)?;
+    }
     signals.check(set.publish())?;
     eprintln!(
         "trimmed {trimmed} of {} airspeeds -> {}",
@@ -55,5 +74,40 @@ pub fn run(
             speeds[k]
         );
     }
+    Ok(())
+}
+
+/// trim_6dof.csv and modes.csv into `dir`, from the 3-DOF trims `points` at `speeds`.
+fn write_modes(
+    ac: &Aircraft,
+    model: &SixDof,
+    (speeds, points): (&[f64], &[std::result::Result<TrimPoint, String>]),
+    dir: &Path,
+    signals: &Signals,
+) -> Result<()> {
+    let flights = signals.check(level_flight_sweep(
+        ac,
+        model,
+        points,
+        signals.cancel().abort,
+    ))?;
+    let all: Vec<_> = flights
+        .iter()
+        .flatten()
+        .map(|f| {
+            let hands_off = HandsOff::new(ac, model.clone(), f.airspeed_mps);
+            (f.airspeed_mps, modes(&linearize(&hands_off, f), f))
+        })
+        .collect();
+    write_atomic(
+        &dir.join("trim_6dof.csv"),
+        level_flight_csv(speeds, &flights).as_bytes(),
+    )?;
+    write_atomic(&dir.join("modes.csv"), modes_csv(&all).as_bytes())?;
+    eprintln!(
+        "trimmed {} of {} airspeeds hands off in 6 DOF, with their modes",
+        all.len(),
+        speeds.len()
+    );
     Ok(())
 }

@@ -67,6 +67,13 @@ impl Schedule {
         (!points.is_empty() && increasing).then_some(Schedule { points })
     }
 
+    /// The same value at every time.
+    pub fn constant(value: f64) -> Schedule {
+        Schedule {
+            points: vec![(0.0, value)],
+        }
+    }
+
     /// The times where the schedule has kinks.
     pub fn knots(&self) -> impl Iterator<Item = f64> + '_ {
         self.points.iter().map(|p| p.0)

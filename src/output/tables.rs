@@ -1,5 +1,7 @@
-//! The tables of the sweep and trim commands as CSV.
+//! The tables of the sweep and trim commands as CSV (trim --modes: the 6-DOF trim's and its modes' too).
 
+use crate::study::level_flight::LevelFlight;
+use crate::study::modes::Mode;
 use crate::study::trim::TrimPoint;
 use crate::study::{Study, SweepPoint};
 use std::fmt::Write as _;
@@ -49,6 +51,54 @@ pub fn trim_csv(speeds: &[f64], points: &[Result<TrimPoint, String>]) -> String 
             ),
             Err(why) => writeln!(csv, "{v:.3},,,,,,false,\"{}\"", why.replace('"', "'")),
         };
+    }
+    csv
+}
+
+/// trim_6dof.csv: the 6-DOF aircraft's hands-off level flight at each airspeed asked for: its attitude, the
+/// stick's and pedal's positions, the rotor; `trimmed` false and `reason` where there is none.
+pub fn level_flight_csv(speeds: &[f64], flights: &[Result<LevelFlight, String>]) -> String {
+    let mut csv = String::from(
+        "airspeed_mps,pitch_deg,bank_deg,head_pitch_deg,head_roll_deg,pedal,rotor_rpm,teeter_long_deg,\
+         teeter_lat_deg,prop_pitch_deg,trimmed,reason\n",
+    );
+    for (v, f) in speeds.iter().zip(flights) {
+        let _ = match f {
+            Ok(f) => {
+                let [head_pitch, head_roll, pedal] = f.stick();
+                let [long, lat] = f.teeter_deg();
+                writeln!(
+                    csv,
+                    "{:.3},{:.4},{:.4},{head_pitch:.4},{head_roll:.4},{pedal:.5},{:.3},{long:.4},{lat:.4},{:.4},true,",
+                    f.airspeed_mps,
+                    f.pitch_deg(),
+                    f.bank_deg(),
+                    f.rotor_rpm(),
+                    f.prop_pitch_deg()
+                )
+            }
+            Err(why) => writeln!(csv, "{v:.3},,,,,,,,,,false,\"{}\"", why.replace('"', "'")),
+        };
+    }
+    csv
+}
+
+/// modes.csv: every mode of every trimmed airspeed, slowest first (`period_s` empty for a real root).
+pub fn modes_csv(modes: &[(f64, Vec<Mode>)]) -> String {
+    let mut csv = String::from("airspeed_mps,mode,real,imag,frequency_rad_s,damping,period_s\n");
+    for (speed, list) in modes {
+        for m in list {
+            let period = m.period().map(|p| format!("{p:.4}")).unwrap_or_default();
+            let _ = writeln!(
+                csv,
+                "{speed:.3},{},{:.6},{:.6},{:.6},{:.5},{period}",
+                m.name,
+                m.eigenvalue.re,
+                m.eigenvalue.im,
+                m.frequency(),
+                m.damping()
+            );
+        }
     }
     csv
 }

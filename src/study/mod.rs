@@ -1,5 +1,5 @@
 //! Studies: an aircraft, a takeoff and its design parameters with their limits, turned into flights
-//! ([`evaluate`]), optimizations ([`optimize`]), sweeps ([`sweep`]) and trims ([`trim`]), told as they run to the
+//! ([`evaluate`]), optimizations ([`optimize`]), sweeps ([`sweep`]), trims ([`trim`], and in 6 DOF [`level_flight`]) and their modes ([`modes`]), told as they run to the
 //! sinks of [`events`]. A study is read from its preset by [`crate::preset`].
 
 pub mod cluster;
@@ -12,6 +12,8 @@ mod executor;
 mod fidelity;
 mod flight;
 mod journal;
+pub mod level_flight;
+pub mod modes;
 mod optimization;
 mod optimize;
 pub mod robust;
