@@ -237,7 +237,8 @@ fn at_rest_the_wheels_carry_the_static_split_of_the_weight() {
 /// number γ of the same blade: its section's lift slope from the airfoil table at three-quarter radius, and
 /// its lifting span from the root cut-out to the tip-loss edge (∫ r³ dr over it). The lag is linear in q (to 5 % at 0.1 rad/s); its size
 /// is within 30 % of the closed form's, which takes one lift slope for the blade where the XFOIL sections'
-/// rises outboard with the Mach number (the BET lags 26 % less: an open difference, see docs/six_dof.md).
+/// rises outboard with the Mach number (the BET lags 26 % less: an open difference, see docs/six_dof.md). The
+/// rate's own motion of the blade elements tilts the disc sideways by −q / Ω (to 15 %).
 #[test]
 fn the_teeter_settles_on_the_flap_balance_and_lags_a_pitch_rate() {
     use gyrolab::model::rotor::RotorCondition;
@@ -309,6 +310,12 @@ fn the_teeter_settles_on_the_flap_balance_and_lags_a_pitch_rate() {
             "Δa₁ {lag:.5} rad against Padfield's {theory:.5} rad (γ {lock:.2}, a {slope:.2}/rad)"
         );
         assert!((lag / theory - 1.0).abs() < 0.30);
+        // The rate moves the elements as a cyclic pitch of q / Ω would: the disc tilts to the left by that
+        // much (Padfield's β1s = −q̄ for a teetering rotor), 90° ahead of the lag.
+        let side = settle([0.0, -q])[1] - level[1];
+        let cross = -q / omega;
+        eprintln!("Δb₁ {side:.5} rad against −q/Ω {cross:.5} rad");
+        assert!((side / cross - 1.0).abs() < 0.15, "{side} against {cross}");
     }
 }
 

@@ -147,6 +147,9 @@ struct DiscVelocity<T> {
     speed: T,
     /// (sin φ, cos φ) of the shaft tilt, for the loads' way back to the earth frame.
     tilt: (T, T),
+    /// The hub's roll and pitch rates about the pass's x (forward) and y (left) axes [rad/s], where the shaft
+    /// turns (the 6-DOF flight): they move each blade element through the air as its flapping does.
+    rates: Option<[T; 2]>,
 }
 
 impl BetRotor {
@@ -209,6 +212,7 @@ impl BetRotor {
             w: -vx * s + vz * co,
             speed: vx.hypot(vz),
             tilt: (s, co),
+            rates: None,
         }
     }
 

@@ -75,6 +75,12 @@ impl BetRotor {
         for (i, &(s_psi, c_psi)) in azimuth.iter().enumerate() {
             let beta = -(a1 * c_psi) - b1 * s_psi;
             let beta_rate = a1 * s_psi - b1 * c_psi; // dβ/dψ
+            // A turning hub moves the element at r, (−r cos ψ, −r sin ψ) from it, up through the disc at
+            // (ω × r)_z = r (q cos ψ − p sin ψ): as a flap rate of (q cos ψ − p sin ψ) / Ω.
+            let beta_rate = match d.rates {
+                Some([p, q]) => beta_rate + (q * c_psi - p * s_psi) / omega,
+                None => beta_rate,
+            };
             let (s_b, c_b) = beta.sin_cos();
             let up_base = (d.w + v_disc) * c_b + d.u * s_b * c_psi;
             let ut_base = d.u * s_psi;

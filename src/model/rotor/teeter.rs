@@ -6,13 +6,15 @@
 //! I_b (β̈ + Ω²β) = M reduces, for slowly varying harmonics of β = −a₁ cos ψ − b₁ sin ψ, to
 //! I Ω ȧ₁ = N_b⟨M sin ψ⟩ and I Ω ḃ₁ = −N_b⟨M cos ψ⟩ (I the rotor's moment of inertia about the teeter hinge,
 //! its polar moment for slender blades). The hub's rates (p, q) in the shaft frame add the gyroscopic moment
-//! 2 I_b Ω (p cos ψ + q sin ψ) per blade; alone it keeps the disc fixed in space while the shaft turns. Where
-//! the flap moment vanishes the state is the quasi-steady flap solution of the 3-DOF model.
+//! 2 I_b Ω (p cos ψ + q sin ψ) per blade; alone it keeps the disc fixed in space while the shaft turns. The
+//! rates also move every blade element through the air (the pass takes them, as a flap rate), which gives the
+//! teeter its cross-coupling: a pitch rate tilts the disc sideways by about q / Ω. Where the flap moment
+//! vanishes the state is the quasi-steady flap solution of the 3-DOF model.
 //!
 //! The rotor's loads depend on the hub's velocity in the disc plane only through its size: the pass is made in
 //! axes turned to the in-plane wind (its azimuth measured from there), and its forces and harmonics turned back.
 
-use super::{BetRotor, RotorCondition, RotorLoads};
+use super::{BetRotor, DiscVelocity, RotorCondition, RotorLoads};
 use crate::real::Real;
 
 /// The stop's stiffness as a multiple of the rotor's gyroscopic stiffness I Ω, per radian past the stop: it
@@ -61,14 +63,17 @@ impl BetRotor {
         let to_shaft = |[x, y]: [T; 2]| [x * cos - y * sin, x * sin + y * cos];
         // The teeter as a tilt vector (a₁ back, b₁ right) turns as the vector (−a₁, −b₁) of the disc's normal.
         let condition = self.wind_condition(c, in_plane, w);
-        let d = Self::disc_velocity(&condition);
+        let rates = to_wind(c.rates);
+        let d = DiscVelocity {
+            rates: Some(rates),
+            ..Self::disc_velocity(&condition)
+        };
         let v_disc = inflow * self.ground_factor(c.height, d.speed, inflow);
         let flap = to_wind(c.teeter);
         let pass = self.pass(&condition, &d, v_disc, flap);
         let [thrust, forward, side, torque] = pass.loads;
         let gyro = c.omega * self.spec.inertia_kgm2;
         // The first-harmonic flap moments in the wind frame, with the hub's rates' gyroscopic moment.
-        let rates = to_wind(c.rates);
         let [m_cos, m_sin] = [0, 1].map(|k| pass.flap_moment[k] + gyro * rates[k]);
         let rate_wind = [m_sin / gyro, -m_cos / gyro];
         let mut teeter_rate = to_shaft(rate_wind);
