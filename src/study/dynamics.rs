@@ -35,7 +35,7 @@ pub struct DynamicsSettings {
     pub model: Model,
     /// The 6-DOF flight's step [s] (3 DOF takes `simulation.time_step_s`): the tyres' forces at rest on the
     /// brakes are its stiffest part (at 0.04 s the braked aircraft creeps sideways); at 0.025 s the presets'
-    /// H(X) are within 0.35 mm of a step a tenth of it (`scripts/six_dof_time_step.py`).
+    /// H(X) are within 0.3 mm of a step a tenth of it (`scripts/six_dof_time_step.py`).
     pub time_step_s: f64,
     pub pilot: PilotSpec,
 }
