@@ -1,5 +1,5 @@
 //! The workbench's frame time while an optimization runs in the background and while the playback plays, and
-//! the live preview's latency after an edit. The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
+//! the live preview's latency after an edit (in 3 DOF and in 6 DOF). The window runs headless under egui_kittest at 1440 × 900 points: a frame here is the UI pass
 //! and its tessellation, the CPU work of a real frame (the GPU's painting is not included). Targets: a frame
 //! under 16 ms while optimizing, a playback frame under 8 ms, a 25 × 25 landscape within 10 s, a preview's H(X) shown within one 60 Hz frame (16 ms) of the edit (the whole flight, to the safety horizon, follows), a Stop within a
 //! fraction of a second.
@@ -9,6 +9,7 @@
 use egui_kittest::Harness;
 use gyrolab::app::playback::Layout;
 use gyrolab::app::{Memory, Tab, Workbench};
+use gyrolab::study::Model;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -56,10 +57,15 @@ fn frames_while_optimizing(preset: &Path, tab: Tab) -> Vec<Duration> {
     frames
 }
 
-/// Drags D1 across its box at 60 frames a second, as a hand does; returns the preview's latency for each
-/// flight it showed, to the frame that shows its H(X) and to the one that shows it whole.
-fn preview_latencies(preset: &Path) -> (Vec<Duration>, Vec<Duration>) {
+/// Drags D1 across its box at 60 frames a second, as a hand does, the study flying `dynamics`; returns the
+/// preview's latency for each flight it showed, to the frame that shows its H(X) and to the one that shows it
+/// whole.
+fn preview_latencies(preset: &Path, dynamics: Model) -> (Vec<Duration>, Vec<Duration>) {
     let mut h = harness(preset);
+    h.state_mut().doc.as_mut().unwrap().draft.dynamics = dynamics;
+    for _ in 0..10 {
+        frame(&mut h);
+    }
     let (mut latencies, mut whole) = (Vec::new(), Vec::new());
     let (lo, hi) = {
         let p = &h.state().doc.as_ref().unwrap().loaded().parameters[0];
@@ -210,14 +216,22 @@ fn main() {
         took.as_secs_f64()
     );
     report("frame while the landscape fills", frames);
-    for preset in ["classic.toml", "jump.toml"] {
-        let (latencies, whole) = preview_latencies(&presets.join(preset));
+    for (preset, dynamics) in [
+        ("classic.toml", Model::ThreeDof),
+        ("jump.toml", Model::ThreeDof),
+        ("classic.toml", Model::SixDof),
+        ("jump.toml", Model::SixDof),
+    ] {
+        let (latencies, whole) = preview_latencies(&presets.join(preset), dynamics);
+        let model = dynamics.key();
         report(
-            &format!("preview latency, dragging D1 of {preset}, to H(X) shown"),
+            &format!("preview latency, dragging D1 of {preset} in {model}, to H(X) shown"),
             latencies,
         );
         report(
-            &format!("preview latency, dragging D1 of {preset}, to the whole flight shown"),
+            &format!(
+                "preview latency, dragging D1 of {preset} in {model}, to the whole flight shown"
+            ),
             whole,
         );
     }
