@@ -234,11 +234,12 @@ fn at_rest_the_wheels_carry_the_static_split_of_the_weight() {
 /// The teeter as a state relaxes to the 3-DOF model's quasi-steady flap solution (where the first-harmonic flap
 /// moment vanishes), and in axial flight a pitch rate q tilts the disc forward against the shaft by Padfield's
 /// first-order lag Δa₁ = −16 q / (γ Ω) (Padfield, *Helicopter Flight Dynamics*, 2nd ed., §3.2.1), with the Lock
-/// number γ of the same blade: its section's lift slope from the airfoil table at three-quarter radius, and
-/// its lifting span from the root cut-out to the tip-loss edge (∫ r³ dr over it). The lag is linear in q (to 5 % at 0.1 rad/s); its size
-/// is within 30 % of the closed form's, which takes one lift slope for the blade where the XFOIL sections'
-/// rises outboard with the Mach number (the BET lags 26 % less: an open difference, see docs/six_dof.md). The
-/// rate's own motion of the blade elements tilts the disc sideways by −q / Ω (to 15 %).
+/// number γ of the same blade over its lifting span, from the root cut-out to the tip-loss edge (∫ r³ dr over
+/// it). The lag is linear in q (to 5 % at 0.1 rad/s) and within 3 % of the closed form's when γ takes the lift
+/// slope each station has at its own angle of attack and Reynolds number, r³-weighted: 11.3/rad, for the NACA
+/// 8-H-12's XFOIL polars are that steep between −2° and 2°, where the blade works here (with the 0–6° secant,
+/// 8.35/rad, the closed form lags 35 % more). The rate's own motion of the blade elements tilts the disc
+/// sideways by −q / Ω (to 15 %).
 #[test]
 fn the_teeter_settles_on_the_flap_balance_and_lags_a_pitch_rate() {
     use gyrolab::model::rotor::RotorCondition;
@@ -309,7 +310,40 @@ fn the_teeter_settles_on_the_flap_balance_and_lags_a_pitch_rate() {
         eprintln!(
             "Δa₁ {lag:.5} rad against Padfield's {theory:.5} rad (γ {lock:.2}, a {slope:.2}/rad)"
         );
-        assert!((lag / theory - 1.0).abs() < 0.30);
+        // The same closed form with the lift slope each lifting station has at its own angle of attack and
+        // Reynolds number, weighted as the damping weights it (r³).
+        let map = rotor.disc_map(&quasi, &steady, 1, 60);
+        let edge = spec.tip_loss_factor * spec.radius_m;
+        let (mut weighted, mut weight) = (0.0, 0.0);
+        for (&r, &alpha) in map.radii.iter().zip(&map.alpha) {
+            if r <= edge {
+                let re =
+                    s.aircraft.air.density * r * omega * spec.chord_m / s.aircraft.air.viscosity;
+                let cl = |a: f64| rotor.airfoil.coefficients(a, re).cl;
+                let h = 0.25f64.to_radians();
+                weighted += r.powi(3) * (cl(alpha + h) - cl(alpha - h)) / (2.0 * h);
+                weight += r.powi(3);
+            }
+        }
+        let local = weighted / weight;
+        let theory_local = theory * slope / local;
+        eprintln!(
+            "with the local slopes (a {local:.2}/rad, α {:.2}°–{:.2}°): {theory_local:.5} rad",
+            map.alpha
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .to_degrees(),
+            map.alpha
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                .to_degrees()
+        );
+        assert!(
+            (lag / theory_local - 1.0).abs() < 0.03,
+            "{lag} against {theory_local}"
+        );
         // The rate moves the elements as a cyclic pitch of q / Ω would: the disc tilts to the left by that
         // much (Padfield's β1s = −q̄ for a teetering rotor), 90° ahead of the lag.
         let side = settle([0.0, -q])[1] - level[1];

@@ -100,7 +100,7 @@ fn attitude(s: &State) -> [f64; 4] {
     [0, 1, 2, 3].map(|i| s[ATTITUDE + i])
 }
 
-/// The 6-DOF model flying hands off at one airspeed: its setup and the state and propeller pitch of a guess.
+/// The 6-DOF model flying hands off at one airspeed, out of ground effect in still air.
 pub struct HandsOff<'a> {
     pub aircraft: &'a Aircraft,
     setup: FlightSetup,
@@ -130,7 +130,8 @@ impl<'a> HandsOff<'a> {
     }
 
     /// The state's rates with the propeller at `prop_pitch` [rad] and the collective at the aircraft's flight
-    /// collective; the pilot's entries are not flown (the stick held where the state has it).
+    /// collective. The stick is where the state has it: the rates of the pilot model's entries (which the
+    /// procedure's φ_R = 0 would drive) are not the hands-off flight's, and its callers leave them out.
     pub fn rates(&self, s: &State, prop_pitch: f64) -> State {
         let procedure = Procedure {
             takeoff: Takeoff::Classic,
