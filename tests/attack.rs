@@ -307,10 +307,20 @@ fn preset_case(n: u64, root: &Path) -> Outcome {
         .into_iter()
         .map(String::from)
         .collect(),
-        1 => vec!["--headless", "trim", &s, "--out", &o, "--speeds", "15:40:5"]
-            .into_iter()
-            .map(String::from)
-            .collect(),
+        // --modes: the 6-DOF trim and its linear model as well.
+        1 => vec![
+            "--headless",
+            "trim",
+            &s,
+            "--out",
+            &o,
+            "--speeds",
+            "15:40:5",
+            "--modes",
+        ]
+        .into_iter()
+        .map(String::from)
+        .collect(),
         // The 6-DOF model reads the aircraft's body, head, tail and wheel tables.
         2 | 3 => vec![
             "--headless",

@@ -159,7 +159,7 @@ fn every_mode_is_found_and_named_once() {
         let ac = aircraft(name);
         for v in [30.0, 35.0, 40.0] {
             let (model, flight) = trimmed(&ac, v);
-            let found = modes::modes(&linearize(&model, &flight), &flight);
+            let found = modes::modes(&linearize(&model, &flight), &flight).expect("modes");
             let roots: usize = found
                 .iter()
                 .map(|m| if m.period().is_some() { 2 } else { 1 })

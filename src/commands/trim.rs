@@ -28,7 +28,13 @@ pub fn run(
     let six_dof = with_modes
         .then(|| SixDof::new(&ac, PilotSpec::default()))
         .transpose()
-        .map_err(|e| Error::input(format!("{}: {e}", preset.display())))?;
+        .map_err(|e| {
+            Error::in_file(
+                preset,
+                None,
+                format!("the 6-DOF model of `{}`: {e}", ac.name),
+            )
+        })?;
     let n = ((hi - lo) / step + 1e-9).floor() as usize + 1;
     let files: &[&str] = if with_modes {
         &["trim.csv", "trim_6dof.csv", "modes.csv"]
@@ -94,9 +100,15 @@ fn write_modes(
     let all: Vec<_> = flights
         .iter()
         .flatten()
-        .map(|f| {
+        .filter_map(|f| {
             let hands_off = HandsOff::new(ac, model.clone(), f.airspeed_mps);
-            (f.airspeed_mps, modes(&linearize(&hands_off, f), f))
+            match modes(&linearize(&hands_off, f), f) {
+                Ok(m) => Some((f.airspeed_mps, m)),
+                Err(why) => {
+                    eprintln!("no modes at {} m/s: {why}", f.airspeed_mps);
+                    None
+                }
+            }
         })
         .collect();
     write_atomic(
@@ -105,9 +117,10 @@ fn write_modes(
     )?;
     write_atomic(&dir.join("modes.csv"), modes_csv(&all).as_bytes())?;
     eprintln!(
-        "trimmed {} of {} airspeeds hands off in 6 DOF, with their modes",
-        all.len(),
-        speeds.len()
+        "trimmed {} of {} airspeeds hands off in 6 DOF, {} with their modes",
+        flights.iter().flatten().count(),
+        speeds.len(),
+        all.len()
     );
     Ok(())
 }

@@ -11,7 +11,7 @@ use crate::model::vector::{Attitude, Vec3};
 use crate::real::{Dual, Real};
 use crate::sim::State;
 use crate::sim::state::{ATTITUDE, INFLOW, OMEGA, RATES, TEETER, VX, VY, VZ};
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix, DVector, Schur};
 
 /// The coordinates of the linear model, in this order.
 pub const COORDINATES: [&str; 12] = [
@@ -140,28 +140,44 @@ pub fn linearize(model: &HandsOff, trim: &LevelFlight) -> DMatrix<f64> {
 
 /// The modes of `a`, one per real root or conjugate pair, slowest first, each named after the root of the
 /// decoupled longitudinal or lateral model nearest it (the textbook's identification: the coupling moves the
-/// roots, it does not change which motion each is).
-pub fn modes(a: &DMatrix<f64>, trim: &LevelFlight) -> Vec<Mode> {
+/// roots, it does not change which motion each is). An error where the eigenvalues cannot be found.
+pub fn modes(a: &DMatrix<f64>, trim: &LevelFlight) -> Result<Vec<Mode>, String> {
     let mut named: Vec<(Complex<f64>, &'static str)> = Vec::new();
     for (block, namer) in [
         (&LONGITUDINAL[..], longitudinal_names as Namer),
         (&LATERAL[..], lateral_names),
     ] {
         let sub = DMatrix::from_fn(block.len(), block.len(), |i, j| a[(block[i], block[j])]);
-        let roots: Vec<Complex<f64>> = sub.clone().complex_eigenvalues().iter().copied().collect();
+        let roots = eigenvalues(&sub)?;
         let shares: Vec<Shares> = roots
             .iter()
             .map(|&l| Shares::of(&eigenvector(&sub, l), block, l, trim))
             .collect();
-        named.extend(roots.into_iter().zip(namer(&roots_of(&shares), &shares)));
+        let names = namer(&roots, &shares);
+        named.extend(roots.into_iter().zip(names));
     }
-    let coupled: Vec<Complex<f64>> = a.clone().complex_eigenvalues().iter().copied().collect();
-    let mut modes: Vec<Mode> = nearest(&coupled, &named)
+    let mut modes: Vec<Mode> = nearest(&eigenvalues(a)?, &named)
         .into_iter()
         .filter(|m| m.eigenvalue.im >= 0.0)
         .collect();
     modes.sort_by(|x, y| x.frequency().total_cmp(&y.frequency()));
-    modes
+    Ok(modes)
+}
+
+/// Most QR iterations of the Schur decomposition: nalgebra's own default has no bound, and a matrix of a
+/// strange aircraft must not run for ever.
+const MAX_SCHUR_ITERATIONS: usize = 10_000;
+
+/// The eigenvalues of `a`, by the real Schur form.
+fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, String> {
+    if !a.iter().all(|x| x.is_finite()) {
+        return Err("the linearized rates are not finite".into());
+    }
+    Schur::try_new(a.clone(), f64::EPSILON, MAX_SCHUR_ITERATIONS)
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+        .ok_or_else(|| {
+            format!("the eigenvalues did not converge in {MAX_SCHUR_ITERATIONS} iterations")
+        })
 }
 
 type Namer = fn(&[Complex<f64>], &[Shares]) -> Vec<&'static str>;
@@ -169,10 +185,6 @@ type Namer = fn(&[Complex<f64>], &[Shares]) -> Vec<&'static str>;
 /// The decoupled models' coordinates (indices into [`COORDINATES`]).
 const LONGITUDINAL: [usize; 7] = [0, 2, 4, 6, 8, 9, 10];
 const LATERAL: [usize; 5] = [1, 3, 5, 7, 11];
-
-fn roots_of(shares: &[Shares]) -> Vec<Complex<f64>> {
-    shares.iter().map(|s| s.root).collect()
-}
 
 /// Each root of `coupled` with the name of the `named` root nearest it, the closest pairs matched first.
 fn nearest(coupled: &[Complex<f64>], named: &[(Complex<f64>, &'static str)]) -> Vec<Mode> {
@@ -226,7 +238,6 @@ fn eigenvector(a: &DMatrix<f64>, l: Complex<f64>) -> DVector<Complex<f64>> {
 /// through in the mode (over |λ|), the rotor speed as its fraction of the trim's, the inflow over the airspeed.
 #[derive(Debug, Clone, Copy)]
 struct Shares {
-    root: Complex<f64>,
     rotor_speed: f64,
     inflow: f64,
     teeter: f64,
@@ -264,7 +275,6 @@ impl Shares {
                 / total
         };
         Shares {
-            root: l,
             rotor_speed: sum(&[8]),
             inflow: sum(&[9]),
             teeter: sum(&[10, 11]),
