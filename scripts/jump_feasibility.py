@@ -6,6 +6,7 @@ the 3-DOF optimum, flying `simulate --dynamics 6dof`. Prints the best point, its
     python3 scripts/jump_feasibility.py
 """
 import json
+import shutil
 import subprocess
 import tempfile
 import tomllib
@@ -29,10 +30,12 @@ def bounds():
 def fly(params, folder):
     """(smallest scaled margin, its limit, H(X), every margin) of the 6-DOF flight, or None where it failed."""
     out = Path(folder) / "out"
+    shutil.rmtree(out, ignore_errors=True)  # a failed flight must not leave the last one's summary to be read
     args = [str(BIN), "--headless", "simulate", str(PRESET), "--out", str(out), "--dynamics", "6dof"]
     for k, v in params.items():
         args += ["--set", f"{k}={v}"]
-    if subprocess.run(args, capture_output=True).returncode != 0 and not (out / "summary.json").exists():
+    subprocess.run(args, capture_output=True)
+    if not (out / "summary.json").exists():
         return None
     s = json.loads((out / "summary.json").read_text())
     margins = {m["limit"]: m["margin"] for m in s["safety"]["limits"]}
@@ -68,7 +71,11 @@ def main():
     starts = {"the preset's start": {k: s for k, (_, _, s) in bounds().items()}, "the 3-DOF optimum": THREE_DOF}
     with tempfile.TemporaryDirectory() as folder:
         for name, start in starts.items():
-            params, (worst, limit, h, margins), n = search(start, box, folder)
+            params, best, n = search(start, box, folder)
+            if best is None:
+                print(f"from {name}: the start does not fly")
+                continue
+            worst, limit, h, margins = best
             print(f"from {name}: {n} flights; smallest scaled margin {worst:+.3f} ({limit}), H(X) {h:.3f} m")
             print("  params " + ", ".join(f"{k}={v:.3f}" for k, v in params.items()))
             print("  margins " + ", ".join(f"{k} {v:+.3f}" for k, v in margins.items()))

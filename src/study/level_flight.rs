@@ -102,7 +102,7 @@ fn attitude(s: &State) -> [f64; 4] {
 
 /// The 6-DOF model flying hands off at one airspeed, out of ground effect in still air.
 pub struct HandsOff<'a> {
-    pub aircraft: &'a Aircraft,
+    aircraft: &'a Aircraft,
     setup: FlightSetup,
     pub airspeed_mps: f64,
 }

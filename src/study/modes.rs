@@ -50,10 +50,6 @@ impl Mode {
     pub fn period(&self) -> Option<f64> {
         (self.eigenvalue.im > 0.0).then(|| 2.0 * std::f64::consts::PI / self.eigenvalue.im)
     }
-    /// Time to half (or, growing, to double) the amplitude, ln 2 / |Re λ| [s].
-    pub fn time_to_half_s(&self) -> f64 {
-        std::f64::consts::LN_2 / self.eigenvalue.re.abs()
-    }
 }
 
 /// The linear model's coordinates of state `s`: the centre of gravity's velocity in body axes, roll and pitch,
