@@ -1,7 +1,7 @@
 //! Whole flights in the paper's 3-DOF model: the two takeoffs of the paper, energy balances, and the smoothness of
 //! the objective H(X) (the 6-DOF model's are in `six_dof.rs`).
 
-use gyrolab::control::{Procedure, Schedule, Takeoff};
+use gyrolab::control::{Form, Procedure, Schedule, Takeoff};
 use gyrolab::sim::{FlightSetup, Simulator, State, state};
 use gyrolab::study::{Fidelity, Model, Study};
 use std::path::Path;
@@ -153,7 +153,7 @@ fn rotor_spin_down_matches_the_energy_balance() {
         ..s.setup.clone()
     };
     let procedure = Procedure {
-        takeoff: Takeoff::Classic,
+        form: Form::Paper(Takeoff::Classic),
         values: vec![1.0, 0.0, 0.0],
         prop_pitch: Schedule::new(vec![(0.0, 0.0)]).unwrap(),
     };

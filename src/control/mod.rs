@@ -1,7 +1,10 @@
-//! Control procedures: the parametric curves φ_R(t), θ₀(t) of the paper's two takeoffs, the propeller-pitch
-//! schedule, and the constraints on the design parameters.
+//! Control procedures: the parametric curves φ_R(t), θ₀(t) of the paper's two takeoffs or free-form curves
+//! ([`free_form`]), the propeller-pitch schedule, and the constraints on the design parameters.
 
+pub mod free_form;
 pub mod pilot;
+
+pub use free_form::Knots;
 
 use crate::bounds::{Bound, Bounded};
 use crate::optim::LinearConstraint;
@@ -137,11 +140,19 @@ pub struct Controls<T = f64> {
     pub theta_p: T,
 }
 
-/// A procedure: the takeoff's curves for one parameter vector, and the propeller-pitch schedule [deg].
+/// How a procedure's values draw its φ_R and θ₀ curves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Form {
+    /// The paper's curves of a takeoff; the values in the order of `Takeoff::parameter_names` (D in s, F in deg).
+    Paper(Takeoff),
+    /// Linear between knots; the values φ_R at every knot, then θ₀ at every knot [deg].
+    Free(Knots),
+}
+
+/// A procedure: its curves for one parameter vector, and the propeller-pitch schedule [deg].
 #[derive(Debug, Clone)]
 pub struct Procedure<T = f64> {
-    pub takeoff: Takeoff,
-    /// Parameter values in the order of `Takeoff::parameter_names` (D in s, F in deg).
+    pub form: Form,
     pub values: Vec<T>,
     pub prop_pitch: Schedule,
 }
@@ -161,11 +172,12 @@ fn ramp<T: Real>(t: T, start: T, duration: T) -> T {
 }
 
 impl<T: Real> Procedure<T> {
-    /// The times where a control curve has a kink (the ends of the ramps and the propeller schedule's points),
-    /// sorted: the integrator steps exactly onto them so that moving a kink moves the solution smoothly.
+    /// The times where a control curve has a kink (the ends of the ramps, the knots and the propeller
+    /// schedule's points), sorted: the integrator steps exactly onto them so that moving a kink moves the
+    /// solution smoothly.
     pub fn kinks(&self) -> Vec<T> {
         let mut times = self.ramp_ends();
-        times.extend(self.prop_pitch.knots().map(T::from));
+        times.extend(self.fixed_kinks().into_iter().map(T::from));
         times.sort_by(|a, b| a.re().total_cmp(&b.re()));
         times
     }
@@ -173,20 +185,38 @@ impl<T: Real> Procedure<T> {
     /// The kinks that the parameters place: the ends of the ramps.
     pub fn ramp_ends(&self) -> Vec<T> {
         let v = &self.values;
-        match self.takeoff {
-            Takeoff::Classic => vec![v[0]],
-            Takeoff::Jump => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
+        match self.form {
+            Form::Paper(Takeoff::Classic) => vec![v[0]],
+            Form::Paper(Takeoff::Jump) => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
+            Form::Free(_) => Vec::new(),
         }
+    }
+
+    /// The kinks that stay where they are: the knots and the propeller schedule's points [s].
+    pub fn fixed_kinks(&self) -> Vec<f64> {
+        let knots = match &self.form {
+            Form::Free(knots) => knots.times(),
+            Form::Paper(_) => &[],
+        };
+        knots
+            .iter()
+            .copied()
+            .chain(self.prop_pitch.knots())
+            .collect()
     }
 
     pub fn controls(&self, t: T) -> Controls<T> {
         let v = &self.values;
-        let (phi_r, theta0) = match self.takeoff {
-            Takeoff::Classic => (v[1] * ramp(t, T::from(0.0), v[0]), v[2]),
-            Takeoff::Jump => (
+        let (phi_r, theta0) = match &self.form {
+            Form::Paper(Takeoff::Classic) => (v[1] * ramp(t, T::from(0.0), v[0]), v[2]),
+            Form::Paper(Takeoff::Jump) => (
                 v[4] * ramp(t, v[0], v[1]),
                 v[5] + (v[6] - v[5]) * ramp(t, v[2], v[3]),
             ),
+            Form::Free(knots) => {
+                let (phi_r, theta0) = v.split_at(knots.len());
+                (knots.curve(phi_r, t), knots.curve(theta0, t))
+            }
         };
         Controls {
             phi_r: phi_r.to_radians(),
@@ -382,7 +412,7 @@ mod tests {
     #[test]
     fn classic_curves_follow_the_paper() {
         let p = Procedure {
-            takeoff: Takeoff::Classic,
+            form: Form::Paper(Takeoff::Classic),
             values: vec![4.0, 12.0, 2.0],
             prop_pitch: Schedule::new(vec![(0.0, 18.0)]).unwrap(),
         };
@@ -395,7 +425,7 @@ mod tests {
     #[test]
     fn jump_curves_hold_then_ramp() {
         let p = Procedure {
-            takeoff: Takeoff::Jump,
+            form: Form::Paper(Takeoff::Jump),
             values: vec![1.0, 2.0, 0.5, 3.0, 10.0, 9.0, 3.0],
             prop_pitch: Schedule::new(vec![(0.0, 0.0), (1.0, 18.0)]).unwrap(),
         };
@@ -422,7 +452,7 @@ mod tests {
             (Takeoff::Jump, vec![1.0, 2.0, 0.5, 3.0, 10.0, 9.0, 3.0]),
         ] {
             let p = Procedure {
-                takeoff,
+                form: Form::Paper(takeoff),
                 values: values.clone(),
                 prop_pitch: prop_pitch.clone(),
             };

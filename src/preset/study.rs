@@ -5,7 +5,7 @@ use super::aircraft::load_aircraft;
 use super::optimizer::OptimizerFile;
 use super::text::PresetText;
 use crate::bounds::{Bound, Bounded};
-use crate::control::{Limits, Schedule, Takeoff};
+use crate::control::{Form, Limits, Schedule, Takeoff};
 use crate::error::Result;
 use crate::files::{MAX_PRESET_BYTES, read_input};
 use crate::flow::Flow;
@@ -220,6 +220,7 @@ fn build(text: PresetText, model: Option<Model>) -> Result<Study> {
         path: path.to_path_buf(),
         aircraft,
         takeoff: file.scenario,
+        form: Form::Paper(file.scenario),
         parameters,
         limits: file.limits,
         prop_pitch,

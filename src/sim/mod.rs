@@ -131,8 +131,8 @@ impl<T: Real> Simulator<'_, T> {
             .collect();
         times.extend(
             self.procedure
-                .prop_pitch
-                .knots()
+                .fixed_kinks()
+                .into_iter()
                 .chain(setup)
                 .map(|k| (T::from(k), false)),
         );

@@ -11,13 +11,23 @@ use crate::control::Procedure;
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
 use crate::optim::Value;
-use crate::real::Dual;
+use crate::real::tape::Recording;
+use crate::real::{Dual, Real, Taped};
 use crate::sim::{Dynamics, FlightSetup, Pause, Sample, Simulator, Trajectory};
 use crate::vbm::CoupledFlow;
 use std::sync::atomic::AtomicBool;
 
-/// Most parameters a flight in dual numbers carries derivatives for.
+/// Most parameters a flight in dual numbers carries derivatives for; past them the tape is cheaper.
 pub const MAX_DUAL_PARAMETERS: usize = 8;
+
+/// How a flight's derivatives are carried.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Differentiation {
+    /// Forward mode: dual numbers, one derivative per parameter through every operation.
+    Forward,
+    /// Reverse mode: the operations on a tape, swept back once per result (the discrete adjoint).
+    Reverse,
+}
 
 /// How much further a flight's dual numbers are carried at a time past the target, where a margin needs them
 /// [s].
@@ -104,22 +114,67 @@ impl Study {
     }
 
     /// `value` with the gradients of H(X) and of the margins in every parameter: one BET flight in dual numbers
-    /// ([`crate::real`]), whose values are the plain flight's bit for bit. For at most
-    /// [`MAX_DUAL_PARAMETERS`] parameters.
+    /// ([`crate::real`]) for at most [`MAX_DUAL_PARAMETERS`] parameters, else one on the tape; its values are
+    /// the plain flight's bit for bit.
     pub fn value_and_gradient(&self, params: &[f64], stop: Option<&AtomicBool>) -> Result<Value> {
-        match params.len() {
-            1 => self.dual_value::<1>(params, stop),
-            2 => self.dual_value::<2>(params, stop),
-            3 => self.dual_value::<3>(params, stop),
-            4 => self.dual_value::<4>(params, stop),
-            5 => self.dual_value::<5>(params, stop),
-            6 => self.dual_value::<6>(params, stop),
-            7 => self.dual_value::<7>(params, stop),
-            8 => self.dual_value::<8>(params, stop),
-            n => Err(Error::run(format!(
-                "analytic gradients are flown for at most {MAX_DUAL_PARAMETERS} parameters, not {n}"
+        let mode = if params.len() <= MAX_DUAL_PARAMETERS {
+            Differentiation::Forward
+        } else {
+            Differentiation::Reverse
+        };
+        self.value_and_gradient_by(mode, params, stop)
+    }
+
+    /// `value_and_gradient` in the given mode.
+    pub fn value_and_gradient_by(
+        &self,
+        mode: Differentiation,
+        params: &[f64],
+        stop: Option<&AtomicBool>,
+    ) -> Result<Value> {
+        match (mode, params.len()) {
+            (Differentiation::Reverse, _) => self.taped_value(params, stop),
+            (Differentiation::Forward, 1) => self.dual_value::<1>(params, stop),
+            (Differentiation::Forward, 2) => self.dual_value::<2>(params, stop),
+            (Differentiation::Forward, 3) => self.dual_value::<3>(params, stop),
+            (Differentiation::Forward, 4) => self.dual_value::<4>(params, stop),
+            (Differentiation::Forward, 5) => self.dual_value::<5>(params, stop),
+            (Differentiation::Forward, 6) => self.dual_value::<6>(params, stop),
+            (Differentiation::Forward, 7) => self.dual_value::<7>(params, stop),
+            (Differentiation::Forward, 8) => self.dual_value::<8>(params, stop),
+            (Differentiation::Forward, n) => Err(Error::run(format!(
+                "forward-mode gradients are flown for at most {MAX_DUAL_PARAMETERS} parameters, not {n}"
             ))),
         }
+    }
+
+    /// The flight on the thread's tape ([`crate::real::tape`]), the whole way to the horizon where the margins
+    /// need it, and one sweep back along it for H(X) and for each margin: a cost that does not grow with the
+    /// parameters.
+    fn taped_value(&self, params: &[f64], stop: Option<&AtomicBool>) -> Result<Value> {
+        let setup = self.value_setup();
+        let tape = Recording::start()
+            .ok_or_else(|| Error::run("a flight's tape is already recording on this thread"))?;
+        let inputs: Vec<Taped> = params.iter().map(|&p| tape.input(p)).collect();
+        let procedure = self.procedure_of(inputs.clone());
+        let simulator = self.simulator(&procedure, &setup, stop);
+        let trajectory = simulator.run(&mut BetFlight::new(&self.aircraft.rotor))?;
+        let objective = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
+        let margins: Vec<Taped> = if self.safety.enforce {
+            let m = self.safety_limits().margins(&trajectory);
+            m.iter().map(|m| m.margin).collect()
+        } else {
+            Vec::new()
+        };
+        let gradient = std::iter::once(&objective)
+            .chain(&margins)
+            .map(|&out| tape.gradient(out, &inputs).map_err(Error::run))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Value {
+            objective: objective.re(),
+            margins: margins.iter().map(|m| m.re()).collect(),
+            gradient: Some(gradient),
+        })
     }
 
     /// The flight in dual numbers to the target, then on to the horizon in plain numbers from where it is there;

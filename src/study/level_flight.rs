@@ -8,7 +8,7 @@
 //! stick's positions, held), so the trim is the airframe's own.
 
 use super::trim::TrimPoint;
-use crate::control::{Procedure, Schedule, Takeoff};
+use crate::control::{Form, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::model::aero::BetFlight;
@@ -134,7 +134,7 @@ impl<'a> HandsOff<'a> {
     /// procedure's φ_R = 0 would drive) are not the hands-off flight's, and its callers leave them out.
     pub fn rates(&self, s: &State, prop_pitch: f64) -> State {
         let procedure = Procedure {
-            takeoff: Takeoff::Classic,
+            form: Form::Paper(Takeoff::Classic),
             values: vec![1.0, 0.0, self.aircraft.flight_collective_deg],
             prop_pitch: Schedule::constant(prop_pitch.to_degrees()),
         };

@@ -11,6 +11,7 @@ mod events;
 mod executor;
 mod fidelity;
 mod flight;
+mod free_form;
 mod journal;
 pub mod level_flight;
 pub mod modes;
@@ -24,6 +25,7 @@ pub mod trim;
 pub use cluster::{Cluster, ExecutorKind};
 pub use conditions::Conditions;
 pub use dynamics::{DynamicsSettings, Model};
+pub use evaluate::{Differentiation, MAX_DUAL_PARAMETERS};
 pub use evaluation::Evaluation;
 pub use events::{RunEvent, Sink};
 pub use executor::{Ask, Executor, Flight, FlightValue, Local, Progress, TaskState, fly_here};
@@ -36,7 +38,7 @@ pub use safety::{Margin, Safety, SafetyLimits};
 pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};
 
 use crate::bounds::check_option;
-use crate::control::{self, Limits, Procedure, Schedule, Takeoff};
+use crate::control::{self, Form, Limits, Procedure, Schedule, Takeoff};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::optim::{LinearConstraint, Management, OptimError, Problem, Sense, Settings};
@@ -98,7 +100,10 @@ pub struct Study {
     pub path: PathBuf,
     pub aircraft: Aircraft,
     pub takeoff: Takeoff,
-    /// Start values and boxes, in the order of `Takeoff::parameter_names`.
+    /// How its design parameters draw the procedure's curves: the paper's form of the takeoff, or free-form
+    /// ([`Study::free_form`]).
+    pub form: Form,
+    /// Start values and boxes, in the form's order.
     pub parameters: Vec<Parameter>,
     pub limits: Limits,
     pub prop_pitch: Schedule,
@@ -205,6 +210,7 @@ impl Study {
         let flight = (
             &self.aircraft,
             &self.takeoff,
+            &self.form,
             &self.prop_pitch,
             &self.setup,
             &self.flow,
@@ -263,7 +269,7 @@ impl Study {
     /// The procedure for parameter values of any number type (dual numbers, for its derivatives).
     pub fn procedure_of<T: Real>(&self, values: Vec<T>) -> Procedure<T> {
         Procedure {
-            takeoff: self.takeoff,
+            form: self.form.clone(),
             values,
             prop_pitch: self.prop_pitch.clone(),
         }
@@ -279,7 +285,10 @@ impl Study {
     }
 
     pub fn constraints(&self) -> Vec<LinearConstraint> {
-        control::constraints(self.takeoff, &self.limits)
+        match &self.form {
+            Form::Paper(takeoff) => control::constraints(*takeoff, &self.limits),
+            Form::Free(knots) => knots.rate_constraints(&self.limits),
+        }
     }
 
     /// Maximize H(X) over the design parameters, in their boxes, under the paper's constraints.

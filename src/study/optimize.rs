@@ -1,7 +1,6 @@
 //! The study as an optimization problem: maximize H(X) over the design parameters, within their boxes and the
 //! paper's constraints, with each fidelity of a plan in turn.
 
-use super::evaluate::MAX_DUAL_PARAMETERS;
 use super::events::{RunEvent, Sink};
 use super::executor::{Ask, Executor, Flight, FlightValue, Local, Progress};
 use super::fidelity::{Fidelity, FidelityPlan};
@@ -271,13 +270,12 @@ impl Study {
 
 impl Study {
     /// What the optimizer's flights at `fidelity` are asked for: with their gradients where the settings take
-    /// them and the flights can carry them (the BET model, at most `MAX_DUAL_PARAMETERS` parameters, the
-    /// study's own flights rather than a condition set's or a corrected model's).
+    /// them and the flights can carry them (the BET model, the study's own flights rather than a condition
+    /// set's or a corrected model's).
     fn ask_of_optimizer(&self, fidelity: Fidelity, composite: bool) -> Ask {
         let analytic = self.optimizer.gradient == Gradient::Analytic
             && fidelity == Fidelity::Bet
-            && !composite
-            && self.parameters.len() <= MAX_DUAL_PARAMETERS;
+            && !composite;
         if analytic { Ask::Gradient } else { Ask::Value }
     }
 

@@ -1,0 +1,142 @@
+//! Free-form procedures: φ_R(t) and θ₀(t) linear between their values at given times, held past the last. A
+//! control history read from a file is one (its rows the knots), and so is the free-form optimum, whose design
+//! parameters are the two curves' values at every knot. They are held to the paper's limits: the values to
+//! φ_Rmax and θ₀max, the slopes between knots to λ₁ and λ₂, as linear constraints on the knots.
+
+use super::Limits;
+use crate::optim::LinearConstraint;
+use crate::real::Real;
+use std::sync::Arc;
+
+/// Most knots a free-form procedure has (a control history's rows).
+pub const MAX_KNOTS: usize = 100_000;
+/// Most knots of each curve a free-form optimization moves (twice as many design parameters).
+pub const MAX_FREE_KNOTS: usize = 256;
+
+/// The times of a free-form procedure's knots [s]: strictly increasing, from one to [`MAX_KNOTS`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Knots(Arc<[f64]>);
+
+impl Knots {
+    pub fn new(times: Vec<f64>) -> Result<Knots, String> {
+        if times.is_empty() || times.len() > MAX_KNOTS {
+            return Err(format!("{} knots: from 1 to {MAX_KNOTS}", times.len()));
+        }
+        if let Some(t) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+            return Err(format!("a knot at {t} s: the times are from 0 s on"));
+        }
+        if let Some(w) = times.windows(2).find(|w| w[1] <= w[0]) {
+            return Err(format!(
+                "the times must increase ({} s then {} s)",
+                w[0], w[1]
+            ));
+        }
+        Ok(Knots(times.into()))
+    }
+
+    pub fn times(&self) -> &[f64] {
+        &self.0
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// The design parameters' names: φ_R at every knot, then θ₀ at every knot.
+    pub fn parameter_names(&self) -> Vec<String> {
+        let n = self.len();
+        (0..n)
+            .map(|k| format!("phi_r_{k}"))
+            .chain((0..n).map(|k| format!("theta0_{k}")))
+            .collect()
+    }
+
+    /// The value at `t` of the curve whose knot values are `values` (one per knot): linear between knots, held
+    /// beyond them. Exactly at a knot its derivatives are those of the segment after it, as the integrator's
+    /// are at a kink on a step boundary.
+    pub fn curve<T: Real>(&self, values: &[T], t: T) -> T {
+        let times = self.times();
+        let k = times.partition_point(|&q| q <= t.re());
+        if k == 0 {
+            values[0]
+        } else if k == times.len() {
+            values[k - 1]
+        } else {
+            let (t0, t1) = (times[k - 1], times[k]);
+            (t - t0) * ((values[k] - values[k - 1]) / (t1 - t0)) + values[k - 1]
+        }
+    }
+
+    /// The paper's rate limits λ₁ (on φ_R) and λ₂ (on θ₀) between every two knots, both ways, as linear
+    /// constraints on the parameter vector (φ_R's values, then θ₀'s); the caps on the values are their boxes.
+    pub fn rate_constraints(&self, limits: &Limits) -> Vec<LinearConstraint> {
+        let n = self.len();
+        let times = self.times();
+        let mut out = Vec::with_capacity(4 * n.saturating_sub(1));
+        for (curve, offset, rate) in [
+            ("phi_r", 0, limits.phi_r_rate_deg_s),
+            ("theta0", n, limits.theta0_rate_deg_s),
+        ] {
+            for k in 1..n {
+                let bound = rate * (times[k] - times[k - 1]);
+                for sign in [1.0, -1.0] {
+                    let mut a = vec![0.0; 2 * n];
+                    a[offset + k] = sign;
+                    a[offset + k - 1] = -sign;
+                    let which = if sign > 0.0 { "rise" } else { "fall" };
+                    out.push(LinearConstraint {
+                        name: format!("{curve} {which} {}..{} <= rate", k - 1, k),
+                        coefficients: a,
+                        bound,
+                    });
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_curve_is_linear_between_knots_and_held_beyond() {
+        let knots = Knots::new(vec![1.0, 2.0, 4.0]).unwrap();
+        let v = [3.0, 5.0, 1.0];
+        assert_eq!(knots.curve(&v, 0.0), 3.0);
+        assert_eq!(knots.curve(&v, 1.5), 4.0);
+        assert_eq!(knots.curve(&v, 3.0), 3.0);
+        assert_eq!(knots.curve(&v, 9.0), 1.0);
+        assert_eq!(knots.curve(&v, 2.0), 5.0);
+    }
+
+    #[test]
+    fn knots_must_increase() {
+        assert!(Knots::new(vec![]).is_err());
+        assert!(Knots::new(vec![0.0, 0.0]).is_err());
+        assert!(Knots::new(vec![0.0, f64::NAN]).is_err());
+        assert!(Knots::new(vec![-1.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn rate_limits_bind_exactly_at_lambda() {
+        let limits = Limits {
+            phi_r_rate_deg_s: 10.0,
+            theta0_rate_deg_s: 5.0,
+            phi_r_max_deg: 20.0,
+            theta0_max_deg: 10.0,
+        };
+        let knots = Knots::new(vec![0.0, 1.0, 2.0]).unwrap();
+        let c = knots.rate_constraints(&limits);
+        assert_eq!(c.len(), 8);
+        // φ_R rising 10° in the first second is λ₁ exactly; θ₀ falling 5.1° in one exceeds λ₂.
+        let at = |x: &[f64]| c.iter().map(|c| c.slack(x)).fold(f64::MIN, f64::max);
+        assert!(at(&[0.0, 10.0, 10.0, 3.0, 3.0, 3.0]).abs() < 1e-12);
+        assert!(at(&[0.0, 10.0, 10.0, 8.1, 3.0, 3.0]) > 0.0);
+    }
+}
