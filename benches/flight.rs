@@ -1,11 +1,12 @@
 //! Speed of the BET flight model: one takeoff of each preset to its target distance in 3 and 6 DOF (and to the safety horizon
 //! past it, plain and with its gradient in dual numbers), one rotor load evaluation (cold, and warm as in a
-//! flight), and the preset's loading before a process flies.
+//! flight), the free-form procedure's gradient on the tape as its knots grow (target: 64 knots under 4 plain
+//! flights), and the preset's loading before a process flies.
 //! Run with `cargo bench --bench flight`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gyrolab::model::rotor::RotorCondition;
-use gyrolab::study::{Fidelity, Model};
+use gyrolab::study::{Differentiation, Fidelity, Model};
 use std::f64::consts::PI;
 use std::hint::black_box;
 use std::path::Path;
@@ -61,6 +62,45 @@ fn takeoffs(c: &mut Criterion) {
     }
 }
 
+/// The classic's free-form twin to the safety horizon, plain and with its gradient: in dual numbers on 4 knots
+/// (8 parameters), on the tape (reverse mode) on 4 to 64 knots (8 to 128 parameters).
+fn free_form_gradients(c: &mut Criterion) {
+    for model in [Model::SixDof, Model::ThreeDof] {
+        let mut paper =
+            gyrolab::load_study(Path::new("presets/classic.toml")).expect("preset loads");
+        paper.set_dynamics(model).expect("6-DOF tables");
+        let start = paper.parameter_values();
+        for knots in [4, 16, 32, 64] {
+            let study = paper.free_form(paper.knots_to_target(&start, knots).unwrap(), &start);
+            let x = study.parameter_values();
+            let label = format!("free-form classic {model:?}, {knots} knots");
+            if knots == 4 {
+                c.bench_function(&format!("{label}, plain"), |b| {
+                    b.iter(|| black_box(study.value(&x, Fidelity::Bet, None).expect("flies")))
+                });
+                c.bench_function(&format!("{label}, gradient (dual numbers)"), |b| {
+                    b.iter(|| {
+                        black_box(
+                            study
+                                .value_and_gradient_by(Differentiation::Forward, &x, None)
+                                .expect("flies"),
+                        )
+                    })
+                });
+            }
+            c.bench_function(&format!("{label}, gradient (tape)"), |b| {
+                b.iter(|| {
+                    black_box(
+                        study
+                            .value_and_gradient_by(Differentiation::Reverse, &x, None)
+                            .expect("flies"),
+                    )
+                })
+            });
+        }
+    }
+}
+
 fn rotor_loads(c: &mut Criterion) {
     let study = gyrolab::load_study(Path::new("presets/classic.toml")).expect("preset loads");
     let rotor = &study.aircraft.rotor;
@@ -105,6 +145,6 @@ fn start_up(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = takeoffs, rotor_loads, start_up
+    targets = takeoffs, free_form_gradients, rotor_loads, start_up
 }
 criterion_main!(benches);

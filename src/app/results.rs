@@ -188,7 +188,7 @@ impl Results {
                 let files = optimization_files(&stages);
                 let names: Vec<&str> = files.iter().map(String::as_str).collect();
                 let set = ResultSet::open(dir, "export", &names)?;
-                write_optimization(set.staging(), study, optimization)?;
+                write_optimization(set.staging(), study, optimization, None)?;
                 set.publish()
             }
         }

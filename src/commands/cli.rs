@@ -112,12 +112,21 @@ pub struct RunArgs {
     pub field_times: Option<Vec<f64>>,
 }
 
+/// The form of the procedures an optimization moves.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProcedureForm {
+    /// The preset's takeoff, as the paper draws it.
+    Paper,
+    /// The paper form first, then free-form curves from its optimum.
+    Free,
+}
+
 #[derive(Subcommand)]
 pub enum Command {
     /// Fly the preset's procedure once: DIR/summary.json, DIR/trajectory.csv.
     #[command(
-        after_help = "Example: gyrolab --headless simulate presets/classic.toml --out out --dynamics 3dof \
-                            --set D1=3.5"
+        after_help = "Examples:\n  gyrolab --headless simulate presets/classic.toml --out out --dynamics 3dof --set D1=3.5\n  \
+                      gyrolab --headless simulate presets/classic.toml --out out --procedure out/free_form.csv"
     )]
     Simulate {
         #[command(flatten)]
@@ -131,11 +140,17 @@ pub enum Command {
         /// what a cluster's task runs. A flight that fails is a point too (its error in the file).
         #[arg(long, value_enum, conflicts_with_all = ["fields", "rrd", "viewer"])]
         point: Option<Ask>,
+        /// Fly a control history instead of the preset's procedure: a CSV with the columns t_s, phi_r_deg,
+        /// theta0_deg [s, deg, deg], the controls linear between rows and held past the last (free_form.csv
+        /// of an optimization is one).
+        #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["set", "point"])]
+        procedure: Option<PathBuf>,
     },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.
     #[command(
-        after_help = "Example: gyrolab --headless optimize presets/classic.toml --out out --fidelity multi"
+        after_help = "Examples:\n  gyrolab --headless optimize presets/classic.toml --out out --fidelity multi\n  \
+                      gyrolab --headless optimize presets/classic.toml --out out --procedure free --knots 32"
     )]
     Optimize {
         #[command(flatten)]
@@ -150,6 +165,13 @@ pub enum Command {
         resume: bool,
         #[command(flatten)]
         executor: ExecutorArgs,
+        /// paper: the preset's takeoff form; free: then φ_R(t) and θ₀(t) free between --knots knots from the
+        /// paper form's optimum (the bound on any procedure; DIR/free_form.csv, result.json free_form).
+        #[arg(long, value_enum, default_value = "paper")]
+        procedure: ProcedureForm,
+        /// The knots of each free-form curve, evenly spaced over the flight to X [default: 32].
+        #[arg(long, value_name = "N")]
+        knots: Option<usize>,
     },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     #[command(

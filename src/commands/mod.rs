@@ -30,7 +30,7 @@ use crate::study::{
 };
 use crate::vbm::FlowSettings;
 use crate::viz::{Recording, Target};
-use cli::{Command, ConditionArgs, DynamicsArgs, ExecutorArgs, Record, RunArgs};
+use cli::{Command, ConditionArgs, DynamicsArgs, ExecutorArgs, ProcedureForm, Record, RunArgs};
 use signals::Signals;
 use std::path::{Path, PathBuf};
 
@@ -71,18 +71,25 @@ pub fn run(cli: Cli) -> Result<()> {
             run,
             fidelity,
             point: None,
-        } => simulate::run(&run, fidelity, &signals),
+            procedure,
+        } => simulate::run(&run, fidelity, procedure.as_deref(), &signals),
         Command::Simulate {
             run,
             fidelity,
             point: Some(ask),
+            ..
         } => point::run(&run, fidelity, ask, &signals),
         Command::Optimize {
             run,
             fidelity,
             resume,
             executor,
-        } => optimize::run(&run, fidelity, resume, &executor, &signals),
+            procedure,
+            knots,
+        } => {
+            let free = free_knots(procedure, knots)?;
+            optimize::run(&run, fidelity, resume, &executor, free, &signals)
+        }
         Command::Sweep {
             preset,
             out,
@@ -168,7 +175,7 @@ fn run_default_study(preset: Option<PathBuf>) -> Result<()> {
         fields: None,
         field_times: None,
     };
-    simulate::run(&args, Fidelity::Bet, &Signals::install())
+    simulate::run(&args, Fidelity::Bet, None, &Signals::install())
 }
 
 impl RunArgs {
@@ -265,6 +272,20 @@ pub struct Overrides<'a> {
 }
 
 /// The study of a preset with the options' overrides applied.
+/// The knots of a free-form optimization (`--procedure free`, `--knots N`), none for the paper form.
+fn free_knots(form: ProcedureForm, knots: Option<usize>) -> Result<Option<usize>> {
+    match (form, knots) {
+        (ProcedureForm::Paper, None) => Ok(None),
+        (ProcedureForm::Paper, Some(_)) => Err(Error::input(
+            "--knots sets the free form's knots: add --procedure free",
+        )),
+        (ProcedureForm::Free, knots) => Ok(Some(knots.unwrap_or(DEFAULT_KNOTS))),
+    }
+}
+
+/// The knots of each free-form curve by default.
+const DEFAULT_KNOTS: usize = 32;
+
 fn study_with_overrides(preset: &Path, overrides: &Overrides) -> Result<Study> {
     let mut study = load_study_as(preset, overrides.dynamics)?;
     study.set_parameters(overrides.set)?;

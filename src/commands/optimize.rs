@@ -5,24 +5,46 @@ use super::cli::{ExecutorArgs, RunArgs};
 use super::progress::progress_bar;
 use super::signals::Signals;
 use super::{executor_for, report_unsafe, warn};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::optim::Event;
-use crate::output::{FileJournal, JOURNAL, optimization_files, write_optimization};
+use crate::output::{
+    FREE_FORM_FILES, FileJournal, JOURNAL, optimization_files, write_optimization,
+};
 use crate::study::Measure;
 use crate::study::{FidelityPlan, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
 
+/// Optimizes the preset's procedure with `plan`; with `free_knots`, then the free form on that many knots from
+/// its optimum.
 pub fn run(
     args: &RunArgs,
     plan: FidelityPlan,
     resume: bool,
     executor: &ExecutorArgs,
+    free_knots: Option<usize>,
     signals: &Signals,
 ) -> Result<()> {
     let (mut study, mut writer) = args.study(plan.last())?;
     study.check_start()?;
+    if free_knots.is_some() {
+        if plan != FidelityPlan::Bet {
+            return Err(Error::input(
+                "--procedure free is optimized with the BET model: leave out --fidelity (or give bet)",
+            ));
+        }
+        if study.robust.is_some() {
+            return Err(Error::in_file(
+                &study.path,
+                None,
+                "--procedure free optimizes in the study's own conditions, not over a [robust] set",
+            ));
+        }
+    }
     let executor = executor_for(&mut study, executor)?;
-    let files = optimization_files(plan.stages());
+    let mut files = optimization_files(plan.stages());
+    if free_knots.is_some() {
+        files.extend(FREE_FORM_FILES.iter().map(|f| f.to_string()));
+    }
     let names: Vec<&str> = files.iter().map(String::as_str).collect();
     let (set, mut recording) =
         args.open_outputs(&study, "optimize", &names, FlightId::OPTIMIZED)?;
@@ -75,11 +97,39 @@ pub fn run(
             executor.as_ref(),
         )
     };
-    bar.finish_and_clear();
     let r = Recording::close(recording, signals.check(run), &warn)?;
     journal.finish()?;
     writer.finish()?;
-    write_optimization(set.staging(), &study, &r)?;
+    let free = match free_knots {
+        Some(n) => {
+            let start = &r.optimized.params;
+            let free = study.free_form(study.knots_to_target(start, n)?, start);
+            bar.set_prefix(format!("free form on {n} knots: "));
+            bar.set_length(free.optimizer.max_iterations as u64);
+            let mut sink = |e: &RunEvent| {
+                if let RunEvent::Optimizer(Event::Iteration(it)) = e {
+                    bar.set_position(it.iteration as u64);
+                    bar.set_message(format!("H(X) {:.3} m", it.value));
+                }
+            };
+            let f = free.optimize_on(
+                FidelityPlan::Bet,
+                &mut sink,
+                signals.cancel(),
+                None,
+                executor.as_ref(),
+            );
+            Some((free, signals.check(f)?))
+        }
+        None => None,
+    };
+    bar.finish_and_clear();
+    write_optimization(
+        set.staging(),
+        &study,
+        &r,
+        free.as_ref().map(|(s, f)| (s, f)),
+    )?;
     signals.check(set.publish())?;
     for stage in r.stages() {
         let o = &stage.outcome;
@@ -141,5 +191,19 @@ pub fn run(
         );
     }
     report_unsafe(&r.optimized);
+    if let Some((_, f)) = &free {
+        eprintln!(
+            "free form on {} knots: H at target {:.3} m in {} iterations, {} evaluations, {:.2} s \
+             (the paper form's optimum reaches {:.1} % of it); stopped: {}",
+            f.optimized.params.len() / 2,
+            f.optimized.objective_m,
+            f.outcome.iterations.len().saturating_sub(1),
+            f.outcome.evaluations,
+            f.wall_time_s,
+            100.0 * r.optimized.objective_m / f.optimized.objective_m,
+            f.outcome.stop.describe()
+        );
+        report_unsafe(&f.optimized);
+    }
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! `simulate`: one flight of the preset's procedure; summary.json and trajectory.csv (and the recording, and
+//! `simulate`: one flight of the preset's procedure (or of a control history); summary.json and trajectory.csv (and the recording, and
 //! with `--fields` the flow at the field times).
 
 use super::cli::RunArgs;
@@ -6,11 +6,23 @@ use super::signals::Signals;
 use super::{print_simulation, warn};
 use crate::error::Result;
 use crate::output::{SIMULATION_FILES, write_simulation};
+use crate::preset::load_history;
 use crate::study::{Fidelity, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
+use std::path::Path;
 
-pub fn run(args: &RunArgs, fidelity: Fidelity, signals: &Signals) -> Result<()> {
-    let (study, mut writer) = args.study(fidelity)?;
+/// Flies the preset's procedure, or the control history in the file `procedure`.
+pub fn run(
+    args: &RunArgs,
+    fidelity: Fidelity,
+    procedure: Option<&Path>,
+    signals: &Signals,
+) -> Result<()> {
+    let (mut study, mut writer) = args.study(fidelity)?;
+    if let Some(path) = procedure {
+        let h = load_history(path)?;
+        study = study.with_history(h.knots, &h.phi_r_deg, &h.theta0_deg);
+    }
     let (set, mut recording) =
         args.open_outputs(&study, "simulate", SIMULATION_FILES, FlightId::SIMULATION)?;
     let params = study.parameter_values();

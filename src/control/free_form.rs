@@ -71,30 +71,74 @@ impl Knots {
         }
     }
 
-    /// The paper's rate limits λ₁ (on φ_R) and λ₂ (on θ₀) between every two knots, both ways, as linear
-    /// constraints on the parameter vector (φ_R's values, then θ₀'s); the caps on the values are their boxes.
+    /// The curves' slopes between knots, φ_R's then θ₀'s, each with the curve's name, its rate limit (λ₁, λ₂)
+    /// and its cap (φ_Rmax, θ₀max).
+    fn curves<'a>(
+        &'a self,
+        limits: &'a Limits,
+    ) -> impl Iterator<Item = (&'static str, &'static str, usize, f64, f64)> + 'a {
+        [
+            (
+                "phi_r",
+                "lambda1",
+                0,
+                limits.phi_r_rate_deg_s,
+                limits.phi_r_max_deg,
+            ),
+            (
+                "theta0",
+                "lambda2",
+                self.len(),
+                limits.theta0_rate_deg_s,
+                limits.theta0_max_deg,
+            ),
+        ]
+        .into_iter()
+    }
+
+    /// The rate limits λ₁ (on φ_R) and λ₂ (on θ₀) between every two knots, both ways, as linear constraints on
+    /// the parameter vector (φ_R's values, then θ₀'s); the caps on the values are their boxes.
     pub fn rate_constraints(&self, limits: &Limits) -> Vec<LinearConstraint> {
         let n = self.len();
         let times = self.times();
         let mut out = Vec::with_capacity(4 * n.saturating_sub(1));
-        for (curve, offset, rate) in [
-            ("phi_r", 0, limits.phi_r_rate_deg_s),
-            ("theta0", n, limits.theta0_rate_deg_s),
-        ] {
+        for (curve, lambda, offset, rate, _) in self.curves(limits) {
             for k in 1..n {
                 let bound = rate * (times[k] - times[k - 1]);
-                for sign in [1.0, -1.0] {
+                for (sign, which) in [(1.0, "rise"), (-1.0, "fall")] {
                     let mut a = vec![0.0; 2 * n];
                     a[offset + k] = sign;
                     a[offset + k - 1] = -sign;
-                    let which = if sign > 0.0 { "rise" } else { "fall" };
                     out.push(LinearConstraint {
-                        name: format!("{curve} {which} {}..{} <= rate", k - 1, k),
+                        name: format!("{curve} {which} <= {lambda} (knots {}-{k})", k - 1),
                         coefficients: a,
                         bound,
                     });
                 }
             }
+        }
+        out
+    }
+
+    /// The worst slack (a·x − b, ≤ 0 holds) of each limit over the procedure with `values`: its rates both ways
+    /// and its caps, a line each however many knots it has.
+    pub fn limit_slack(&self, values: &[f64], limits: &Limits) -> Vec<(String, f64)> {
+        let times = self.times();
+        let mut out = Vec::new();
+        for (curve, lambda, offset, rate, cap) in self.curves(limits) {
+            let v = &values[offset..offset + self.len()];
+            let (mut rise, mut fall) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for k in 1..v.len() {
+                let bound = rate * (times[k] - times[k - 1]);
+                rise = rise.max(v[k] - v[k - 1] - bound);
+                fall = fall.max(v[k - 1] - v[k] - bound);
+            }
+            if v.len() > 1 {
+                out.push((format!("{curve} rise <= {lambda}"), rise));
+                out.push((format!("{curve} fall <= {lambda}"), fall));
+            }
+            let highest = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            out.push((format!("{curve} <= {curve}_max"), highest - cap));
         }
         out
     }
@@ -138,5 +182,21 @@ mod tests {
         let at = |x: &[f64]| c.iter().map(|c| c.slack(x)).fold(f64::MIN, f64::max);
         assert!(at(&[0.0, 10.0, 10.0, 3.0, 3.0, 3.0]).abs() < 1e-12);
         assert!(at(&[0.0, 10.0, 10.0, 8.1, 3.0, 3.0]) > 0.0);
+        // The same, worst over the knots, a line per limit.
+        let worst = |x: &[f64]| knots.limit_slack(x, &limits);
+        let rates = |x: &[f64]| {
+            worst(x)
+                .iter()
+                .filter(|l| l.0.contains("lambda"))
+                .map(|l| l.1)
+                .fold(f64::MIN, f64::max)
+        };
+        assert!(rates(&[0.0, 10.0, 10.0, 3.0, 3.0, 3.0]).abs() < 1e-12);
+        assert!((rates(&[0.0, 10.0, 10.0, 8.1, 3.0, 3.0]) - 0.1).abs() < 1e-12);
+        assert_eq!(worst(&[0.0; 6]).len(), 6);
+        assert_eq!(
+            worst(&[0.0, 21.0, 0.0, 0.0, 0.0, 0.0])[2],
+            ("phi_r <= phi_r_max".into(), 1.0)
+        );
     }
 }

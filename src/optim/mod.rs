@@ -145,7 +145,7 @@ impl Problem {
         rows
     }
 
-    /// The bounds and constraints that x violates (by more than 1e-12), with the amount.
+    /// The bounds and constraints that x violates (by more than [`FEASIBLE_SLACK`]), with the amount.
     pub fn violations(&self, x: &[f64]) -> Vec<(String, f64)> {
         self.rows()
             .into_iter()
@@ -153,7 +153,7 @@ impl Problem {
                 let by = r.slack(x);
                 (r.name, by)
             })
-            .filter(|(_, by)| by.is_nan() || *by > 1e-12)
+            .filter(|(_, by)| !(*by <= FEASIBLE_SLACK))
             .collect()
     }
 
@@ -161,6 +161,9 @@ impl Problem {
         self.violations(x).is_empty()
     }
 }
+
+/// How far past a bound or a linear constraint a point may lie and still satisfy it (round-off).
+pub const FEASIBLE_SLACK: f64 = 1e-12;
 
 /// The forward-difference step.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,7 +1,8 @@
 //! The JSON of the result files: summary.json of a simulation, result.json of an optimization (DESIGN.md
 //! contract, plus what a user needs to judge the result).
 
-use crate::optim::StateMargin;
+use crate::control::Form;
+use crate::optim::{FEASIBLE_SLACK, StateMargin};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{Evaluation, Fidelity, Margin, Model, Optimization, Study};
 use crate::vbm::GridReport;
@@ -13,7 +14,7 @@ pub fn summary_json(study: &Study, eval: &Evaluation, fidelity: Fidelity) -> Val
     let constraints: Vec<Value> = eval
         .constraint_slack
         .iter()
-        .map(|(name, slack)| json!({"constraint": name, "slack": slack, "holds": *slack <= 1e-12}))
+        .map(|(name, slack)| json!({"constraint": name, "slack": slack, "holds": *slack <= FEASIBLE_SLACK}))
         .collect();
     json!({
         "study": study.name,
@@ -113,14 +114,22 @@ fn conditions_json(study: &Study) -> Value {
 }
 
 /// A parameter vector as a JSON object name → value.
+/// The design parameters by name; a free form's as its curves (`knots_s`, `phi_r_deg`, `theta0_deg`), but
+/// for a list that has none of them (the finite-difference steps of analytic gradients).
 fn params_json(study: &Study, values: &[f64]) -> Value {
-    study
-        .parameters
-        .iter()
-        .zip(values)
-        .map(|(p, v)| (p.name.clone(), json!(v)))
-        .collect::<Map<String, Value>>()
-        .into()
+    match &study.form {
+        Form::Free(knots) if values.len() == 2 * knots.len() => {
+            let (phi_r, theta0) = values.split_at(knots.len());
+            json!({"knots_s": knots.times(), "phi_r_deg": phi_r, "theta0_deg": theta0})
+        }
+        _ => study
+            .parameters
+            .iter()
+            .zip(values)
+            .map(|(p, v)| (p.name.clone(), json!(v)))
+            .collect::<Map<String, Value>>()
+            .into(),
+    }
 }
 
 /// The result.json object of an optimization (DESIGN.md contract, plus the gradient, the active constraints and
@@ -143,6 +152,25 @@ pub fn result_json(study: &Study, r: &Optimization) -> Value {
         "stages".into(),
         stages.iter().map(|s| stage_json(study, s)).collect(),
     );
+    Value::Object(fields)
+}
+
+/// result.json's `free_form`: the free-form optimization from the paper form's optimum (its stage, with the
+/// curves as `params`), its H(X), its knots, and the share of it the paper form's optimum `paper_m` reaches.
+pub fn free_form_json(study: &Study, f: &Optimization, paper_m: f64) -> Value {
+    let mut fields = stage_json(study, f)
+        .as_object()
+        .cloned()
+        .unwrap_or_default();
+    fields.insert("objective_m".into(), json!(f.optimized.objective_m));
+    fields.insert("knots".into(), json!(study.parameters.len() / 2));
+    fields.insert("params".into(), params_json(study, &f.optimized.params));
+    fields.insert("paper_optimum_m".into(), json!(paper_m));
+    fields.insert(
+        "paper_share".into(),
+        json!(paper_m / f.optimized.objective_m),
+    );
+    fields.insert("wall_time_s".into(), json!(f.wall_time_s));
     Value::Object(fields)
 }
 

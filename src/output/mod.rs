@@ -17,7 +17,9 @@ pub use fields::{FieldWriter, write_rotor_fields};
 pub use journal::{FileJournal, JOURNAL};
 pub use json::{result_json, summary_json};
 pub use point::{POINT_FILE, Point, read_point, write_point};
-pub use results::{SIMULATION_FILES, optimization_files, write_optimization, write_simulation};
+pub use results::{
+    FREE_FORM_FILES, SIMULATION_FILES, optimization_files, write_optimization, write_simulation,
+};
 pub use set::{MANIFEST, ResultSet};
 pub use tables::{level_flight_csv, modes_csv, sweep_csv, trim_csv};
 pub use trajectory::{TRAJECTORY_COLUMNS, trajectory_csv};

@@ -1,7 +1,8 @@
 //! The result sets of the commands and of the window's export: every file of a run, the JSON last.
 
-use super::json::{result_json, summary_json};
+use super::json::{free_form_json, result_json, summary_json};
 use super::trajectory::trajectory_csv;
+use crate::control::Form;
 use crate::error::Result;
 use crate::files::{write_atomic, write_json};
 use crate::study::{Evaluation, Fidelity, FlightId, Optimization, Role, Study};
@@ -41,7 +42,18 @@ pub fn write_simulation(
 
 /// The files of an optimization: the two trajectories of its result, those of the stages before it (a
 /// multi-fidelity study's BET stage: `trajectory_initial_bet.csv`, ...), then result.json.
-pub fn write_optimization(out: &Path, study: &Study, result: &Optimization) -> Result<()> {
+/// The files a free-form optimization adds.
+pub const FREE_FORM_FILES: &[&str] = &["free_form.csv", "trajectory_free_form.csv"];
+
+/// Writes an optimization's trajectories and result.json; with `free`, the free-form study and its optimization
+/// from this one's optimum, also free_form.csv (the optimum's curves, which `simulate --procedure` flies), its
+/// trajectory and result.json's `free_form`.
+pub fn write_optimization(
+    out: &Path,
+    study: &Study,
+    result: &Optimization,
+    free: Option<(&Study, &Optimization)>,
+) -> Result<()> {
     let stages = result.stages();
     for (k, stage) in stages.iter().enumerate() {
         let earlier = k + 1 < stages.len();
@@ -56,5 +68,36 @@ pub fn write_optimization(out: &Path, study: &Study, result: &Optimization) -> R
             )?;
         }
     }
-    write_json(&out.join("result.json"), &result_json(study, result))
+    let mut json = result_json(study, result);
+    if let Some((free_study, f)) = free {
+        write_atomic(
+            &out.join("free_form.csv"),
+            free_form_csv(free_study, &f.optimized.params).as_bytes(),
+        )?;
+        write_atomic(
+            &out.join("trajectory_free_form.csv"),
+            trajectory_csv(&f.optimized.trajectory).as_bytes(),
+        )?;
+        if let Some(fields) = json.as_object_mut() {
+            fields.insert(
+                "free_form".into(),
+                free_form_json(free_study, f, result.optimized.objective_m),
+            );
+        }
+    }
+    write_json(&out.join("result.json"), &json)
+}
+
+/// A free-form procedure's curves as a control history: `t_s`, `phi_r_deg`, `theta0_deg` at each knot, every
+/// number as Rust prints it shortest, so that it reads back to the same bits.
+fn free_form_csv(study: &Study, values: &[f64]) -> String {
+    let Form::Free(knots) = &study.form else {
+        return String::new();
+    };
+    let (phi_r, theta0) = values.split_at(knots.len());
+    let mut csv = String::from("t_s,phi_r_deg,theta0_deg\n");
+    for ((t, p), q) in knots.times().iter().zip(phi_r).zip(theta0) {
+        csv.push_str(&format!("{t},{p},{q}\n"));
+    }
+    csv
 }

@@ -2,11 +2,13 @@
 //! declared next to the spec it sets ([`crate::bounds`]), and every error names the file, the line and the key.
 
 mod aircraft;
+pub mod history;
 mod optimizer;
 mod study;
 mod text;
 
 pub use aircraft::load_aircraft;
+pub use history::{History, load_history};
 pub use study::{load_study, load_study_as, study_from_text};
 pub use text::PresetText;
 

@@ -209,7 +209,7 @@ mod tests {
         let inputs = [tape.input(x), tape.input(y)];
         let out = f(inputs[0], inputs[1]);
         assert_eq!(out.re(), d.re, "the same value, bit for bit");
-        let grad = tape.gradient(out, &inputs).unwrap();
+        let grad = &tape.gradients(&[out, inputs[1]], &inputs).unwrap()[0];
         // The same slopes summed in another order: equal to round-off.
         for k in 0..2 {
             assert!(

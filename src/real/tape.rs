@@ -21,7 +21,6 @@ const CONSTANT: u32 = u32::MAX;
 
 /// The operations of one recording: node k's operands are `from[ends[k-1]..ends[k]]` with the slopes
 /// `slope[..]` of node k in them.
-#[derive(Default)]
 struct Tape {
     recording: bool,
     overflowed: bool,
@@ -31,6 +30,30 @@ struct Tape {
 }
 
 impl Tape {
+    const fn new() -> Tape {
+        Tape {
+            recording: false,
+            overflowed: false,
+            ends: Vec::new(),
+            from: Vec::new(),
+            slope: Vec::new(),
+        }
+    }
+
+    /// Ends the recording, keeping the memory for the thread's next one (a flight's tape is the size of the one
+    /// before it) unless it is large.
+    fn clear(&mut self) {
+        const KEPT_ENTRIES: usize = 1 << 25;
+        if self.from.capacity() > KEPT_ENTRIES {
+            *self = Tape::new();
+        } else {
+            self.ends.clear();
+            self.from.clear();
+            self.slope.clear();
+            self.recording = false;
+        }
+    }
+
     /// Writes a node with these operands (constants left out) and returns it; a constant when none is left.
     #[inline(always)]
     fn push(&mut self, operands: impl Iterator<Item = (u32, f64)> + Clone) -> u32 {
@@ -52,7 +75,7 @@ impl Tape {
 }
 
 thread_local! {
-    static TAPE: RefCell<Tape> = RefCell::new(Tape::default());
+    static TAPE: RefCell<Tape> = const { RefCell::new(Tape::new()) };
 }
 
 #[inline(always)]
@@ -106,9 +129,10 @@ impl Recording {
         TAPE.with(|t| t.borrow().from.len())
     }
 
-    /// The derivatives of `output` in each of `inputs`, by one sweep back along the tape; an error when the
-    /// tape outgrew its cap.
-    pub fn gradient(&self, output: Taped, inputs: &[Taped]) -> Result<Vec<f64>, String> {
+    /// The derivatives of each of `outputs` in each of `inputs` (a row per output), a sweep back along the tape
+    /// for each (carrying several outputs' adjoints side by side in one sweep costs the same: the sweep is
+    /// bound by scattering them, not by reading the tape); an error when the tape outgrew its cap.
+    pub fn gradients(&self, outputs: &[Taped], inputs: &[Taped]) -> Result<Vec<Vec<f64>>, String> {
         TAPE.with(|t| {
             let t = t.borrow();
             if t.overflowed {
@@ -116,33 +140,40 @@ impl Recording {
                     "the flight's derivatives need more than the {MAX_ENTRIES} entries a tape holds"
                 ));
             }
-            if output.node == CONSTANT {
-                return Ok(vec![0.0; inputs.len()]);
-            }
-            let top = output.node as usize;
-            let mut adjoint = vec![0.0; top + 1];
-            adjoint[top] = 1.0;
-            for k in (0..=top).rev() {
-                let a = adjoint[k];
-                if a == 0.0 {
-                    continue;
-                }
-                let start = if k == 0 { 0 } else { t.ends[k - 1] as usize };
-                for e in start..t.ends[k] as usize {
-                    adjoint[t.from[e] as usize] += a * t.slope[e];
-                }
-            }
-            Ok(inputs
-                .iter()
-                .map(|x| adjoint.get(x.node as usize).copied().unwrap_or(0.0))
-                .collect())
+            Ok(outputs.iter().map(|&o| t.sweep(o, inputs)).collect())
         })
+    }
+}
+
+impl Tape {
+    /// One sweep back from `output`: its adjoint in every node before it.
+    fn sweep(&self, output: Taped, inputs: &[Taped]) -> Vec<f64> {
+        if output.node == CONSTANT {
+            return vec![0.0; inputs.len()];
+        }
+        let top = output.node as usize;
+        let mut adjoint = vec![0.0; top + 1];
+        adjoint[top] = 1.0;
+        for k in (0..=top).rev() {
+            let a = adjoint[k];
+            if a == 0.0 {
+                continue;
+            }
+            let start = if k == 0 { 0 } else { self.ends[k - 1] as usize };
+            for e in start..self.ends[k] as usize {
+                adjoint[self.from[e] as usize] += a * self.slope[e];
+            }
+        }
+        inputs
+            .iter()
+            .map(|x| adjoint.get(x.node as usize).copied().unwrap_or(0.0))
+            .collect()
     }
 }
 
 impl Drop for Recording {
     fn drop(&mut self) {
-        TAPE.with(|t| *t.borrow_mut() = Tape::default());
+        TAPE.with(|t| t.borrow_mut().clear());
     }
 }
 

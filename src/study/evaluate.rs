@@ -7,10 +7,10 @@ use super::events::{RunEvent, Sink};
 use super::fidelity::Fidelity;
 use super::flight::FlightId;
 use super::safety::{Margin, Watched};
-use crate::control::Procedure;
+use crate::control::{Form, Procedure};
 use crate::error::{Error, Result};
 use crate::model::aero::{Aerodynamics, BetFlight};
-use crate::optim::Value;
+use crate::optim::{FEASIBLE_SLACK, Value};
 use crate::real::tape::Recording;
 use crate::real::{Dual, Real, Taped};
 use crate::sim::{Dynamics, FlightSetup, Pause, Sample, Simulator, Trajectory};
@@ -166,10 +166,8 @@ impl Study {
         } else {
             Vec::new()
         };
-        let gradient = std::iter::once(&objective)
-            .chain(&margins)
-            .map(|&out| tape.gradient(out, &inputs).map_err(Error::run))
-            .collect::<Result<Vec<_>>>()?;
+        let outputs: Vec<Taped> = std::iter::once(objective).chain(margins.clone()).collect();
+        let gradient = tape.gradients(&outputs, &inputs).map_err(Error::run)?;
         Ok(Value {
             objective: objective.re(),
             margins: margins.iter().map(|m| m.re()).collect(),
@@ -388,13 +386,23 @@ impl Study {
         margins: Vec<Margin>,
     ) -> Result<Evaluation> {
         let objective_m = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
-        let problem = self.problem();
-        let constraint_slack = problem
-            .rows()
-            .iter()
-            .map(|c| (c.name.clone(), c.slack(params)))
-            .collect();
-        let feasible = problem.is_feasible(params);
+        let (constraint_slack, feasible) = match &self.form {
+            Form::Paper(_) => {
+                let problem = self.problem();
+                let slack = problem
+                    .rows()
+                    .iter()
+                    .map(|c| (c.name.clone(), c.slack(params)))
+                    .collect();
+                (slack, problem.is_feasible(params))
+            }
+            // A line per limit, however many knots (a control history may have many).
+            Form::Free(knots) => {
+                let slack = knots.limit_slack(params, &self.limits);
+                let feasible = slack.iter().all(|(_, s)| *s <= FEASIBLE_SLACK);
+                (slack, feasible)
+            }
+        };
         Ok(Evaluation {
             params: params.to_vec(),
             trajectory,
