@@ -1,6 +1,10 @@
 //! Free-form procedures: the gradient a flight on the tape gives (reverse mode, the integrator's discrete
-//! adjoint) against the dual numbers' (forward mode) and against differences of plain flights.
+//! adjoint) against the dual numbers' (forward mode) and against differences of plain flights; the free-form
+//! optimum on the command line, its curves flown again from free_form.csv, and bad control histories.
 
+mod common;
+
+use common::{assert_bad_input, gyrolab, scratch, simulate, stderr};
 use gyrolab::Fidelity;
 use gyrolab::optim::Value;
 use gyrolab::study::{Differentiation, Model, Study};
@@ -89,4 +93,109 @@ fn the_tapes_gradient_agrees_with_central_differences() {
     let e = worst(&[g.clone()], &[fd.clone()]);
     println!("tape against differences {e:.2e}; gradient {g:?}");
     assert!(e < 5e-4, "{e:.2e}: {g:?} against {fd:?}");
+}
+
+/// `optimize --procedure free` on the classic in 3 DOF (8 knots): the free form starts at the paper form's
+/// optimum sampled at the knots and can only gain on it (its linear pieces cut the ramp's corner, a few mm);
+/// its curves hold the rate limits and the caps; and free_form.csv flown by `simulate --procedure` gives its
+/// H(X) bit for bit.
+#[test]
+fn the_free_form_optimum_flies_again_from_its_file() {
+    let dir = scratch("free-form-optimum");
+    let out = dir.join("o");
+    let o = gyrolab(&[
+        "--headless",
+        "optimize",
+        "presets/classic.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--dynamics",
+        "3dof",
+        "--procedure",
+        "free",
+        "--knots",
+        "8",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let free = &result["free_form"];
+    let (bound, paper) = (
+        free["objective_m"].as_f64().unwrap(),
+        free["paper_optimum_m"].as_f64().unwrap(),
+    );
+    assert_eq!(free["knots"], 8);
+    assert_eq!(paper, result["optimized"]["objective_m"].as_f64().unwrap());
+    assert!(
+        bound > free["initial"]["objective_m"].as_f64().unwrap(),
+        "the free form gains on its start"
+    );
+    assert!(
+        bound > paper,
+        "{bound} m against the paper form's {paper} m"
+    );
+    assert!((free["paper_share"].as_f64().unwrap() - paper / bound).abs() < 1e-15);
+    assert_eq!(free["optimized"]["feasible"], true);
+    let phi_r: Vec<f64> = serde_json::from_value(free["params"]["phi_r_deg"].clone()).unwrap();
+    let t: Vec<f64> = serde_json::from_value(free["params"]["knots_s"].clone()).unwrap();
+    for k in 1..t.len() {
+        let rate = (phi_r[k] - phi_r[k - 1]).abs() / (t[k] - t[k - 1]);
+        assert!(rate <= 20.0 + 1e-9, "φ_R's rate {rate} deg/s past λ₁");
+    }
+    assert!(phi_r.iter().all(|&p| p <= 20.0 + 1e-9), "φ_R past φ_Rmax");
+    let again = dir.join("s");
+    let o = simulate(
+        std::path::Path::new("presets/classic.toml"),
+        &again,
+        &[
+            "--dynamics",
+            "3dof",
+            "--procedure",
+            out.join("free_form.csv").to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(again.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        summary["objective_m"].as_f64().unwrap(),
+        bound,
+        "bit for bit"
+    );
+}
+
+/// A control history with a bad value is refused naming the file, the line and the column (exit 2), and the
+/// options that make no sense together are refused before anything flies.
+#[test]
+fn bad_histories_and_options_are_refused() {
+    let dir = scratch("free-form-bad");
+    let csv = dir.join("h.csv");
+    std::fs::write(&csv, "t_s,phi_r_deg,theta0_deg\n0,0,3\n1,nan,3\n").unwrap();
+    let history = csv.to_str().unwrap();
+    let study = std::path::Path::new("presets/classic.toml");
+    let o = simulate(study, &dir.join("o"), &["--procedure", history]);
+    assert_bad_input(&o, &["h.csv:3:2", "phi_r_deg"]);
+    assert!(!dir.join("o").join("summary.json").exists());
+    let o = simulate(study, &dir.join("o"), &["--procedure", "no/such.csv"]);
+    assert_bad_input(&o, &["no/such.csv"]);
+    let out = dir.join("o").to_str().unwrap().to_string();
+    for (args, says) in [
+        (vec!["--knots", "8"], "--procedure free"),
+        (vec!["--procedure", "free", "--knots", "1"], "--knots 1"),
+        (
+            vec!["--procedure", "free", "--fidelity", "multi"],
+            "BET model",
+        ),
+    ] {
+        let mut all = vec![
+            "--headless",
+            "optimize",
+            "presets/classic.toml",
+            "--out",
+            &out,
+        ];
+        all.extend(args);
+        assert_bad_input(&gyrolab(&all), &[says]);
+    }
 }

@@ -20,6 +20,7 @@ pub use args::{
 pub use cli::Cli;
 pub use rotor::RotorQuery;
 
+use crate::control::free_form::check_knot_count;
 use crate::error::{Error, Result};
 use crate::files::check_output_file;
 use crate::model::Aircraft;
@@ -279,7 +280,11 @@ fn free_knots(form: ProcedureForm, knots: Option<usize>) -> Result<Option<usize>
         (ProcedureForm::Paper, Some(_)) => Err(Error::input(
             "--knots sets the free form's knots: add --procedure free",
         )),
-        (ProcedureForm::Free, knots) => Ok(Some(knots.unwrap_or(DEFAULT_KNOTS))),
+        (ProcedureForm::Free, knots) => {
+            let n = knots.unwrap_or(DEFAULT_KNOTS);
+            check_knot_count(n).map_err(Error::input)?;
+            Ok(Some(n))
+        }
     }
 }
 

@@ -13,6 +13,15 @@ pub const MAX_KNOTS: usize = 100_000;
 /// Most knots of each curve a free-form optimization moves (twice as many design parameters).
 pub const MAX_FREE_KNOTS: usize = 256;
 
+/// Whether a free-form optimization can move `count` knots of each curve: from 2 to [`MAX_FREE_KNOTS`].
+pub fn check_knot_count(count: usize) -> Result<(), String> {
+    if (2..=MAX_FREE_KNOTS).contains(&count) {
+        Ok(())
+    } else {
+        Err(format!("--knots {count}: from 2 to {MAX_FREE_KNOTS}"))
+    }
+}
+
 /// The times of a free-form procedure's knots [s]: strictly increasing, from one to [`MAX_KNOTS`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Knots(Arc<[f64]>);

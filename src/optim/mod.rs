@@ -190,6 +190,11 @@ pub struct Settings {
     pub line_search_batch: usize,
     pub fd_step: FdStep,
     pub gradient: Gradient,
+    /// Along carried gradients (no noise to judge a gain by), an iteration that gains less than this fraction
+    /// of the run's gain so far ends it, and so does a curvature model that predicts less for the next step:
+    /// right where the model has learnt the curvature (a few parameters), early where it has not (a free
+    /// form's many).
+    pub plateau: f64,
 }
 
 impl Default for Settings {
@@ -205,6 +210,7 @@ impl Default for Settings {
             line_search_batch: 2,
             fd_step: FdStep::Auto,
             gradient: Gradient::Analytic,
+            plateau: 1e-6,
         }
     }
 }

@@ -116,6 +116,7 @@ impl OptimizerFile {
                 64,
             )?,
             fd_step,
+            plateau: d.plateau,
             gradient: match self.gradient.as_deref() {
                 None => d.gradient,
                 Some("analytic") => Gradient::Analytic,

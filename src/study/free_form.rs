@@ -3,9 +3,10 @@
 //! history.
 
 use super::{Parameter, Study};
-use crate::control::free_form::MAX_FREE_KNOTS;
+use crate::control::free_form::check_knot_count;
 use crate::control::{Curve, Form, Knots, Takeoff};
 use crate::error::{Error, Result};
+use crate::optim::Settings;
 
 /// How far past the start procedure's crossing of X the knots reach: the free-form optimum may get there later.
 const SPAN_MARGIN: f64 = 0.1;
@@ -50,6 +51,12 @@ impl Study {
             form: Form::Free(knots),
             parameters,
             robust: None,
+            // Its curvature model, on twice the knots' parameters, would see a plateau long before it is one
+            // (tests/optimal_control.rs): the run stops on the objective's tolerance instead.
+            optimizer: Settings {
+                plateau: 0.0,
+                ..self.optimizer
+            },
             ..self.clone()
         }
     }
@@ -74,12 +81,7 @@ impl Study {
     /// `count` knots, one every so many steps of the flight, from the start to a tenth past where the procedure
     /// `params` crosses X.
     pub fn knots_to_target(&self, params: &[f64], count: usize) -> Result<Knots> {
-        if !(2..=MAX_FREE_KNOTS).contains(&count) {
-            return Err(Error::input(format!(
-                "--knots {count}: from 2 to {}",
-                MAX_FREE_KNOTS
-            )));
-        }
+        check_knot_count(count).map_err(Error::input)?;
         let crossing = self
             .evaluate(params)?
             .trajectory

@@ -30,9 +30,6 @@ const PRICE_RAISES: usize = 3;
 /// left (scaled units).
 const UNMET_FRACTION: f64 = 0.1;
 const UNMET_FLOOR: f64 = 1e-12;
-/// An iteration along carried gradients that gains less than this fraction of the run's gain so far ends it, and
-/// so does a curvature model that predicts less for the next step.
-const PLATEAU: f64 = 1e-6;
 /// Scaled margin within which a state constraint counts as active at the optimum (a hundredth of its scale).
 const ACTIVE_STATE: f64 = 1e-2;
 /// Scaled violation above which the limits count as broken: a carried gradient's failed search there is no
@@ -288,7 +285,7 @@ impl Search<'_> {
                 let gain = -(slope + 0.5 * d.dot(&(h * &d)));
                 let gained =
                     merit::merit(&start, &self.weights) - merit::merit(&it.p, &self.weights);
-                if gain <= PLATEAU * gained {
+                if gain <= self.settings.plateau * gained {
                     return Err(StopReason::ObjectiveChange);
                 }
             }
@@ -359,7 +356,7 @@ impl Search<'_> {
             let gained = merit::merit(&start, &self.weights) - after;
             if decrease <= self.settings.objective_tolerance * scale
                 || decrease <= it.noise
-                || (it.carried && decrease <= PLATEAU * gained)
+                || (it.carried && decrease <= self.settings.plateau * gained)
             {
                 return Err(StopReason::ObjectiveChange);
             }
