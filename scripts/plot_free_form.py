@@ -1,8 +1,8 @@
-"""docs/figures/free_form.png: the paper form's optimum against the free-form bound on the classic takeoff, the
-controls φ_R(t), θ₀(t) and the paths z(x), from the output folders of `optimize --procedure free` (those
-scripts/free_form_convergence.py leaves in its FOLDER):
+"""docs/figures/free_form.png: the paper form's optimum against the free-form optimum, a column per output folder
+of `optimize --procedure free` (those scripts/free_form_convergence.py leaves in its FOLDER): the controls φ_R(t),
+θ₀(t) and the paths z(x).
 
-    python3 scripts/plot_free_form.py FOLDER/classic_3dof_32 FOLDER/classic_6dof_32 [OUT.png]
+    python3 scripts/plot_free_form.py FOLDER/classic_3dof_32 FOLDER/classic_6dof_32 FOLDER/jump_3dof_32 [OUT.png]
 """
 import csv
 import json
@@ -24,9 +24,10 @@ def columns(path, *names):
 
 
 def main():
-    folders = [Path(p) for p in sys.argv[1:3]]
-    out = Path(sys.argv[3]) if len(sys.argv) > 3 else ROOT / "docs" / "figures" / "free_form.png"
-    fig, axes = plt.subplots(3, len(folders), figsize=(6 * len(folders), 9), squeeze=False)
+    folders = [Path(p) for p in sys.argv[1:] if not p.endswith(".png")]
+    pictures = [Path(p) for p in sys.argv[1:] if p.endswith(".png")]
+    out = pictures[0] if pictures else ROOT / "docs" / "figures" / "free_form.png"
+    fig, axes = plt.subplots(3, len(folders), figsize=(5.5 * len(folders), 9), squeeze=False)
     for j, folder in enumerate(folders):
         r = json.loads((folder / "result.json").read_text())
         f = r["free_form"]
@@ -48,7 +49,7 @@ def main():
         axes[1][j].set_xlabel("t [s]")
         axes[2][j].axvline(target, color="k", lw=0.8, ls=":")
         axes[2][j].set_xlim(0, target * 1.3)
-        axes[2][j].set_ylim(-0.5, max(12.0, f["objective_m"] * 1.5))
+        axes[2][j].set_ylim(-0.5, f["objective_m"] * 1.6)
         axes[2][j].set_xlabel("x [m]")
         axes[2][j].set_ylabel("wheel height z [m]")
         for a in axes[:, j]:

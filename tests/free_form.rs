@@ -90,7 +90,7 @@ fn the_tapes_gradient_agrees_with_central_differences() {
             (at(h) - at(-h)) / (2.0 * h)
         })
         .collect();
-    let e = worst(&[g.clone()], &[fd.clone()]);
+    let e = worst(std::slice::from_ref(g), std::slice::from_ref(&fd));
     println!("tape against differences {e:.2e}; gradient {g:?}");
     assert!(e < 5e-4, "{e:.2e}: {g:?} against {fd:?}");
 }

@@ -153,7 +153,7 @@ impl Problem {
                 let by = r.slack(x);
                 (r.name, by)
             })
-            .filter(|(_, by)| !(*by <= FEASIBLE_SLACK))
+            .filter(|(_, by)| by.is_nan() || *by > FEASIBLE_SLACK)
             .collect()
     }
 

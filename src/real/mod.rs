@@ -211,13 +211,8 @@ mod tests {
         assert_eq!(out.re(), d.re, "the same value, bit for bit");
         let grad = &tape.gradients(&[out, inputs[1]], &inputs).unwrap()[0];
         // The same slopes summed in another order: equal to round-off.
-        for k in 0..2 {
-            assert!(
-                (grad[k] - d.du[k]).abs() <= 1e-14 * d.du[k].abs().max(1.0),
-                "{k}: {} vs {}",
-                grad[k],
-                d.du[k]
-            );
+        for (g, du) in grad.iter().zip(d.du) {
+            assert!((g - du).abs() <= 1e-14 * du.abs().max(1.0), "{g} vs {du}");
         }
         drop(tape);
         let again = tape::Recording::start().unwrap();
