@@ -13,6 +13,8 @@
 #   scripts/openfoam_compare.py        the flow step against pisoFoam: needs OpenFOAM
 #   scripts/scipy_flights.py           the optimizer against scipy's L-BFGS-B: needs scipy
 #   scripts/jump_feasibility.py        the 6-DOF jump's feasibility search: some 250 flights, minutes
+#   scripts/free_form_convergence.py   the free-form bound on 8-64 knots (docs/free_form.md): some 25 minutes
+#   scripts/plot_free_form.py          its figure, from that script's folder
 #   cargo bench                        the benchmarks: some 20 minutes
 set -euo pipefail
 cd "$(dirname "$0")/.."
