@@ -163,6 +163,26 @@ fn the_free_form_optimum_flies_again_from_its_file() {
         bound,
         "bit for bit"
     );
+    // As one design point with its gradient (what an outside optimizer calls): the same H(X), and as many
+    // derivatives as knot values.
+    let point = dir.join("p");
+    let o = simulate(
+        std::path::Path::new("presets/classic.toml"),
+        &point,
+        &[
+            "--dynamics",
+            "3dof",
+            "--procedure",
+            out.join("free_form.csv").to_str().unwrap(),
+            "--point",
+            "gradient",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(point.join("point.json")).unwrap()).unwrap();
+    assert_eq!(p["objective_m"].as_f64().unwrap(), bound);
+    assert_eq!(p["gradient"][0].as_array().unwrap().len(), 16);
 }
 
 /// A control history with a bad value is refused naming the file, the line and the column (exit 2), and the

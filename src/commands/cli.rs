@@ -143,7 +143,7 @@ pub enum Command {
         /// Fly a control history instead of the preset's procedure: a CSV with the columns t_s, phi_r_deg,
         /// theta0_deg [s, deg, deg], the controls linear between rows and held past the last (free_form.csv
         /// of an optimization is one).
-        #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["set", "point"])]
+        #[arg(long, value_name = "FILE.csv", conflicts_with = "set")]
         procedure: Option<PathBuf>,
     },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized

@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::files::check_output_file;
 use crate::model::Aircraft;
 use crate::output::{FieldWriter, ResultSet};
-use crate::preset::{Preset, load_any, load_study_as};
+use crate::preset::{Preset, load_any, load_history, load_study_as};
 use crate::study::{
     Conditions, Evaluation, Executor, Fidelity, FlightId, Model, Study, check_times,
 };
@@ -78,8 +78,8 @@ pub fn run(cli: Cli) -> Result<()> {
             run,
             fidelity,
             point: Some(ask),
-            ..
-        } => point::run(&run, fidelity, ask, &signals),
+            procedure,
+        } => point::run(&run, fidelity, ask, procedure.as_deref(), &signals),
         Command::Optimize {
             run,
             fidelity,
@@ -273,6 +273,15 @@ pub struct Overrides<'a> {
 }
 
 /// The study of a preset with the options' overrides applied.
+/// The study flying the control history in the file `procedure` (`simulate --procedure`), else as it is.
+fn flying(study: Study, procedure: Option<&Path>) -> Result<Study> {
+    let Some(path) = procedure else {
+        return Ok(study);
+    };
+    let h = load_history(path)?;
+    Ok(study.with_history(h.knots, &h.phi_r_deg, &h.theta0_deg))
+}
+
 /// The knots of a free-form optimization (`--procedure free`, `--knots N`), none for the paper form.
 fn free_knots(form: ProcedureForm, knots: Option<usize>) -> Result<Option<usize>> {
     match (form, knots) {

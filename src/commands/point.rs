@@ -2,13 +2,23 @@
 //! into DIR/point.json: what each task of a cluster's job array runs.
 
 use super::cli::RunArgs;
+use super::flying;
 use super::signals::Signals;
 use crate::error::Result;
 use crate::output::{POINT_FILE, Point, ResultSet, write_point};
 use crate::study::{Ask, Fidelity, Flight, fly_here};
+use std::path::Path;
 
-pub fn run(args: &RunArgs, fidelity: Fidelity, ask: Ask, signals: &Signals) -> Result<()> {
+/// Flies the preset's procedure, or the control history in the file `procedure`, as one point.
+pub fn run(
+    args: &RunArgs,
+    fidelity: Fidelity,
+    ask: Ask,
+    procedure: Option<&Path>,
+    signals: &Signals,
+) -> Result<()> {
     let (study, _) = args.study(fidelity)?;
+    let study = flying(study, procedure)?;
     let set = ResultSet::open(&args.out, "simulate", &[POINT_FILE])?;
     let params = study.parameter_values();
     let flight = Flight {

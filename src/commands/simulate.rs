@@ -3,10 +3,9 @@
 
 use super::cli::RunArgs;
 use super::signals::Signals;
-use super::{print_simulation, warn};
+use super::{flying, print_simulation, warn};
 use crate::error::Result;
 use crate::output::{SIMULATION_FILES, write_simulation};
-use crate::preset::load_history;
 use crate::study::{Fidelity, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
 use std::path::Path;
@@ -18,11 +17,8 @@ pub fn run(
     procedure: Option<&Path>,
     signals: &Signals,
 ) -> Result<()> {
-    let (mut study, mut writer) = args.study(fidelity)?;
-    if let Some(path) = procedure {
-        let h = load_history(path)?;
-        study = study.with_history(h.knots, &h.phi_r_deg, &h.theta0_deg);
-    }
+    let (study, mut writer) = args.study(fidelity)?;
+    let study = flying(study, procedure)?;
     let (set, mut recording) =
         args.open_outputs(&study, "simulate", SIMULATION_FILES, FlightId::SIMULATION)?;
     let params = study.parameter_values();
