@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{assert_bad_input, gyrolab, scratch, simulate, stderr};
+use common::{assert_bad_input, gyrolab, read_json, scratch, simulate, stderr};
 use gyrolab::Fidelity;
 use gyrolab::optim::Value;
 use gyrolab::study::{Differentiation, Model, Study};
@@ -117,8 +117,7 @@ fn the_free_form_optimum_flies_again_from_its_file() {
         "8",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let result: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let result = read_json(&out.join("result.json"));
     let free = &result["free_form"];
     let (bound, paper) = (
         free["objective_m"].as_f64().unwrap(),
@@ -143,44 +142,34 @@ fn the_free_form_optimum_flies_again_from_its_file() {
         assert!(rate <= 20.0 + 1e-9, "φ_R's rate {rate} deg/s past λ₁");
     }
     assert!(phi_r.iter().all(|&p| p <= 20.0 + 1e-9), "φ_R past φ_Rmax");
-    let again = dir.join("s");
-    let o = simulate(
-        std::path::Path::new("presets/classic.toml"),
-        &again,
-        &[
+    // Flown again from free_form.csv, whole and as one design point with its gradient (what an outside
+    // optimizer calls): the same H(X) bit for bit, and a derivative per knot value.
+    let curves = out.join("free_form.csv");
+    let fly = |name: &str, extra: &[&str]| -> serde_json::Value {
+        let folder = dir.join(name);
+        let mut args = vec![
             "--dynamics",
             "3dof",
             "--procedure",
-            out.join("free_form.csv").to_str().unwrap(),
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(again.join("summary.json")).unwrap())
-            .unwrap();
+            curves.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = simulate(std::path::Path::new("presets/classic.toml"), &folder, &args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let file = if extra.is_empty() {
+            "summary.json"
+        } else {
+            "point.json"
+        };
+        read_json(&folder.join(file))
+    };
+    let summary = fly("s", &[]);
     assert_eq!(
         summary["objective_m"].as_f64().unwrap(),
         bound,
         "bit for bit"
     );
-    // As one design point with its gradient (what an outside optimizer calls): the same H(X), and as many
-    // derivatives as knot values.
-    let point = dir.join("p");
-    let o = simulate(
-        std::path::Path::new("presets/classic.toml"),
-        &point,
-        &[
-            "--dynamics",
-            "3dof",
-            "--procedure",
-            out.join("free_form.csv").to_str().unwrap(),
-            "--point",
-            "gradient",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let p: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(point.join("point.json")).unwrap()).unwrap();
+    let p = fly("p", &["--point", "gradient"]);
     assert_eq!(p["objective_m"].as_f64().unwrap(), bound);
     assert_eq!(p["gradient"][0].as_array().unwrap().len(), 16);
 }

@@ -1,5 +1,5 @@
 //! The free-form machinery on an optimal-control problem whose optimum is known in closed form: two controls as
-//! knot curves (`control::Knots`), their rate limits as the knots' linear constraints, the integrator's
+//! knot curves (`control::Knots`, `control::polyline`), their rate limits as the knots' linear constraints, the integrator's
 //! gradient on the tape (`real::tape`), and the optimizer that flies the takeoffs (`optim::optimize`).
 //!
 //! Two double integrators, ẍ = u₁ and ÿ = u₂, over T = 2 s from rest, maximize J = x(T) + y(T) − ∫(u₁² + u₂²)/2 dt.
@@ -12,7 +12,7 @@
 //! Both optima are linear between knots 0.25 s apart (u₁'s corner at t = 0.5 s is a knot), and classical
 //! Runge-Kutta integrates cubics exactly, so the discrete problem's optimum is the continuous one's.
 
-use gyrolab::control::{Knots, Limits};
+use gyrolab::control::{Knots, Limits, polyline};
 use gyrolab::optim::{Problem, Sense, Settings, Value, optimize};
 use gyrolab::real::tape::Recording;
 use gyrolab::real::{Real, Taped};
@@ -27,7 +27,8 @@ fn objective<R: Real>(knots: &Knots, u: &[R]) -> R {
     let (u1, u2) = u.split_at(knots.len());
     // State: x, ẋ, y, ẏ, and the cost ∫(u₁² + u₂²)/2.
     let rate = |t: f64, s: &[R; 5]| -> [R; 5] {
-        let (a, b) = (knots.curve(u1, R::from(t)), knots.curve(u2, R::from(t)));
+        let at = |u: &[R]| polyline(knots.times(), u, R::from(t));
+        let (a, b) = (at(u1), at(u2));
         [s[1], a, s[3], b, (a * a + b * b) * 0.5]
     };
     let h = T / STEPS as f64;

@@ -5,7 +5,6 @@
 
 use super::Limits;
 use crate::optim::LinearConstraint;
-use crate::real::Real;
 use std::sync::Arc;
 
 /// Most knots a free-form procedure has (a control history's rows).
@@ -64,24 +63,8 @@ impl Knots {
             .collect()
     }
 
-    /// The value at `t` of the curve whose knot values are `values` (one per knot): linear between knots, held
-    /// beyond them. Exactly at a knot its derivatives are those of the segment after it, as the integrator's
-    /// are at a kink on a step boundary.
-    pub fn curve<T: Real>(&self, values: &[T], t: T) -> T {
-        let times = self.times();
-        let k = times.partition_point(|&q| q <= t.re());
-        if k == 0 {
-            values[0]
-        } else if k == times.len() {
-            values[k - 1]
-        } else {
-            let (t0, t1) = (times[k - 1], times[k]);
-            (t - t0) * ((values[k] - values[k - 1]) / (t1 - t0)) + values[k - 1]
-        }
-    }
-
-    /// The curves' slopes between knots, φ_R's then θ₀'s, each with the curve's name, its rate limit (λ₁, λ₂)
-    /// and its cap (φ_Rmax, θ₀max).
+    /// The two curves, φ_R then θ₀, each with its name, its rate limit's name, where its values start in the
+    /// parameter vector, its rate limit (λ₁, λ₂) and its cap (φ_Rmax, θ₀max).
     fn curves<'a>(
         &'a self,
         limits: &'a Limits,
@@ -161,11 +144,12 @@ mod tests {
     fn a_curve_is_linear_between_knots_and_held_beyond() {
         let knots = Knots::new(vec![1.0, 2.0, 4.0]).unwrap();
         let v = [3.0, 5.0, 1.0];
-        assert_eq!(knots.curve(&v, 0.0), 3.0);
-        assert_eq!(knots.curve(&v, 1.5), 4.0);
-        assert_eq!(knots.curve(&v, 3.0), 3.0);
-        assert_eq!(knots.curve(&v, 9.0), 1.0);
-        assert_eq!(knots.curve(&v, 2.0), 5.0);
+        let at = |t: f64| crate::control::polyline(knots.times(), &v, t);
+        assert_eq!(at(0.0), 3.0);
+        assert_eq!(at(1.5), 4.0);
+        assert_eq!(at(3.0), 3.0);
+        assert_eq!(at(9.0), 1.0);
+        assert_eq!(at(2.0), 5.0);
     }
 
     #[test]

@@ -57,43 +57,53 @@ impl Takeoff {
 /// The shortest ramp of a control curve [s].
 pub const MIN_RAMP_S: f64 = 0.01;
 
+/// The value at `t` of the polyline through (`times[k]`, `values[k]`): linear between its points, held before the
+/// first and past the last. Exactly at a point its derivatives are those of the segment after it, as the
+/// integrator's are at a kink on a step boundary. `times` increase; both have the same length, at least one.
+pub fn polyline<V: Copy, T: Real + From<V>>(times: &[f64], values: &[V], t: T) -> T {
+    let k = times.partition_point(|&q| q <= t.re());
+    if k == 0 {
+        T::from(values[0])
+    } else if k == times.len() {
+        T::from(values[k - 1])
+    } else {
+        let (t0, t1) = (times[k - 1], times[k]);
+        let (v0, v1) = (T::from(values[k - 1]), T::from(values[k]));
+        (t - t0) * (v1 - v0) / (t1 - t0) + v0
+    }
+}
+
 /// A piecewise-linear function of time, constant beyond its first and last points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Schedule {
-    points: Vec<(f64, f64)>,
+    times: Vec<f64>,
+    values: Vec<f64>,
 }
 
 impl Schedule {
     /// `points` are (time, value) with strictly increasing times; at least one point.
     pub fn new(points: Vec<(f64, f64)>) -> Option<Schedule> {
         let increasing = points.windows(2).all(|w| w[1].0 > w[0].0);
-        (!points.is_empty() && increasing).then_some(Schedule { points })
+        let (times, values) = points.into_iter().unzip();
+        let schedule = Schedule { times, values };
+        (!schedule.times.is_empty() && increasing).then_some(schedule)
     }
 
     /// The same value at every time.
     pub fn constant(value: f64) -> Schedule {
         Schedule {
-            points: vec![(0.0, value)],
+            times: vec![0.0],
+            values: vec![value],
         }
     }
 
     /// The times where the schedule has kinks.
     pub fn knots(&self) -> impl Iterator<Item = f64> + '_ {
-        self.points.iter().map(|p| p.0)
+        self.times.iter().copied()
     }
 
     pub fn value<T: Real>(&self, t: T) -> T {
-        let p = &self.points;
-        let k = p.partition_point(|q| q.0 <= t.re());
-        if k == 0 {
-            T::from(p[0].1)
-        } else if k == p.len() {
-            T::from(p[k - 1].1)
-        } else {
-            let (t0, v0) = p[k - 1];
-            let (t1, v1) = p[k];
-            (t - t0) * (v1 - v0) / (t1 - t0) + v0
-        }
+        polyline(&self.times, &self.values, t)
     }
 }
 
@@ -215,7 +225,10 @@ impl<T: Real> Procedure<T> {
             ),
             Form::Free(knots) => {
                 let (phi_r, theta0) = v.split_at(knots.len());
-                (knots.curve(phi_r, t), knots.curve(theta0, t))
+                (
+                    polyline(knots.times(), phi_r, t),
+                    polyline(knots.times(), theta0, t),
+                )
             }
         };
         Controls {

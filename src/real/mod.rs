@@ -9,6 +9,153 @@
 //! `f64: Mul<T>` for a generic `T`. Decisions (branches, table lookups, comparisons) look at the value alone,
 //! `re()`, so a dual flight takes exactly the plain flight's path.
 
+/// The arithmetic of a number that carries derivatives, by the chain rule, from its value `re`, its
+/// `chain(value, slope)` (a function of it) and `Self::combine(value, a, &x, b, &y)` (a function of two): written
+/// once for the dual numbers and the tape. A constant added or taken away leaves the derivatives as they are.
+macro_rules! chain_rule_arithmetic {
+    ([$($generics:tt)*] $number:ty) => {
+        impl<$($generics)*> std::ops::Add for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                Self::combine(self.re + o.re, 1.0, &self, 1.0, &o)
+            }
+        }
+        impl<$($generics)*> std::ops::Sub for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                Self::combine(self.re - o.re, 1.0, &self, -1.0, &o)
+            }
+        }
+        impl<$($generics)*> std::ops::Mul for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                Self::combine(self.re * o.re, o.re, &self, self.re, &o)
+            }
+        }
+        impl<$($generics)*> std::ops::Div for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, o: Self) -> Self {
+                let q = self.re / o.re;
+                Self::combine(q, 1.0 / o.re, &self, -q / o.re, &o)
+            }
+        }
+        impl<$($generics)*> std::ops::Neg for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                self.chain(-self.re, -1.0)
+            }
+        }
+        impl<$($generics)*> std::ops::Add<f64> for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: f64) -> Self {
+                Self {
+                    re: self.re + o,
+                    ..self
+                }
+            }
+        }
+        impl<$($generics)*> std::ops::Sub<f64> for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: f64) -> Self {
+                Self {
+                    re: self.re - o,
+                    ..self
+                }
+            }
+        }
+        impl<$($generics)*> std::ops::Mul<f64> for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: f64) -> Self {
+                self.chain(self.re * o, o)
+            }
+        }
+        impl<$($generics)*> std::ops::Div<f64> for $number {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, o: f64) -> Self {
+                self.chain(self.re / o, 1.0 / o)
+            }
+        }
+        impl<$($generics)*> std::ops::AddAssign for $number {
+            #[inline(always)]
+            fn add_assign(&mut self, o: Self) {
+                *self = *self + o;
+            }
+        }
+        impl<$($generics)*> std::ops::SubAssign for $number {
+            #[inline(always)]
+            fn sub_assign(&mut self, o: Self) {
+                *self = *self - o;
+            }
+        }
+    };
+}
+
+/// The elementary functions of [`Real`] for a number with `re`, `chain` and `combine` (as
+/// `chain_rule_arithmetic!`), inside its `impl Real`.
+macro_rules! chain_rule_functions {
+    () => {
+        #[inline(always)]
+        fn re(self) -> f64 {
+            self.re
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            let r = self.re.sqrt();
+            self.chain(r, 0.5 / r)
+        }
+        #[inline(always)]
+        fn sin_cos(self) -> (Self, Self) {
+            let (s, c) = self.re.sin_cos();
+            (self.chain(s, c), self.chain(c, -s))
+        }
+        #[inline(always)]
+        fn cos(self) -> Self {
+            let (s, c) = self.re.sin_cos();
+            self.chain(c, -s)
+        }
+        #[inline(always)]
+        fn tanh(self) -> Self {
+            let t = self.re.tanh();
+            self.chain(t, 1.0 - t * t)
+        }
+        #[inline(always)]
+        fn ln(self) -> Self {
+            self.chain(self.re.ln(), 1.0 / self.re)
+        }
+        #[inline(always)]
+        fn powi(self, n: i32) -> Self {
+            self.chain(self.re.powi(n), f64::from(n) * self.re.powi(n - 1))
+        }
+        #[inline(always)]
+        fn powf(self, n: f64) -> Self {
+            let p = self.re.powf(n);
+            self.chain(p, n * p / self.re)
+        }
+        #[inline(always)]
+        fn atan2(self, x: Self) -> Self {
+            let r2 = self.re * self.re + x.re * x.re;
+            Self::combine(self.re.atan2(x.re), x.re / r2, &self, -self.re / r2, &x)
+        }
+        #[inline(always)]
+        fn hypot(self, o: Self) -> Self {
+            let h = self.re.hypot(o.re);
+            if h == 0.0 {
+                return Self::from(0.0);
+            }
+            Self::combine(h, self.re / h, &self, o.re / h, &o)
+        }
+    };
+}
+
 mod dual;
 pub mod tape;
 

@@ -11,7 +11,6 @@
 use super::Real;
 use std::cell::RefCell;
 use std::marker::PhantomData;
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// Most operand entries a tape holds (12 bytes each): some 2.4 GB.
 pub const MAX_ENTRIES: usize = 200_000_000;
@@ -189,7 +188,7 @@ impl Taped {
 
     /// A function of two numbers given its value and its slopes in each.
     #[inline(always)]
-    fn combine(value: f64, a: f64, x: Taped, b: f64, y: Taped) -> Taped {
+    fn combine(value: f64, a: f64, x: &Taped, b: f64, y: &Taped) -> Taped {
         Taped {
             re: value,
             node: write([(x.node, a), (y.node, b)].into_iter()),
@@ -210,89 +209,7 @@ impl From<f64> for Taped {
     }
 }
 
-impl Add for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        Taped::combine(self.re + o.re, 1.0, self, 1.0, o)
-    }
-}
-impl Sub for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        Taped::combine(self.re - o.re, 1.0, self, -1.0, o)
-    }
-}
-impl Mul for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        Taped::combine(self.re * o.re, o.re, self, self.re, o)
-    }
-}
-impl Div for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn div(self, o: Self) -> Self {
-        let q = self.re / o.re;
-        Taped::combine(q, 1.0 / o.re, self, -q / o.re, o)
-    }
-}
-impl Neg for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn neg(self) -> Self {
-        self.chain(-self.re, -1.0)
-    }
-}
-impl Add<f64> for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: f64) -> Self {
-        // x + c moves as x does: the same node.
-        Taped {
-            re: self.re + o,
-            node: self.node,
-        }
-    }
-}
-impl Sub<f64> for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: f64) -> Self {
-        Taped {
-            re: self.re - o,
-            node: self.node,
-        }
-    }
-}
-impl Mul<f64> for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: f64) -> Self {
-        self.chain(self.re * o, o)
-    }
-}
-impl Div<f64> for Taped {
-    type Output = Self;
-    #[inline(always)]
-    fn div(self, o: f64) -> Self {
-        self.chain(self.re / o, 1.0 / o)
-    }
-}
-impl AddAssign for Taped {
-    #[inline(always)]
-    fn add_assign(&mut self, o: Self) {
-        *self = *self + o;
-    }
-}
-impl SubAssign for Taped {
-    #[inline(always)]
-    fn sub_assign(&mut self, o: Self) {
-        *self = *self - o;
-    }
-}
+chain_rule_arithmetic!([] Taped);
 
 impl Real for Taped {
     /// Not a count here: nonzero says that the number carries derivatives.
@@ -303,56 +220,7 @@ impl Real for Taped {
             node: write(slopes.iter().zip(inputs).map(|(&s, x)| (x.node, s))),
         }
     }
-    #[inline(always)]
-    fn re(self) -> f64 {
-        self.re
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        let r = self.re.sqrt();
-        self.chain(r, 0.5 / r)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.re.sin_cos();
-        (self.chain(s, c), self.chain(c, -s))
-    }
-    #[inline(always)]
-    fn cos(self) -> Self {
-        let (s, c) = self.re.sin_cos();
-        self.chain(c, -s)
-    }
-    #[inline(always)]
-    fn tanh(self) -> Self {
-        let t = self.re.tanh();
-        self.chain(t, 1.0 - t * t)
-    }
-    #[inline(always)]
-    fn ln(self) -> Self {
-        self.chain(self.re.ln(), 1.0 / self.re)
-    }
-    #[inline(always)]
-    fn powi(self, n: i32) -> Self {
-        self.chain(self.re.powi(n), f64::from(n) * self.re.powi(n - 1))
-    }
-    #[inline(always)]
-    fn powf(self, n: f64) -> Self {
-        let p = self.re.powf(n);
-        self.chain(p, n * p / self.re)
-    }
-    #[inline(always)]
-    fn atan2(self, x: Self) -> Self {
-        let r2 = self.re * self.re + x.re * x.re;
-        Taped::combine(self.re.atan2(x.re), x.re / r2, self, -self.re / r2, x)
-    }
-    #[inline(always)]
-    fn hypot(self, o: Self) -> Self {
-        let h = self.re.hypot(o.re);
-        if h == 0.0 {
-            return Taped::from(0.0);
-        }
-        Taped::combine(h, self.re / h, self, o.re / h, o)
-    }
+    chain_rule_functions!();
     #[inline(always)]
     fn is_finite(self) -> bool {
         self.re.is_finite()

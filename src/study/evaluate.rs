@@ -159,18 +159,17 @@ impl Study {
         let procedure = self.procedure_of(inputs.clone());
         let simulator = self.simulator(&procedure, &setup, stop);
         let trajectory = simulator.run(&mut BetFlight::new(&self.aircraft.rotor))?;
-        let objective = trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?;
-        let margins: Vec<Taped> = if self.safety.enforce {
-            let m = self.safety_limits().margins(&trajectory);
-            m.iter().map(|m| m.margin).collect()
-        } else {
-            Vec::new()
-        };
-        let outputs: Vec<Taped> = std::iter::once(objective).chain(margins.clone()).collect();
+        // H(X), then the margins.
+        let mut outputs =
+            vec![trajectory.height_at_target(setup.target_distance_m, setup.max_time_s)?];
+        if self.safety.enforce {
+            let margins = self.safety_limits().margins(&trajectory);
+            outputs.extend(margins.iter().map(|m| m.margin));
+        }
         let gradient = tape.gradients(&outputs, &inputs).map_err(Error::run)?;
         Ok(Value {
-            objective: objective.re(),
-            margins: margins.iter().map(|m| m.re()).collect(),
+            objective: outputs[0].re(),
+            margins: outputs[1..].iter().map(|m| m.re()).collect(),
             gradient: Some(gradient),
         })
     }

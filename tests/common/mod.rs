@@ -96,6 +96,12 @@ pub fn simulate(study: &Path, out: &Path, extra: &[&str]) -> Output {
     gyrolab(&args)
 }
 
+/// A JSON file the program wrote.
+pub fn read_json(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 pub fn assert_bad_input(o: &Output, needles: &[&str]) {
     assert_eq!(
         o.status.code(),
