@@ -126,7 +126,8 @@ pub enum Command {
     /// Fly the preset's procedure once: DIR/summary.json, DIR/trajectory.csv.
     #[command(
         after_help = "Examples:\n  gyrolab --headless simulate presets/classic.toml --out out --dynamics 3dof --set D1=3.5\n  \
-                      gyrolab --headless simulate presets/classic.toml --out out --procedure out/free_form.csv"
+                      gyrolab --headless simulate presets/classic.toml --out out --procedure out/free_form.csv\n  \
+                      gyrolab --headless simulate presets/classic.toml --out out --pilot pilot.csv"
     )]
     Simulate {
         #[command(flatten)]
@@ -145,6 +146,11 @@ pub enum Command {
         /// of an optimization is one).
         #[arg(long, value_name = "FILE.csv", conflicts_with = "set")]
         procedure: Option<PathBuf>,
+        /// Fly a pilot's own controls from the cockpit (6 DOF; the trainer's pilot.csv): the columns t_s,
+        /// stick_pitch, stick_roll, pedal, throttle, collective_deg, prerotator, brake (README, "Fly it
+        /// yourself"), linear between rows and held past the last.
+        #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["set", "procedure", "point"])]
+        pilot: Option<PathBuf>,
     },
     /// Maximize H at the target distance over the design parameters: DIR/result.json and the initial and optimized
     /// trajectories.

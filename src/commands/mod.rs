@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::files::check_output_file;
 use crate::model::Aircraft;
 use crate::output::{FieldWriter, ResultSet};
-use crate::preset::{Preset, load_any, load_history, load_study_as};
+use crate::preset::{Preset, load_any, load_cockpit, load_history, load_study_as};
 use crate::study::{
     Conditions, Evaluation, Executor, Fidelity, FlightId, Model, Study, check_times,
 };
@@ -73,13 +73,28 @@ pub fn run(cli: Cli) -> Result<()> {
             fidelity,
             point: None,
             procedure,
-        } => simulate::run(&run, fidelity, procedure.as_deref(), &signals),
+            pilot,
+        } => {
+            let controls = match (&procedure, &pilot) {
+                (_, Some(pilot)) => Some(ControlFile::Pilot(pilot)),
+                (Some(procedure), None) => Some(ControlFile::Procedure(procedure)),
+                (None, None) => None,
+            };
+            simulate::run(&run, fidelity, controls, &signals)
+        }
         Command::Simulate {
             run,
             fidelity,
             point: Some(ask),
             procedure,
-        } => point::run(&run, fidelity, ask, procedure.as_deref(), &signals),
+            pilot: _,
+        } => point::run(
+            &run,
+            fidelity,
+            ask,
+            procedure.as_deref().map(ControlFile::Procedure),
+            &signals,
+        ),
         Command::Optimize {
             run,
             fidelity,
@@ -274,12 +289,24 @@ pub struct Overrides<'a> {
 
 /// The study of a preset with the options' overrides applied.
 /// The study flying the control history in the file `procedure` (`simulate --procedure`), else as it is.
-fn flying(study: Study, procedure: Option<&Path>) -> Result<Study> {
-    let Some(path) = procedure else {
-        return Ok(study);
-    };
-    let h = load_history(path)?;
-    Ok(study.with_history(h.knots, &h.phi_r_deg, &h.theta0_deg))
+/// A file of controls a flight flies instead of the preset's procedure.
+#[derive(Debug, Clone, Copy)]
+pub enum ControlFile<'a> {
+    /// A procedure's curves φ_R(t), θ₀(t) (`--procedure`).
+    Procedure(&'a Path),
+    /// A pilot's controls from the cockpit (`--pilot`).
+    Pilot(&'a Path),
+}
+
+fn flying(study: Study, controls: Option<ControlFile>) -> Result<Study> {
+    match controls {
+        None => Ok(study),
+        Some(ControlFile::Procedure(path)) => {
+            let h = load_history(path)?;
+            Ok(study.with_history(h.knots, &h.phi_r_deg, &h.theta0_deg))
+        }
+        Some(ControlFile::Pilot(path)) => study.from_cockpit(load_cockpit(path)?),
+    }
 }
 
 /// The knots of a free-form optimization (`--procedure free`, `--knots N`), none for the paper form.

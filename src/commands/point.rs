@@ -2,23 +2,22 @@
 //! into DIR/point.json: what each task of a cluster's job array runs.
 
 use super::cli::RunArgs;
-use super::flying;
 use super::signals::Signals;
+use super::{ControlFile, flying};
 use crate::error::Result;
 use crate::output::{POINT_FILE, Point, ResultSet, write_point};
 use crate::study::{Ask, Fidelity, Flight, fly_here};
-use std::path::Path;
 
 /// Flies the preset's procedure, or the control history in the file `procedure`, as one point.
 pub fn run(
     args: &RunArgs,
     fidelity: Fidelity,
     ask: Ask,
-    procedure: Option<&Path>,
+    controls: Option<ControlFile>,
     signals: &Signals,
 ) -> Result<()> {
     let (study, _) = args.study(fidelity)?;
-    let study = flying(study, procedure)?;
+    let study = flying(study, controls)?;
     let set = ResultSet::open(&args.out, "simulate", &[POINT_FILE])?;
     let params = study.parameter_values();
     let flight = Flight {

@@ -3,22 +3,21 @@
 
 use super::cli::RunArgs;
 use super::signals::Signals;
-use super::{flying, print_simulation, warn};
+use super::{ControlFile, flying, print_simulation, warn};
 use crate::error::Result;
 use crate::output::{SIMULATION_FILES, write_simulation};
 use crate::study::{Fidelity, FlightId, RunEvent, Sink};
 use crate::viz::Recording;
-use std::path::Path;
 
 /// Flies the preset's procedure, or the control history in the file `procedure`.
 pub fn run(
     args: &RunArgs,
     fidelity: Fidelity,
-    procedure: Option<&Path>,
+    controls: Option<ControlFile>,
     signals: &Signals,
 ) -> Result<()> {
     let (study, mut writer) = args.study(fidelity)?;
-    let study = flying(study, procedure)?;
+    let study = flying(study, controls)?;
     let (set, mut recording) =
         args.open_outputs(&study, "simulate", SIMULATION_FILES, FlightId::SIMULATION)?;
     let params = study.parameter_values();

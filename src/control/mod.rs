@@ -1,15 +1,19 @@
 //! Control procedures: the parametric curves φ_R(t), θ₀(t) of the paper's two takeoffs or free-form curves
-//! ([`free_form`]), the propeller-pitch schedule, and the constraints on the design parameters.
+//! ([`free_form`]), or a pilot's own controls ([`cockpit`]); the propeller-pitch schedule, and the constraints
+//! on the design parameters.
 
+pub mod cockpit;
 pub mod free_form;
 pub mod pilot;
 
+pub use cockpit::{Cockpit, CockpitHistory};
 pub use free_form::Knots;
 
 use crate::bounds::{Bound, Bounded};
 use crate::optim::LinearConstraint;
 use crate::real::Real;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The two takeoffs of the paper (§3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -157,6 +161,9 @@ pub enum Form {
     Paper(Takeoff),
     /// Linear between knots; the values φ_R at every knot, then θ₀ at every knot [deg].
     Free(Knots),
+    /// A pilot's hands on the controls (the trainer, `simulate --pilot`); no values. The stick sets the rotor
+    /// head itself (6 DOF), so the procedure commands no φ_R.
+    Cockpit(Arc<CockpitHistory>),
 }
 
 /// A procedure: its curves for one parameter vector, and the propeller-pitch schedule [deg].
@@ -198,7 +205,7 @@ impl<T: Real> Procedure<T> {
         match self.form {
             Form::Paper(Takeoff::Classic) => vec![v[0]],
             Form::Paper(Takeoff::Jump) => vec![v[0], v[0] + v[1], v[2], v[2] + v[3]],
-            Form::Free(_) => Vec::new(),
+            Form::Free(_) | Form::Cockpit(_) => Vec::new(),
         }
     }
 
@@ -206,6 +213,7 @@ impl<T: Real> Procedure<T> {
     pub fn fixed_kinks(&self) -> Vec<f64> {
         let knots = match &self.form {
             Form::Free(knots) => knots.times(),
+            Form::Cockpit(history) => history.times(),
             Form::Paper(_) => &[],
         };
         knots
@@ -230,6 +238,7 @@ impl<T: Real> Procedure<T> {
                     polyline(knots.times(), theta0, t),
                 )
             }
+            Form::Cockpit(history) => (T::from(0.0), T::from(history.at(t.re()).collective_deg)),
         };
         Controls {
             phi_r: phi_r.to_radians(),

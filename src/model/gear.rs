@@ -246,11 +246,12 @@ pub struct ContactMotion<T> {
 
 impl Contact {
     /// The ground's force on this contact (runway frame) [N] and its normal part. `friction` is the (rolling,
-    /// braking) pair in force; a sliding contact takes the braking coefficient.
+    /// braking) pair in force, `brake` how hard the brakes are on (0 to 1: the braked wheels' friction between
+    /// the two); a sliding contact takes the braking coefficient.
     pub fn force<T: Real>(
         &self,
         m: &ContactMotion<T>,
-        brakes: bool,
+        brake: f64,
         (rolling, braking): (f64, f64),
         wheels: &WheelsSpec,
     ) -> (Vec3<T>, T) {
@@ -262,8 +263,8 @@ impl Contact {
         let along = m.velocity[0] * hx + m.velocity[1] * hy;
         let across = -(m.velocity[0] * hy) + m.velocity[1] * hx;
         let (fa, fc) = if self.rolling {
-            let mu = if brakes && self.braked {
-                braking
+            let mu = if self.braked {
+                rolling * (1.0 - brake) + braking * brake
             } else {
                 rolling
             };

@@ -179,13 +179,24 @@ impl Propeller {
         }
     }
 
-    /// Thrust and shaft power at blade pitch `pitch` [rad] and forward airspeed `airspeed` [m/s].
+    /// Thrust and shaft power at blade pitch `pitch` [rad] and forward airspeed `airspeed` [m/s], at full
+    /// throttle.
     pub fn loads<T: Real>(&self, pitch: T, airspeed: T) -> PropellerLoads<T> {
+        self.throttled_loads(pitch, airspeed, 1.0)
+    }
+
+    /// `loads` with the engine's power capped at the share `throttle` (0 to 1) of what it has.
+    pub fn throttled_loads<T: Real>(
+        &self,
+        pitch: T,
+        airspeed: T,
+        throttle: f64,
+    ) -> PropellerLoads<T> {
         let rho = self.air.density;
         let area = self.disc_area();
         let v_axial = airspeed.max(T::from(0.0));
         let e = self.induced(pitch, v_axial);
-        let p_max = self.power_w;
+        let p_max = self.power_w * throttle;
         // Shaft power κ T (V + v(T)) + P₀, with v(T) = -V/2 + sqrt(V²/4 + T / 2ρA) (momentum theory).
         let kappa = self.spec.induced_power_factor;
         let two_rho_a = 2.0 * rho * area;

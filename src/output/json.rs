@@ -114,13 +114,17 @@ fn conditions_json(study: &Study) -> Value {
 }
 
 /// A parameter vector as a JSON object name → value.
-/// The design parameters by name; a free form's as its curves (`knots_s`, `phi_r_deg`, `theta0_deg`), but
-/// for a list that has none of them (the finite-difference steps of analytic gradients).
+/// The design parameters by name; a free form's as its curves (`knots_s`, `phi_r_deg`, `theta0_deg`), a pilot's
+/// flight as its history's rows and length (`pilot_rows`, `pilot_until_s`); but for a list that has none of them (the finite-difference steps of analytic gradients).
 fn params_json(study: &Study, values: &[f64]) -> Value {
     match &study.form {
         Form::Free(knots) if values.len() == 2 * knots.len() => {
             let (phi_r, theta0) = values.split_at(knots.len());
             json!({"knots_s": knots.times(), "phi_r_deg": phi_r, "theta0_deg": theta0})
+        }
+        // No parameters: the history's extent says what was flown.
+        Form::Cockpit(history) => {
+            json!({"pilot_rows": history.len(), "pilot_until_s": history.times().last()})
         }
         _ => study
             .parameters

@@ -21,6 +21,6 @@ pub use results::{
     FREE_FORM_FILES, SIMULATION_FILES, optimization_files, write_optimization, write_simulation,
 };
 pub use set::{MANIFEST, ResultSet};
-pub use tables::{level_flight_csv, modes_csv, sweep_csv, trim_csv};
+pub use tables::{level_flight_csv, modes_csv, pilot_csv, sweep_csv, trim_csv};
 pub use trajectory::{TRAJECTORY_COLUMNS, trajectory_csv};
 pub use vti::{vtk_extension, write_vtk};

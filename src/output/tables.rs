@@ -1,5 +1,8 @@
-//! The tables of the sweep and trim commands as CSV (trim --modes: the 6-DOF trim's and its modes' too).
+//! The tables of the sweep and trim commands as CSV (trim --modes: the 6-DOF trim's and its modes' too), and a
+//! pilot's controls (the trainer's pilot.csv).
 
+use crate::control::CockpitHistory;
+use crate::control::cockpit::CHANNELS;
 use crate::study::level_flight::LevelFlight;
 use crate::study::modes::Mode;
 use crate::study::trim::TrimPoint;
@@ -99,6 +102,20 @@ pub fn modes_csv(modes: &[(f64, Vec<Mode>)]) -> String {
                 m.damping()
             );
         }
+    }
+    csv
+}
+
+/// pilot.csv: `t_s` and every cockpit channel at each row, every number as Rust prints it shortest, so that it
+/// reads back to the same bits (`simulate --pilot` flies it again bit for bit).
+pub fn pilot_csv(history: &CockpitHistory) -> String {
+    let mut csv = format!("t_s,{}\n", CHANNELS.join(","));
+    for (k, t) in history.times().iter().enumerate() {
+        let _ = write!(csv, "{t}");
+        for v in history.row(k).channels() {
+            let _ = write!(csv, ",{v}");
+        }
+        csv.push('\n');
     }
     csv
 }

@@ -8,7 +8,7 @@ mod study;
 mod text;
 
 pub use aircraft::load_aircraft;
-pub use history::{History, load_history};
+pub use history::{History, load_cockpit, load_history};
 pub use study::{load_study, load_study_as, study_from_text};
 pub use text::PresetText;
 

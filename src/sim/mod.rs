@@ -18,7 +18,7 @@ pub use contacts::ContactState;
 pub use six_dof::SixDof;
 pub use trajectory::{BodySample, Crossing, Sample, Trajectory};
 
-use crate::control::Procedure;
+use crate::control::{Form, Procedure};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::model::aero::{Aerodynamics, StepEnd};
@@ -122,7 +122,11 @@ impl<T: Real> Simulator<'_, T> {
 
     /// Times where the controls or the forcing have a kink or a jump, each with whether the parameters move it.
     fn kinks(&self) -> Vec<(T, bool)> {
-        let setup = [self.setup.prerotator_off_s, self.setup.brakes_off_s];
+        // From the cockpit the pilot's hands work the pre-rotator and brakes, not the setup's times.
+        let setup = match self.procedure.form {
+            Form::Cockpit(_) => vec![],
+            _ => vec![self.setup.prerotator_off_s, self.setup.brakes_off_s],
+        };
         let mut times: Vec<(T, bool)> = self
             .procedure
             .ramp_ends()

@@ -14,6 +14,7 @@ use super::state::{
 };
 use super::{BodySample, ContactState, Sample, Simulator, State};
 use crate::control::pilot::{self, Cues, PilotSpec, smooth_clamp};
+use crate::control::{Cockpit, Form};
 use crate::model::Aircraft;
 use crate::model::aero::{Aerodynamics, StepEnd, Teeter};
 use crate::model::gear::{Contact, ContactMotion, WheelsSpec, heading};
@@ -102,7 +103,7 @@ impl SixDof {
         })
     }
 
-    /// The head's tilt from the pilot's stick states, inside its stops [rad].
+    /// The head's tilt from the pilot model's stick states, inside its stops [rad].
     fn head_tilt<T: Real>(&self, s: &State<T>) -> (T, T) {
         let h = &self.head;
         let (lo, hi) = (h.pitch_min_deg.to_radians(), h.pitch_max_deg.to_radians());
@@ -115,6 +116,16 @@ impl SixDof {
 
     fn pedal<T: Real>(s: &State<T>) -> T {
         smooth_clamp(s[STICK + 2], -1.0, 1.0, STOP_ROUNDING * 2.0)
+    }
+
+    /// The head's tilt [rad] and the pedal for a pilot's stick and pedal positions (−1 to 1): the stick's travel
+    /// spans the head's stops.
+    fn head_for<T: Real>(&self, c: &Cockpit) -> ((T, T), T) {
+        let h = &self.head;
+        let (lo, hi) = (h.pitch_min_deg.to_radians(), h.pitch_max_deg.to_radians());
+        let pitch = lo + 0.5 * (c.stick_pitch + 1.0) * (hi - lo);
+        let roll = c.stick_roll * h.roll_max_deg.to_radians();
+        ((T::from(pitch), T::from(roll)), T::from(c.pedal))
     }
 
     /// The gear's contacts in state `y` with derivative `f`: heights, rates and accelerations.
@@ -133,6 +144,16 @@ impl SixDof {
             }
         })
     }
+}
+
+/// What the pilot's hands set at one instant: the head's tilt [rad] and the pedal (−1 to 1), and the shares of
+/// the engine's power, of the pre-rotator's drive and of the brakes' friction (0 to 1).
+struct Hands<T> {
+    head: (T, T),
+    pedal: T,
+    throttle: f64,
+    clutch: f64,
+    brake: f64,
 }
 
 /// The forces on the airframe (body frame) and their moment about the centre of gravity.
@@ -195,6 +216,30 @@ impl<T: Real> Kinematics<T> {
 }
 
 impl<T: Real> Simulator<'_, T> {
+    /// The controls at `t` in state `s`: a pilot's own from the cockpit, else the pilot model's stick and pedal
+    /// with full throttle, and the pre-rotator and brakes on until the setup's times.
+    fn hands(&self, m: &SixDof, t: f64, s: &State<T>) -> Hands<T> {
+        if let Form::Cockpit(history) = &self.procedure.form {
+            let c = history.at(t);
+            let (head, pedal) = m.head_for(&c);
+            return Hands {
+                head,
+                pedal,
+                throttle: c.throttle,
+                clutch: c.prerotator,
+                brake: c.brake,
+            };
+        }
+        let on_until = |end: f64| if t < end { 1.0 } else { 0.0 };
+        Hands {
+            head: m.head_tilt(s),
+            pedal: SixDof::pedal(s),
+            throttle: 1.0,
+            clutch: on_until(self.setup.prerotator_off_s),
+            brake: on_until(self.setup.brakes_off_s),
+        }
+    }
+
     /// The air's velocity over the ground at a point of the runway frame.
     fn wind_at(&self, p: Vec3<T>) -> Vec3<T> {
         let height = p[2].max(T::from(0.0));
@@ -230,7 +275,7 @@ impl<T: Real> Simulator<'_, T> {
             s[STICK + i] = c;
         }
         if self.setup.aerodynamics {
-            let (pitch, roll) = m.head_tilt(&s);
+            let (pitch, roll) = self.hands(m, 0.0, &s).head;
             let axes = head::shaft_axes(pitch, roll);
             let hub_air = self.airspeed_at(m, &k, m.hub);
             let condition = self.teeter_condition(m, (&k, &s), (&axes, hub_air), controls.theta0);
@@ -249,7 +294,8 @@ impl<T: Real> Simulator<'_, T> {
         let ac = self.aircraft;
         let controls = self.procedure.controls(T::from(t));
         let k = Kinematics::new(s);
-        let (head_pitch, head_roll) = m.head_tilt(s);
+        let hands = self.hands(m, t, s);
+        let (head_pitch, head_roll) = hands.head;
         let axes = head::shaft_axes(head_pitch, head_roll);
         let wind = self.wind_at(k.position(m.hub));
         let hub_air = sub(k.velocity(m, m.hub), wind);
@@ -273,7 +319,9 @@ impl<T: Real> Simulator<'_, T> {
                 angles: c.teeter,
                 rates: c.rates,
             }),
-            propeller: ac.propeller.loads(controls.theta_p, prop_air[0]),
+            propeller: ac
+                .propeller
+                .throttled_loads(controls.theta_p, prop_air[0], hands.throttle),
         }
     }
 
@@ -326,16 +374,22 @@ impl<T: Real> Simulator<'_, T> {
         let ac = self.aircraft;
         let sc = self.setup;
         let zero = T::from(0.0);
-        let controls = self.procedure.controls(t);
+        let mut controls = self.procedure.controls(t);
         let k = Kinematics::new(s);
-        let (head_pitch, head_roll) = m.head_tilt(s);
+        let hands = self.hands(m, t.re(), s);
+        let (head_pitch, head_roll) = hands.head;
         let axes = head::shaft_axes(head_pitch, head_roll);
-        let pedal = SixDof::pedal(s);
-        let drive_torque = if t.re() < sc.prerotator_off_s {
-            ac.prerotator
-                .torque(s[OMEGA], sc.initial_rotor_rpm * PI / 30.0)
-        } else {
-            zero
+        let pedal = hands.pedal;
+        let drive_torque = match hands.clutch {
+            0.0 => zero,
+            1.0 => ac
+                .prerotator
+                .torque(s[OMEGA], sc.initial_rotor_rpm * PI / 30.0),
+            share => {
+                ac.prerotator
+                    .torque(s[OMEGA], sc.initial_rotor_rpm * PI / 30.0)
+                    * share
+            }
         };
         let mut sum = Resultant::new(m.cg);
         let hub_air = self.airspeed_at(m, &k, m.hub);
@@ -345,7 +399,9 @@ impl<T: Real> Simulator<'_, T> {
             let loads = aero.teeter_loads(&condition, s[INFLOW], &shaft);
             sum.apply(head::to_body(&axes, loads.force), m.hub);
             let prop_air = self.airspeed_at(m, &k, m.propeller);
-            let propeller = ac.propeller.loads(controls.theta_p, prop_air[0]);
+            let propeller =
+                ac.propeller
+                    .throttled_loads(controls.theta_p, prop_air[0], hands.throttle);
             sum.apply([propeller.thrust, zero, zero], m.propeller);
             let (pod_force, pod_moment) = ac
                 .airframe
@@ -393,7 +449,6 @@ impl<T: Real> Simulator<'_, T> {
         // The gear, in the runway frame.
         let surface = sc.runway.surface.map(|s| s.friction());
         let friction = surface.unwrap_or((ac.gear.rolling_friction, ac.gear.brake_friction));
-        let brakes = t.re() < sc.brakes_off_s;
         let nose_axis = k.attitude.to_runway(lift([1.0, 0.0, 0.0]));
         let mut wheel_loads = [zero; 4];
         for (i, c) in m.contacts.iter().enumerate() {
@@ -407,7 +462,7 @@ impl<T: Real> Simulator<'_, T> {
                 velocity: k.velocity(m, c.point),
                 heading: heading(nose_axis, steer),
             };
-            let (f, normal) = c.force(&motion, brakes, friction, &m.wheels);
+            let (f, normal) = c.force(&motion, hands.brake, friction, &m.wheels);
             wheel_loads[i] = normal;
             sum.apply(k.attitude.to_body(f), c.point);
         }
@@ -449,14 +504,17 @@ impl<T: Real> Simulator<'_, T> {
         d[INFLOW] = inflow_rate;
         (d[TEETER], d[TEETER + 1]) = (teeter_rate[0], teeter_rate[1]);
         let cues = self.cues(&k, s);
-        let (commands, errors) = pilot::commands(&m.pilot, controls.phi_r, &cues);
-        for (i, c) in commands.into_iter().enumerate() {
-            let [delay, stick] =
-                pilot::channel_rates(&m.pilot, c, s[PILOT_DELAY + i], s[STICK + i]);
-            d[PILOT_DELAY + i] = delay;
-            d[STICK + i] = stick;
+        // The pilot model flies a procedure; from the cockpit its states rest.
+        if !matches!(self.procedure.form, Form::Cockpit(_)) {
+            let (commands, errors) = pilot::commands(&m.pilot, controls.phi_r, &cues);
+            for (i, c) in commands.into_iter().enumerate() {
+                let [delay, stick] =
+                    pilot::channel_rates(&m.pilot, c, s[PILOT_DELAY + i], s[STICK + i]);
+                d[PILOT_DELAY + i] = delay;
+                d[STICK + i] = stick;
+            }
+            (d[PILOT_INTEGRAL], d[PILOT_INTEGRAL + 1]) = (errors[0], errors[1]);
         }
-        (d[PILOT_INTEGRAL], d[PILOT_INTEGRAL + 1]) = (errors[0], errors[1]);
         let body_z = k.attitude.to_runway(lift([0.0, 0.0, 1.0]));
         let load_factor = dot(force, body_z) / weight;
         let gear_force = wheel_loads.iter().fold(zero, |a, &b| a + b);
@@ -464,6 +522,11 @@ impl<T: Real> Simulator<'_, T> {
         // runway's vertical plane: the rotor's condition as the 3-DOF sample has it.
         let hub_air_runway = k.attitude.to_runway(hub_air);
         let shaft = k.attitude.to_runway(axes[2]);
+        let shaft_tilt = (-shaft[0]).atan2(shaft[2]);
+        if matches!(self.procedure.form, Form::Cockpit(_)) {
+            // From the cockpit, φ_R is what the stick made of the disc's pitch to the horizon.
+            controls.phi_r = shaft_tilt;
+        }
         let sample = Sample {
             t: t.re(),
             state: *s,
@@ -471,7 +534,7 @@ impl<T: Real> Simulator<'_, T> {
             condition: RotorCondition {
                 omega: s[OMEGA],
                 collective: controls.theta0,
-                shaft_tilt: (-shaft[0]).atan2(shaft[2]),
+                shaft_tilt,
                 velocity: [hub_air_runway[0], hub_air_runway[2]],
                 height: condition.height,
             },

@@ -400,7 +400,8 @@ impl Study {
                 let slack = knots.limit_slack(params, &self.limits);
                 let feasible = slack.iter().all(|(_, s)| *s <= FEASIBLE_SLACK);
                 (slack, feasible)
-            }
+            } // A pilot's flight has no parameters to constrain.
+            Form::Cockpit(_) => (Vec::new(), true),
         };
         Ok(Evaluation {
             params: params.to_vec(),

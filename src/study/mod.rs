@@ -20,6 +20,7 @@ mod optimize;
 pub mod robust;
 pub mod safety;
 mod sweep;
+pub mod trainer;
 pub mod trim;
 
 pub use cluster::{Cluster, ExecutorKind};
@@ -288,6 +289,7 @@ impl Study {
         match &self.form {
             Form::Paper(takeoff) => control::constraints(*takeoff, &self.limits),
             Form::Free(knots) => knots.rate_constraints(&self.limits),
+            Form::Cockpit(_) => Vec::new(),
         }
     }
 
