@@ -12,6 +12,8 @@ pub enum Dialog {
     SaveAs,
     Export,
     RecordTo,
+    /// Where to save the Fly view's last flight's controls.
+    SavePilot,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -23,6 +25,8 @@ pub enum Action {
     Export(PathBuf),
     /// Records the runs for Rerun into this file.
     RecordTo(PathBuf),
+    /// Writes the Fly view's last flight's controls into this pilot.csv.
+    SavePilot(PathBuf),
     Pick(Dialog),
     Run(Kind),
     /// Goes on with the optimization of this study that was cut short (the window closed mid-run): its

@@ -65,6 +65,12 @@ impl Dialogs {
                     .set_title("Record the runs to")
                     .save_file()
                     .map(Action::RecordTo),
+                Dialog::SavePilot => files
+                    .add_filter("pilot's controls", &["csv"])
+                    .set_file_name("pilot.csv")
+                    .set_title("Save the flight's controls as")
+                    .save_file()
+                    .map(Action::SavePilot),
             };
             let answer = match answer {
                 Some(action) => Answer::Picked(action),

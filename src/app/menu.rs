@@ -59,6 +59,7 @@ impl MenuBar<'_> {
                     ("Compare  Ctrl+3", Tab::Compare),
                     ("Playback  Ctrl+4", Tab::Playback),
                     ("Landscape  Ctrl+5", Tab::Landscape),
+                    ("Fly  Ctrl+6", Tab::Fly),
                 ] {
                     if ui.selectable_label(self.tab == tab, name).clicked() {
                         actions.push(Action::Show(tab));

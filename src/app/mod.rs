@@ -11,6 +11,7 @@ mod dialogs;
 pub mod document;
 pub mod editor;
 mod flow_pictures;
+pub mod fly;
 pub mod jobs;
 pub mod landscape;
 mod menu;
@@ -40,6 +41,7 @@ pub enum Tab {
     Compare,
     Playback,
     Landscape,
+    Fly,
 }
 
 /// Where the runs are streamed for the Rerun viewer.

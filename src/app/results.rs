@@ -67,6 +67,30 @@ impl Results {
     ) {
         self.runs += 1;
         let name = format!("simulation {} ({})", self.runs, fidelity.name());
+        self.add_flown(name, study, evaluation, fidelity, flow);
+    }
+
+    /// A flight the student flew in the Fly view (BET).
+    pub fn add_pilot_flight(&mut self, study: Arc<Study>, evaluation: Evaluation) {
+        self.runs += 1;
+        let name = format!("pilot flight {}", self.runs);
+        self.add_flown(
+            name,
+            study,
+            evaluation,
+            Fidelity::Bet,
+            FlowHistory::default(),
+        );
+    }
+
+    fn add_flown(
+        &mut self,
+        name: String,
+        study: Arc<Study>,
+        evaluation: Evaluation,
+        fidelity: Fidelity,
+        flow: FlowHistory,
+    ) {
         let flow = Arc::new(flow);
         self.keep(name, &study, evaluation.clone(), flow.clone());
         let last = self.flights.len() - 1;

@@ -17,7 +17,7 @@ const OPTIMIZE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F
 const STOP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
 const FULL_SCREEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F11);
 const QUIT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::Q);
-const TABS: [(KeyboardShortcut, Tab); 5] = [
+const TABS: [(KeyboardShortcut, Tab); 6] = [
     (
         KeyboardShortcut::new(Modifiers::COMMAND, Key::Num1),
         Tab::Editor,
@@ -37,6 +37,10 @@ const TABS: [(KeyboardShortcut, Tab); 5] = [
     (
         KeyboardShortcut::new(Modifiers::COMMAND, Key::Num5),
         Tab::Landscape,
+    ),
+    (
+        KeyboardShortcut::new(Modifiers::COMMAND, Key::Num6),
+        Tab::Fly,
     ),
 ];
 

@@ -5,6 +5,7 @@ use super::action::{Action, Dialog};
 use super::dialogs::Dialogs;
 use super::document::{self, Document};
 use super::editor::Editor;
+use super::fly::{Fly, FlyAction};
 use super::jobs::{Finished, Job, Kind, RunJournal, interrupted_flights};
 use super::landscape::Landscape;
 use super::menu::MenuBar;
@@ -38,6 +39,7 @@ pub struct Workbench {
     pub results: Results,
     pub playback: Playback,
     pub landscape: Landscape,
+    pub fly: Fly,
     /// Where the bundled presets are.
     presets_dir: PathBuf,
     study_panel: StudyPanel,
@@ -71,6 +73,7 @@ impl Workbench {
             results: Results::default(),
             playback: Playback::default(),
             landscape: Landscape::default(),
+            fly: Fly::default(),
             presets_dir: presets_dir.to_path_buf(),
             study_panel: StudyPanel::new(presets_dir),
             dialogs: Dialogs::default(),
@@ -276,6 +279,7 @@ impl Workbench {
             Action::SaveAs(path) => self.save_as(&path),
             Action::Export(dir) => self.export(&dir),
             Action::RecordTo(path) => self.memory.rerun = Rerun::File(path),
+            Action::SavePilot(path) => self.save_pilot(&path),
             Action::Pick(dialog) => self.pick(dialog, ctx),
             Action::Run(kind) => self.start(kind, ctx),
             Action::Resume => self.resume(ctx),
@@ -393,6 +397,51 @@ impl Workbench {
         }
     }
 
+    /// Writes the Fly view's last flight's controls to `path`.
+    fn save_pilot(&mut self, path: &Path) {
+        let Some(flight) = self.fly.flight() else {
+            return;
+        };
+        let csv = crate::output::pilot_csv(flight.history());
+        match crate::files::write_atomic(path, csv.as_bytes()) {
+            Ok(()) => {
+                self.status = format!("the flight's controls saved to {}", shown(path));
+                self.error = None;
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// What the Fly view asked for.
+    fn fly_action(&mut self, action: FlyAction) -> Option<Action> {
+        match action {
+            FlyAction::Landed => {
+                if let Some((study, evaluation)) = self.fly.finished() {
+                    self.results.add_pilot_flight(Arc::new(study), evaluation);
+                }
+                None
+            }
+            FlyAction::SavePilot => Some(Action::Pick(Dialog::SavePilot)),
+            FlyAction::FitProcedure => {
+                let (Some(doc), Some(flight)) = (&mut self.doc, self.fly.flight()) else {
+                    return None;
+                };
+                match doc.study().fit_procedure(&flight.trajectory()) {
+                    Ok(params) => {
+                        doc.draft.params = params;
+                        doc.checkpoint();
+                        self.status = "the procedure fitted to your flight is in the editor".into();
+                        Some(Action::Show(Tab::Editor))
+                    }
+                    Err(e) => {
+                        self.error = Some(e.to_string());
+                        None
+                    }
+                }
+            }
+        }
+    }
+
     /// The tabs and the view under way.
     fn central(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
         let mut actions = Vec::new();
@@ -403,6 +452,7 @@ impl Workbench {
                 ("Compare", Tab::Compare),
                 ("Playback", Tab::Playback),
                 ("Landscape", Tab::Landscape),
+                ("Fly", Tab::Fly),
             ] {
                 ui.selectable_value(&mut self.memory.tab, tab, name);
             }
@@ -459,6 +509,13 @@ impl Workbench {
                     })
                 });
                 self.playback.ui(ui, &self.results.flights, live);
+            }
+            Tab::Fly => {
+                let study = self.doc.as_ref().map(Document::study);
+                let asked = self.fly.ui(ui, study.as_ref(), &self.results.flights);
+                for a in asked {
+                    actions.extend(self.fly_action(a));
+                }
             }
             Tab::Landscape => match &self.doc {
                 Some(doc) => {

@@ -10,8 +10,8 @@ use super::polyline;
 /// One instant's control positions, each in the unit its name says or normalized: the stick −1 (full forward,
 /// full left) to +1 (full back, full right), the pedals −1 (left) to +1 (right), the throttle 0 (idle) to 1
 /// (full power), the collective in degrees of blade pitch, the pre-rotator's clutch 0 (out) to 1 (in), the brakes
-/// 0 (off) to 1 (full).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// 0 (off) to 1 (full). The default: everything centred, idle and off.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Cockpit {
     pub stick_pitch: f64,
     pub stick_roll: f64,

@@ -41,8 +41,9 @@ pub fn load_history(path: &Path) -> Result<History> {
         max_bytes: MAX_HISTORY_BYTES,
         max_rows: MAX_KNOTS,
     };
-    let [t, phi_r_deg, theta0_deg]: [Vec<f64>; 3] =
-        table.read(path, check)?.try_into().expect("a column each");
+    let mut columns = table.read(path, check)?.into_iter();
+    let mut next = || columns.next().unwrap_or_default();
+    let (t, phi_r_deg, theta0_deg) = (next(), next(), next());
     let knots = Knots::new(t).map_err(|e| Error::in_file(path, None, e))?;
     Ok(History {
         knots,

@@ -377,7 +377,7 @@ impl Study {
     }
 
     /// The evaluation of the procedure for `params` flown with `setup` along `trajectory`.
-    fn evaluation(
+    pub(super) fn evaluation(
         &self,
         params: &[f64],
         setup: &FlightSetup,

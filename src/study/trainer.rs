@@ -7,8 +7,8 @@ use crate::control::{Cockpit, CockpitHistory, Form, Procedure};
 use crate::error::{Error, Result};
 use crate::model::aero::BetFlight;
 use crate::optim::{self, Gradient, Problem, Sense};
-use crate::sim::{Flight, FlightSetup, Pause, Sample, Simulator, Trajectory};
-use crate::study::Margin;
+use crate::sim::{Crossing, Flight, FlightSetup, Pause, Sample, Simulator, Trajectory};
+use crate::study::{Evaluation, Margin};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -206,6 +206,18 @@ impl PilotFlight {
     /// The flight so far.
     pub fn trajectory(&self) -> Trajectory {
         self.flight.clone().into_trajectory()
+    }
+
+    /// Where it lifted off and crossed the target, so far.
+    pub fn crossings(&self) -> (Option<Crossing>, Option<Crossing>) {
+        (self.flight.liftoff(), self.flight.target())
+    }
+
+    /// The flight as the session keeps a flown procedure; an error short of the target.
+    pub fn evaluation(&self) -> Result<Evaluation> {
+        let trajectory = self.trajectory();
+        let margins = self.study.safety_limits().margins(&trajectory);
+        self.study.evaluation(&[], &self.setup, trajectory, margins)
     }
 
     /// The flight so far scored.

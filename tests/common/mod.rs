@@ -1,6 +1,8 @@
 //! What the command-line tests share: the binary, scratch folders, presets written as variants.
 #![allow(dead_code)]
 
+pub mod student;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

@@ -5,7 +5,7 @@
 
 mod instruments;
 mod pose;
-mod scene;
+pub mod scene;
 
 pub use pose::Pose;
 

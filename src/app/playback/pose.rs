@@ -11,8 +11,10 @@ pub struct Pose {
     pub x: f64,
     pub z: f64,
     pub rotor_rpm: f64,
-    /// Rotor shaft tilt and blade collective [rad].
+    /// Rotor shaft tilt (as commanded) and blade collective [rad].
     pub phi_r: f64,
+    /// The disc's pitch to the horizon, as flown [rad].
+    pub disc_pitch: f64,
     pub theta0: f64,
     pub airspeed: f64,
     /// [N]
@@ -21,10 +23,11 @@ pub struct Pose {
     pub gear_force: f64,
     /// The rotor's turning since the start [rad].
     pub rotor_azimuth: f64,
-    /// Pitch (nose up) and roll (right wing down) [rad], and the distance left of the centre line [m]: zero in
-    /// 3 DOF.
+    /// Pitch (nose up), roll (right wing down) and yaw (nose right) [rad], and the distance left of the centre
+    /// line [m]: zero in 3 DOF.
     pub pitch: f64,
     pub roll: f64,
+    pub yaw: f64,
     pub lateral: f64,
     /// The head's tilt back from the body's vertical (the stick's pitch) and the disc's teeter back from the
     /// shaft [rad].
@@ -43,6 +46,7 @@ impl Pose {
             z: mix(Sample::height),
             rotor_rpm: mix(Sample::rotor_rpm),
             phi_r: mix(|s| s.controls.phi_r),
+            disc_pitch: mix(|s| s.condition.shaft_tilt),
             theta0: mix(|s| s.controls.theta0),
             airspeed: mix(Sample::airspeed),
             rotor_thrust: mix(|s| s.rotor.thrust),
@@ -51,6 +55,7 @@ impl Pose {
             rotor_azimuth: azimuth(trajectory, t),
             pitch: mix(|s| s.body.euler[1]),
             roll: mix(|s| s.body.euler[0]),
+            yaw: mix(|s| s.body.euler[2]),
             lateral: mix(Sample::lateral),
             head_pitch: mix(|s| s.body.stick[0]),
             teeter: mix(|s| s.body.teeter[0]),

@@ -1,0 +1,121 @@
+//! The Fly view driven by the keyboard as a student drives it (egui_kittest): Ctrl+6 opens it, Enter takes
+//! off, the arrows, A D and Q E held and let go frame by frame fly the classic takeoff past X, and the score card
+//! shows it; the flight joins the session's and its controls fly again headless to the same H(X).
+
+mod common;
+
+use common::student::student;
+use egui::{Key, Modifiers};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use gyrolab::app::{Memory, Tab, Workbench};
+use std::path::{Path, PathBuf};
+
+fn presets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("presets")
+}
+
+/// A control moved by two keys toward where the student wants it: the key that moves it that way held while
+/// it is more than `band` off, both let go inside it.
+fn steer(
+    h: &Harness<Workbench>,
+    held: &mut [bool; 2],
+    keys: [Key; 2],
+    now: f64,
+    wanted: f64,
+    band: f64,
+) {
+    let want = [wanted > now + band, wanted < now - band];
+    for k in 0..2 {
+        if want[k] != held[k] {
+            if want[k] {
+                h.key_down(keys[k]);
+            } else {
+                h.key_up(keys[k]);
+            }
+            held[k] = want[k];
+        }
+    }
+}
+
+#[test]
+fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.open(&presets().join("classic.toml"));
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    h.step();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
+    h.step();
+    assert_eq!(h.state().memory.tab, Tab::Fly);
+    h.key_press(Key::Enter);
+    h.step();
+    let took_off = h.ctx.input(|i| i.time);
+    assert!(h.state().fly.is_flying(), "{:?}", h.state().fly.error);
+    let study = h.state().doc.as_ref().unwrap().study();
+    // Back and forward, right and left, right and left pedal.
+    let (mut pitch, mut roll, mut pedal) = ([false; 2], [false; 2], [false; 2]);
+    let mut frames = 0;
+    while h.state().fly.is_flying() {
+        frames += 1;
+        assert!(frames < 60 * 90, "still flying after 90 s");
+        let fly = &h.state().fly;
+        let wanted = student(&study, fly.flight().and_then(|f| f.samples().last()));
+        let hands = fly.hands;
+        steer(
+            &h,
+            &mut pitch,
+            [Key::ArrowDown, Key::ArrowUp],
+            hands.stick_pitch,
+            wanted.stick_pitch,
+            0.02,
+        );
+        steer(
+            &h,
+            &mut roll,
+            [Key::D, Key::A],
+            hands.stick_roll,
+            wanted.stick_roll,
+            0.05,
+        );
+        steer(
+            &h,
+            &mut pedal,
+            [Key::E, Key::Q],
+            hands.pedal,
+            wanted.pedal,
+            0.05,
+        );
+        h.step();
+    }
+    let fly = &h.state().fly;
+    let (score, _, kept) = fly.score.as_ref().expect("a score card");
+    let height = score.height_at_target_m.expect("past X");
+    assert!(score.failure.is_none() && *kept, "{score:?}");
+    assert!(height > 0.3, "H(X) = {height} m");
+    h.step();
+    h.get_by_label("Fit a procedure to this flight");
+    let w = h.state();
+    let kept = w.results.flights.last().expect("the flight is kept");
+    assert!(kept.name.starts_with("pilot flight"));
+    assert_eq!(kept.evaluation.objective_m.to_bits(), height.to_bits());
+    // The flight's clock is the frames' time since the takeoff (the flight ended a frame ago), and the physics
+    // is within a step of it.
+    let flight = w.fly.flight().unwrap();
+    let elapsed = h.ctx.input(|i| i.time) - took_off;
+    assert!(
+        (w.fly.clock - (elapsed - 1.0 / 60.0)).abs() < 1e-6,
+        "{} s flown in {elapsed} s",
+        w.fly.clock
+    );
+    assert!(w.fly.clock - flight.time() < flight.step_s());
+    // What the keys flew flies again from its controls, to the same bits.
+    let again = study
+        .from_cockpit(flight.history().clone())
+        .unwrap()
+        .evaluate(&[])
+        .unwrap();
+    assert_eq!(again.objective_m.to_bits(), height.to_bits());
+}
