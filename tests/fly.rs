@@ -90,6 +90,7 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
         );
         h.step();
     }
+    let landed = h.ctx.input(|i| i.time);
     let fly = &h.state().fly;
     let (score, _, kept) = fly.score.as_ref().expect("a score card");
     let height = score.height_at_target_m.expect("past X");
@@ -101,12 +102,12 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
     let kept = w.results.flights.last().expect("the flight is kept");
     assert!(kept.name.starts_with("pilot flight"));
     assert_eq!(kept.evaluation.objective_m.to_bits(), height.to_bits());
-    // The flight's clock is the frames' time since the takeoff (the flight ended a frame ago), and the physics
-    // is within a step of it.
+    // The flight's clock is the frames' time from the takeoff to the end (to the frame or two a key press
+    // takes), and the physics is within a step of it.
     let flight = w.fly.flight().unwrap();
-    let elapsed = h.ctx.input(|i| i.time) - took_off;
+    let elapsed = landed - took_off;
     assert!(
-        (w.fly.clock - (elapsed - 1.0 / 60.0)).abs() < 1e-6,
+        (w.fly.clock - elapsed).abs() <= 2.0 / 60.0 + 1e-9,
         "{} s flown in {elapsed} s",
         w.fly.clock
     );

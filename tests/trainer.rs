@@ -6,7 +6,7 @@ mod common;
 
 use common::student::student;
 use common::{assert_bad_input, gyrolab, read_json, scratch, stderr};
-use gyrolab::control::{Cockpit, CockpitHistory};
+use gyrolab::control::{Assist, Cockpit, CockpitHistory};
 use gyrolab::sim::Trajectory;
 use gyrolab::study::Study;
 use gyrolab::study::trainer::PilotFlight;
@@ -57,40 +57,58 @@ fn cockpit_of(study: &Study, flight: &Trajectory) -> CockpitHistory {
 }
 
 /// A student's flight flown frame by frame, as the trainer flies it, lifts off and passes X with every limit
-/// held; its recorded controls flown again whole (in process, and by `simulate --pilot` from pilot.csv) give
-/// the same flight bit for bit: every sample's state, and H(X).
+/// held, whatever the assist (commanding the attitude, as high as the pilot model flying the same curves); its
+/// recorded controls flown again whole (in process, and by `simulate --pilot`
+/// from pilot.csv) give the same flight bit for bit: every sample's state, and H(X).
 #[test]
 fn a_students_flight_flies_again_bit_for_bit_from_its_controls() {
-    let study = classic();
-    let live = fly_as_the_trainer(&study);
-    let score = live.score();
-    let h = score.height_at_target_m.expect("past X");
-    assert!(score.safe(), "{score:?}");
-    assert!(live.ended() && score.failure.is_none());
-    assert!(h > 0.5, "H(X) = {h} m");
-    let history = live.history().clone();
-    assert_eq!(history.len(), live.samples().len());
-
-    let again = study
-        .from_cockpit(history.clone())
-        .expect("6 DOF")
-        .evaluate(&[])
-        .expect("flies");
-    let replayed = &again.trajectory.samples;
-    assert!(replayed.len() >= live.samples().len());
-    for (a, b) in live.samples().iter().zip(replayed) {
-        assert_eq!(a.t.to_bits(), b.t.to_bits());
-        assert!(
-            a.state
-                .iter()
-                .zip(&b.state)
-                .all(|(x, y)| x.to_bits() == y.to_bits()),
-            "the replay left the flight at t = {} s",
-            a.t
-        );
+    let mut study = classic();
+    let mut last = None;
+    for assist in [Assist::None, Assist::Lateral, Assist::Attitude] {
+        study.trainer.assist = assist;
+        let live = fly_as_the_trainer(&study);
+        let score = live.score();
+        let h = score.height_at_target_m.expect("past X");
+        assert!(score.safe(), "{assist:?}: {score:?}");
+        assert!(live.ended() && score.failure.is_none());
+        assert!(h > 0.5, "{assist:?}: H(X) = {h} m");
+        let history = live.history().clone();
+        assert_eq!(history.len(), live.samples().len());
+        let again = study
+            .from_cockpit(history.clone())
+            .expect("6 DOF")
+            .evaluate(&[])
+            .expect("flies");
+        let replayed = &again.trajectory.samples;
+        assert!(replayed.len() >= live.samples().len());
+        for (a, b) in live.samples().iter().zip(replayed) {
+            assert_eq!(a.t.to_bits(), b.t.to_bits());
+            assert!(
+                a.state
+                    .iter()
+                    .zip(&b.state)
+                    .all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{assist:?}: the replay left the flight at t = {} s",
+                a.t
+            );
+        }
+        assert_eq!(again.objective_m.to_bits(), h.to_bits());
+        eprintln!("{assist:?}: H(X) = {h:.4} m");
+        if assist == Assist::Attitude {
+            // Commanding the attitude, the student flies the start procedure's own curves (φ_R to 16° over
+            // 4 s, θ₀ at 3°), sampled at the frames: the pilot model's flight of that procedure, to 5 mm.
+            let start = study.evaluate(&study.parameter_values()).expect("flies");
+            assert!(
+                (h - start.objective_m).abs() < 5e-3,
+                "{h} against {} m",
+                start.objective_m
+            );
+        }
+        last = Some((history, h));
     }
-    assert_eq!(again.objective_m.to_bits(), h.to_bits());
-
+    // On the command line, with the preset's own assist (the last one above).
+    let (history, h) = last.expect("three flights");
+    assert_eq!(classic().trainer.assist, Assist::Attitude);
     let dir = scratch("trainer-replay");
     let pilot = dir.join("pilot.csv");
     std::fs::write(&pilot, gyrolab::output::pilot_csv(&history)).unwrap();
@@ -121,7 +139,9 @@ fn a_students_flight_flies_again_bit_for_bit_from_its_controls() {
 /// round-off (the collective is the procedure's own).
 #[test]
 fn a_procedure_fitted_to_a_flight_flown_from_one_recovers_it() {
-    let study = classic();
+    // The pilot model's own stick and pedals are flown, with no assist adding its.
+    let mut study = classic();
+    study.trainer.assist = Assist::None;
     let start = study.parameter_values();
     let flown = study.evaluate(&start).expect("flies");
     let history = cockpit_of(&study, &flown.trajectory);
@@ -210,4 +230,24 @@ fn bad_pilot_files_are_refused_with_their_line_and_column() {
         "3dof",
     ]);
     assert_bad_input(&o, &["6-DOF", "--dynamics 6dof"]);
+}
+
+/// A `[trainer]` engine failure stops the propeller's thrust at its time and not before: the student's takeoff
+/// then falls short of the powered one.
+#[test]
+fn the_engine_fails_when_the_scenario_says() {
+    let mut study = classic();
+    let powered = fly_as_the_trainer(&study).score();
+    study.trainer.engine_failure_s = Some(8.0);
+    let failed = fly_as_the_trainer(&study);
+    for s in failed.samples() {
+        let thrust = s.propeller.thrust;
+        if s.t >= 8.0 {
+            assert!(thrust.abs() < 1e-6, "thrust {thrust} N at {} s", s.t);
+        } else {
+            assert!(thrust > 1000.0, "thrust {thrust} N at {} s", s.t);
+        }
+    }
+    let ran = |s: &gyrolab::study::trainer::Score| s.distance_m;
+    assert!(ran(&failed.score()) < ran(&powered), "{:?}", failed.score());
 }

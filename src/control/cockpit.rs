@@ -6,6 +6,50 @@
 //! at every step of a flight and flown again gives that flight bit for bit.
 
 use super::polyline;
+use crate::bounds::{Bound, Bounded};
+use serde::{Deserialize, Serialize};
+
+/// How a flight from the cockpit is flown (study preset `[trainer]`): what the pilot model still flies for the
+/// student, and the scenario's engine failure.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainerSpec {
+    pub assist: Assist,
+    /// The engine stops at this flight time [s] (none: it never does): no power from then on, whatever the
+    /// throttle.
+    pub engine_failure_s: Option<f64>,
+}
+
+/// The axes the pilot model flies with the student.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Assist {
+    /// The student flies every axis.
+    #[default]
+    None,
+    /// The pilot model holds the wings level and the centre line (stick roll and pedals), the student's roll
+    /// and pedals added to its: the student flies the stick's pitch, the collective and the throttle.
+    Lateral,
+    /// As `Lateral`, and the stick's pitch commands the disc's pitch to the horizon, which the pilot model
+    /// holds (as it flies a procedure's φ_R): the student flies φ_R(t) and θ₀(t), the paper's controls, live.
+    Attitude,
+}
+
+impl Assist {
+    /// Whether the pilot model flies the wings and the centre line.
+    pub fn lateral(self) -> bool {
+        self != Assist::None
+    }
+}
+
+impl Bounded for TrainerSpec {
+    fn bounds(&self) -> Vec<Bound> {
+        self.engine_failure_s
+            .map(|t| Bound::new("engine_failure_s", t, 0.0, 600.0, "s"))
+            .into_iter()
+            .collect()
+    }
+}
 
 /// One instant's control positions, each in the unit its name says or normalized: the stick −1 (full forward,
 /// full left) to +1 (full back, full right), the pedals −1 (left) to +1 (right), the throttle 0 (idle) to 1

@@ -6,7 +6,7 @@ pub mod cockpit;
 pub mod free_form;
 pub mod pilot;
 
-pub use cockpit::{Cockpit, CockpitHistory};
+pub use cockpit::{Assist, Cockpit, CockpitHistory, TrainerSpec};
 pub use free_form::Knots;
 
 use crate::bounds::{Bound, Bounded};

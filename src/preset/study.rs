@@ -5,7 +5,7 @@ use super::aircraft::load_aircraft;
 use super::optimizer::OptimizerFile;
 use super::text::PresetText;
 use crate::bounds::{Bound, Bounded};
-use crate::control::{Form, Limits, Schedule, Takeoff};
+use crate::control::{Form, Limits, Schedule, Takeoff, TrainerSpec};
 use crate::error::Result;
 use crate::files::{MAX_PRESET_BYTES, read_input};
 use crate::flow::Flow;
@@ -52,6 +52,8 @@ struct StudyFile {
     cluster: Cluster,
     #[serde(default)]
     dynamics: DynamicsSettings,
+    #[serde(default)]
+    trainer: TrainerSpec,
 }
 
 /// The preset's `[robust]` table: the measure and the cases, each a name and keys of `[conditions]`.
@@ -197,6 +199,7 @@ fn build(text: PresetText, model: Option<Model>) -> Result<Study> {
         dynamics: Dynamics::ThreeDof,
     };
     text.check("dynamics", &file.dynamics)?;
+    text.check("trainer", &file.trainer)?;
     text.check("conditions", &file.conditions)?;
     text.check("safety", &file.safety)?;
     text.check("cluster", &file.cluster)?;
@@ -226,6 +229,7 @@ fn build(text: PresetText, model: Option<Model>) -> Result<Study> {
         prop_pitch,
         setup,
         dynamics: file.dynamics,
+        trainer: file.trainer,
         simulation_time_step_s: s.time_step_s,
         optimizer,
         cfd_max_iterations,

@@ -123,8 +123,11 @@ impl<T: Real> Simulator<'_, T> {
     /// Times where the controls or the forcing have a kink or a jump, each with whether the parameters move it.
     fn kinks(&self) -> Vec<(T, bool)> {
         // From the cockpit the pilot's hands work the pre-rotator and brakes, not the setup's times.
-        let setup = match self.procedure.form {
-            Form::Cockpit(_) => vec![],
+        let setup = match (&self.procedure.form, &self.setup.dynamics) {
+            (Form::Cockpit(_), Dynamics::SixDof(m)) => {
+                m.trainer.engine_failure_s.into_iter().collect()
+            }
+            (Form::Cockpit(_), Dynamics::ThreeDof) => vec![],
             _ => vec![self.setup.prerotator_off_s, self.setup.brakes_off_s],
         };
         let mut times: Vec<(T, bool)> = self

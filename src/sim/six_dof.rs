@@ -14,7 +14,7 @@ use super::state::{
 };
 use super::{BodySample, ContactState, Sample, Simulator, State};
 use crate::control::pilot::{self, Cues, PilotSpec, smooth_clamp};
-use crate::control::{Cockpit, Form};
+use crate::control::{Assist, Cockpit, Form, TrainerSpec};
 use crate::model::Aircraft;
 use crate::model::aero::{Aerodynamics, StepEnd, Teeter};
 use crate::model::gear::{Contact, ContactMotion, WheelsSpec, heading};
@@ -46,6 +46,9 @@ pub struct SixDof {
     pub head: HeadSpec,
     pub body: BodySpec,
     pub pilot: PilotSpec,
+    /// How a flight from the cockpit is flown: what the pilot model flies with the student, the engine's
+    /// failure.
+    pub trainer: TrainerSpec,
     pub teeter_stop: f64,
     /// The attitude held level and the lateral motion held at zero: 6 DOF under 3 DOF's constraint (the
     /// 3-DOF limit check).
@@ -98,6 +101,7 @@ impl SixDof {
             head,
             body,
             pilot,
+            trainer: TrainerSpec::default(),
             teeter_stop: aircraft.envelope().teeter_stop_deg.to_radians(),
             locked: false,
         })
@@ -146,14 +150,16 @@ impl SixDof {
     }
 }
 
-/// What the pilot's hands set at one instant: the head's tilt [rad] and the pedal (−1 to 1), and the shares of
-/// the engine's power, of the pre-rotator's drive and of the brakes' friction (0 to 1).
+/// What the pilot's hands set at one instant: the head's tilt [rad] and the pedal (−1 to 1), the shares of the
+/// engine's power, of the pre-rotator's drive and of the brakes' friction (0 to 1), and the attitude commanded.
 struct Hands<T> {
     head: (T, T),
     pedal: T,
     throttle: f64,
     clutch: f64,
     brake: f64,
+    /// The disc's pitch to the horizon the stick commands, where the pilot model holds it [rad].
+    command: Option<T>,
 }
 
 /// The forces on the airframe (body frame) and their moment about the centre of gravity.
@@ -216,27 +222,48 @@ impl<T: Real> Kinematics<T> {
 }
 
 impl<T: Real> Simulator<'_, T> {
-    /// The controls at `t` in state `s`: a pilot's own from the cockpit, else the pilot model's stick and pedal
-    /// with full throttle, and the pre-rotator and brakes on until the setup's times.
+    /// The controls at `t` in state `s`: a pilot's own from the cockpit (with what the assist adds), else the
+    /// pilot model's stick and pedal with full throttle, and the pre-rotator and brakes on until the setup's
+    /// times.
     fn hands(&self, m: &SixDof, t: f64, s: &State<T>) -> Hands<T> {
-        if let Form::Cockpit(history) = &self.procedure.form {
-            let c = history.at(t);
-            let (head, pedal) = m.head_for(&c);
+        let Form::Cockpit(history) = &self.procedure.form else {
+            let on_until = |end: f64| if t < end { 1.0 } else { 0.0 };
             return Hands {
-                head,
-                pedal,
-                throttle: c.throttle,
-                clutch: c.prerotator,
-                brake: c.brake,
+                head: m.head_tilt(s),
+                pedal: SixDof::pedal(s),
+                throttle: 1.0,
+                clutch: on_until(self.setup.prerotator_off_s),
+                brake: on_until(self.setup.brakes_off_s),
+                command: None,
             };
-        }
-        let on_until = |end: f64| if t < end { 1.0 } else { 0.0 };
+        };
+        let c = history.at(t);
+        let ((pitch, roll), pedal) = m.head_for(&c);
+        let assist = m.trainer.assist;
+        let (roll, pedal) = if assist.lateral() {
+            // The pilot model's roll and pedals, the student's added, inside the stops.
+            let stop = m.head.roll_max_deg.to_radians();
+            (
+                smooth_clamp(s[STICK + 1] + roll, -stop, stop, STOP_ROUNDING * 2.0 * stop),
+                smooth_clamp(s[STICK + 2] + pedal, -1.0, 1.0, STOP_ROUNDING * 2.0),
+            )
+        } else {
+            (roll, pedal)
+        };
+        // Commanding the attitude, the stick's travel spans the same angles as the disc's pitch to the horizon,
+        // and the pilot model's stick is the head's.
+        let (pitch, command) = match assist {
+            Assist::Attitude => (m.head_tilt(s).0, Some(pitch)),
+            _ => (pitch, None),
+        };
+        let failed = m.trainer.engine_failure_s.is_some_and(|at| t >= at);
         Hands {
-            head: m.head_tilt(s),
-            pedal: SixDof::pedal(s),
-            throttle: 1.0,
-            clutch: on_until(self.setup.prerotator_off_s),
-            brake: on_until(self.setup.brakes_off_s),
+            head: (pitch, roll),
+            pedal,
+            throttle: if failed { 0.0 } else { c.throttle },
+            clutch: c.prerotator,
+            brake: c.brake,
+            command,
         }
     }
 
@@ -266,7 +293,10 @@ impl<T: Real> Simulator<'_, T> {
         s[Z] = T::from(-ac.weight() / ac.gear.stiffness_n_per_m);
         s[OMEGA] = T::from(self.setup.initial_rotor_rpm * PI / 30.0);
         s[ATTITUDE] = T::from(1.0);
-        let controls = self.procedure.controls(T::from(0.0));
+        let mut controls = self.procedure.controls(T::from(0.0));
+        if let Some(phi_r) = self.hands(m, 0.0, &s).command {
+            controls.phi_r = phi_r;
+        }
         let k = Kinematics::new(&s);
         let cues = self.cues(&k, &s);
         let (commands, _) = pilot::commands(&m.pilot, controls.phi_r, &cues);
@@ -504,9 +534,12 @@ impl<T: Real> Simulator<'_, T> {
         d[INFLOW] = inflow_rate;
         (d[TEETER], d[TEETER + 1]) = (teeter_rate[0], teeter_rate[1]);
         let cues = self.cues(&k, s);
-        // The pilot model flies a procedure; from the cockpit its states rest.
-        if !matches!(self.procedure.form, Form::Cockpit(_)) {
-            let (commands, errors) = pilot::commands(&m.pilot, controls.phi_r, &cues);
+        // The pilot model flies a procedure, and from the cockpit what the assist gives it; else its states
+        // rest.
+        let cockpit = matches!(self.procedure.form, Form::Cockpit(_));
+        if !cockpit || m.trainer.assist.lateral() {
+            let phi_r = hands.command.unwrap_or(controls.phi_r);
+            let (commands, errors) = pilot::commands(&m.pilot, phi_r, &cues);
             for (i, c) in commands.into_iter().enumerate() {
                 let [delay, stick] =
                     pilot::channel_rates(&m.pilot, c, s[PILOT_DELAY + i], s[STICK + i]);

@@ -39,7 +39,7 @@ pub use safety::{Margin, Safety, SafetyLimits};
 pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};
 
 use crate::bounds::check_option;
-use crate::control::{self, Form, Limits, Procedure, Schedule, Takeoff};
+use crate::control::{self, Form, Limits, Procedure, Schedule, Takeoff, TrainerSpec};
 use crate::error::{Error, Result};
 use crate::model::Aircraft;
 use crate::optim::{LinearConstraint, Management, OptimError, Problem, Sense, Settings};
@@ -111,6 +111,8 @@ pub struct Study {
     pub setup: FlightSetup,
     /// The equations of motion it flies (preset `[dynamics]`, option `--dynamics`); `setup` flies them.
     pub dynamics: DynamicsSettings,
+    /// How a flight from the cockpit is flown (preset `[trainer]`).
+    pub trainer: TrainerSpec,
     /// The 3-DOF flight's step (preset `simulation.time_step_s`) [s].
     pub simulation_time_step_s: f64,
     pub optimizer: Settings,

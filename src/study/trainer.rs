@@ -7,7 +7,9 @@ use crate::control::{Cockpit, CockpitHistory, Form, Procedure};
 use crate::error::{Error, Result};
 use crate::model::aero::BetFlight;
 use crate::optim::{self, Gradient, Problem, Sense};
-use crate::sim::{Crossing, Flight, FlightSetup, Pause, Sample, Simulator, Trajectory};
+use crate::sim::{
+    Crossing, Dynamics, Flight, FlightSetup, Pause, Sample, Simulator, SixDof, Trajectory,
+};
 use crate::study::{Evaluation, Margin};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -19,14 +21,24 @@ impl Study {
         if self.dynamics.model != Model::SixDof {
             return Err(Error::input(format!(
                 "{}: a pilot's controls fly the 6-DOF aircraft (the stick tilts the rotor head), and this \
-                 study flies the paper's 3-DOF model: add --dynamics 6dof",
+                 study flies the paper's 3-DOF model: choose 6 DOF (the study panel's Dynamics, \
+                 --dynamics 6dof, or [dynamics] model = \"6dof\")",
                 self.path.display()
             )));
+        }
+        let mut setup = self.setup.clone();
+        if let Dynamics::SixDof(model) = &self.setup.dynamics {
+            let trained = SixDof {
+                trainer: self.trainer,
+                ..SixDof::clone(model)
+            };
+            setup.dynamics = Dynamics::SixDof(Arc::new(trained));
         }
         Ok(Study {
             form: Form::Cockpit(Arc::new(history)),
             parameters: Vec::new(),
             robust: None,
+            setup,
             ..self.clone()
         })
     }

@@ -1,12 +1,13 @@
 //! A student pilot for the trainer's tests: flies the classic takeoff by what they see of the flight.
 
-use gyrolab::control::Cockpit;
+use gyrolab::control::{Assist, Cockpit};
 use gyrolab::sim::{Sample, state};
 use gyrolab::study::Study;
 
 /// A student flying the classic takeoff by what they see at each frame: brakes off and the pre-rotator out at
 /// once, full throttle, the collective at 3°, the disc eased back to 16° to the horizon over 4 s and held there,
-/// wings level and on the centre line (the pilot model's gains, without its delay).
+/// wings level and on the centre line (the pilot model's gains, without its delay), whatever the study's assist
+/// adds.
 pub fn student(study: &Study, seen: Option<&Sample>) -> Cockpit {
     let head = study.aircraft.head.expect("a 6-DOF aircraft");
     let (lo, hi) = (
@@ -25,7 +26,11 @@ pub fn student(study: &Study, seen: Option<&Sample>) -> Cockpit {
             )
         });
     let disc = 16.0 * deg * (t / 4.0).min(1.0);
-    let head_pitch = disc - pitch - 0.3 * q;
+    // Commanding the attitude, the stick asks for the disc's pitch itself; else it sets the head's tilt.
+    let head_pitch = match study.trainer.assist {
+        Assist::Attitude => disc,
+        _ => disc - pitch - 0.3 * q,
+    };
     let head_roll = -0.3 * roll - 0.15 * p;
     let heading = 3.0 * deg * lateral + 6.0 * deg * drift;
     Cockpit {

@@ -1,7 +1,8 @@
 //! The view from behind the aircraft that follows it, in perspective: the sky and the horizon, the runway with
 //! its centre line, its distance marks and the target pole at X, and the gyroplane in its attitude (pod, mast,
 //! tail, wheels, the rotor disc at the head's tilt with its blades turning, the propeller's disc), the ghost
-//! beside it dimmer. Drawn with egui's painter, faces back to front.
+//! beside it dimmer, in a lane of its own left of the centre line (`GHOST_LANE_M`), so that the two never hide
+//! each other. Drawn with egui's painter, faces back to front.
 
 use crate::app::playback::Pose;
 use crate::app::playback::scene::BLADE_SLOWDOWN;
@@ -11,9 +12,9 @@ use egui::{Align2, Color32, FontId, Painter, Pos2, Rect, Shape, Stroke, pos2};
 
 /// The camera: this far behind the aircraft and above it [m], pitched down by this [deg], with this vertical
 /// field of view [deg].
-const BEHIND_M: f64 = 14.0;
-const ABOVE_M: f64 = 3.2;
-const TILT_DEG: f64 = 5.0;
+const BEHIND_M: f64 = 19.0;
+const ABOVE_M: f64 = 4.0;
+const TILT_DEG: f64 = 6.0;
 const FIELD_OF_VIEW_DEG: f64 = 50.0;
 /// Nothing nearer the camera than this is drawn [m].
 const NEAR_M: f64 = 0.3;
@@ -23,6 +24,10 @@ const RUNWAY_BEFORE_M: f64 = 60.0;
 const RUNWAY_AFTER_M: f64 = 600.0;
 const MARK_EVERY_M: f64 = 50.0;
 const POLE_HEIGHT_M: f64 = 12.0;
+/// The ghost flies this far left of where it is [m].
+pub const GHOST_LANE_M: f64 = 8.0;
+/// Distance marks are labelled this far ahead of the camera [m].
+const LABELS_WITHIN_M: f64 = 220.0;
 
 const SKY_TOP: Color32 = Color32::from_rgb(70, 110, 170);
 const SKY_LOW: Color32 = Color32::from_rgb(160, 190, 215);
@@ -166,7 +171,9 @@ impl Chase {
                 [mark, 3.0 - w, 0.0],
                 Stroke::new(3.0, PAINT),
             );
-            if let Some(at) = self.pos([mark, -w - 1.5, 0.0]) {
+            if mark - self.eye[0] < LABELS_WITHIN_M
+                && let Some(at) = self.pos([mark, -w - 1.5, 0.0])
+            {
                 painter.text(
                     at,
                     Align2::LEFT_BOTTOM,
@@ -207,8 +214,15 @@ impl Chase {
         }
     }
 
-    /// The gyroplane at `pose`, at `alpha` of its full colour (the ghost's dimmer).
-    pub fn aircraft(&self, painter: &Painter, aircraft: &Aircraft, pose: &Pose, alpha: f32) {
+    /// The gyroplane at `pose`, at `alpha` of its full colour (the ghost's dimmer), moved `left_m` to the left.
+    pub fn aircraft(
+        &self,
+        painter: &Painter,
+        aircraft: &Aircraft,
+        pose: &Pose,
+        alpha: f32,
+        left_m: f64,
+    ) {
         let ink = |c: Color32| c.gamma_multiply(alpha);
         let rotor = &aircraft.rotor.spec;
         let body = &aircraft.airframe.fuselage;
@@ -219,7 +233,7 @@ impl Chase {
         // A point given from the hub in body axes (forward, left, up), in the runway frame.
         let at = |d: Point| {
             let b = turn.apply([hub_ahead + d[0], d[1], rotor.hub_height_m + d[2]]);
-            [pose.x + b[0], pose.lateral + b[1], pose.z + b[2]]
+            [pose.x + b[0], pose.lateral + left_m + b[1], pose.z + b[2]]
         };
         let mut faces: Vec<(Vec<Pos2>, f64, Color32)> = Vec::new();
         let mut face = |points: &[Point], color: Color32| {
@@ -228,14 +242,15 @@ impl Chase {
                 faces.push((outline, depth, ink(color)));
             }
         };
-        // The pod as a box, its faces shaded by how they face the light.
+        // The pod as a box narrowing to its nose, its faces shaded by how they face the light.
         let [cx, cz] = body.centre_from_hub_m;
         let (l, w, h) = (0.5 * body.length_m, 0.5 * body.width_m, 0.5 * body.height_m);
         let corner = |i: usize| {
+            let nose = if i & 1 == 0 { 1.0 } else { 0.55 };
             [
                 cx + if i & 1 == 0 { -l } else { l },
-                if i & 2 == 0 { -w } else { w },
-                cz + if i & 4 == 0 { -h } else { h },
+                nose * if i & 2 == 0 { -w } else { w },
+                cz + nose * if i & 4 == 0 { -h } else { h },
             ]
         };
         let pod = Color32::from_rgb(70, 110, 160);

@@ -210,15 +210,16 @@ impl Dial {
             Stroke::new(2.5, NEEDLE),
         );
         painter.circle_filled(centre, 3.0, NEEDLE);
+        // The reading and the name in the scale's gap at the bottom.
         painter.text(
-            centre + vec2(0.0, 0.3 * r),
+            centre + vec2(0.0, 0.62 * r),
             Align2::CENTER_CENTER,
             format!("{value:.1} {}", self.unit),
-            FontId::monospace(0.11 * rect.width()),
+            FontId::monospace(0.1 * rect.width()),
             Color32::WHITE,
         );
         painter.text(
-            centre + vec2(0.0, 0.55 * r),
+            centre + vec2(0.0, 0.84 * r),
             Align2::CENTER_CENTER,
             self.name,
             FontId::proportional(0.1 * rect.width()),
@@ -351,7 +352,7 @@ fn stick_box(
 ) -> Rect {
     let square = Rect::from_center_size(
         rect.center() - vec2(0.0, 0.08 * rect.height()),
-        rect.size() * 0.72,
+        rect.size() * 0.66,
     );
     painter.rect_filled(square, 4.0, FACE);
     painter.rect_stroke(
@@ -381,9 +382,9 @@ fn stick_box(
     painter.circle_filled(at([hands.stick_pitch, hands.stick_roll]), 6.0, NEEDLE);
     painter.circle_stroke(at(me.stick), 3.0, Stroke::new(1.5, palette::YELLOW));
     painter.text(
-        square.center_top() - vec2(0.0, 2.0),
-        Align2::CENTER_BOTTOM,
-        "stick: forward",
+        square.center_top() + vec2(0.0, 2.0),
+        Align2::CENTER_TOP,
+        "forward",
         FontId::proportional(0.08 * rect.width()),
         Color32::from_gray(150),
     );

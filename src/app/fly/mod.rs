@@ -299,7 +299,10 @@ impl Fly {
         let Some(me) = Reading::at(study, &self.shown, t) else {
             return;
         };
-        let other = ghost.and_then(|g| Reading::at(g.study, g.trajectory, t));
+        // The ghost while it flies: past its end it is gone, not held where it stopped.
+        let other = ghost
+            .filter(|g| t <= g.trajectory.final_time())
+            .and_then(|g| Reading::at(g.study, g.trajectory, t));
         let area = ui.available_rect_before_wrap();
         let (scene_rect, side) = area.split_left_right_at_x(area.right() - PANEL_WIDTH);
         let (chase_rect, side_view) =
@@ -310,9 +313,10 @@ impl Fly {
         let chase = Chase::behind(chase_rect, &me.pose);
         chase.world(&painter, target);
         if let (Some(g), Some(o)) = (ghost, &other) {
-            chase.aircraft(&painter, &g.study.aircraft, &o.pose, GHOST_ALPHA);
+            let lane = chase::GHOST_LANE_M;
+            chase.aircraft(&painter, &g.study.aircraft, &o.pose, GHOST_ALPHA, lane);
         }
-        chase.aircraft(&painter, &study.aircraft, &me.pose, 1.0);
+        chase.aircraft(&painter, &study.aircraft, &me.pose, 1.0, 0.0);
         side_strip(
             &painter,
             side_view,
@@ -362,6 +366,8 @@ fn side_strip(
     ghost: Option<Shown>,
     other: Option<&Reading>,
 ) {
+    let painter = painter.with_clip_rect(rect);
+    let painter = &painter;
     painter.rect_filled(rect, 0.0, egui::Color32::from_rgb(28, 34, 44));
     let cam = Camera::following(rect, me, 60.0);
     scene::runway(painter, &cam, study.setup.target_distance_m);
