@@ -2,7 +2,7 @@
 # Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
 # screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
 # start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
-# lanes), a 6-DOF takeoff in a crosswind played back as the nose wheel comes up and at liftoff, the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
+# lanes), the trainer's Fly view mid-takeoff beside the optimum as a ghost and its score card, a 6-DOF takeoff in a crosswind played back as the nose wheel comes up and at liftoff, the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
 # takeoff's editor, the offer to resume an optimization cut short, and (with a Slurm cluster up,
 # scripts/slurm_local.sh start) an optimization's batch waiting in the cluster's queue, and (with CFD=1) a flight
 # in the flow with its planes. The Compute button is clicked where it is at 1440 x 900.
@@ -101,6 +101,18 @@ xdotool key ctrl+4 # presenter mode: the playback zoomed ×1.3 (Ctrl +), the sta
 xdotool key ctrl+plus ctrl+plus ctrl+plus l
 shot workbench_presenter
 xdotool key ctrl+0
+# The Fly view (Ctrl+6), the optimum as the ghost: Enter takes off, and the stick pulled back for 1.07 s asks for
+# the disc at 16° to the horizon (the preset's assist: the stick commands the attitude); mid-takeoff at 9 s, and
+# the score card once the flight is over (10 s past X).
+xdotool key ctrl+6
+sleep 1
+xdotool key Return keydown Down
+sleep 1.07
+xdotool keyup Down
+sleep 7.9
+shot trainer_fly 0
+sleep 16
+shot trainer_score 0
 close_window
 
 # 6 DOF: the classic flown by the pilot model in a 5 m/s crosswind from the right (a study beside the bundled ones,
