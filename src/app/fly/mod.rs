@@ -149,13 +149,14 @@ impl Fly {
                 .rposition(|f| f.name.starts_with("optimized"));
             self.ghost = optimum.or(flights.len().checked_sub(1));
         }
+        self.keys(ui, study);
+        self.toolbar(ui, study, flights);
+        // The frame's time, taken after a start (which forgets the last frame's), so that a flight starts at 0 s.
         let now = ui.input(|i| i.time);
         let frame = self
             .last_frame
             .map_or(0.0, |t| (now - t).clamp(0.0, MAX_FRAME_S));
         self.last_frame = Some(now);
-        self.keys(ui, study);
-        self.toolbar(ui, study, flights);
         if let Some(e) = &self.error {
             ui.colored_label(crate::app::plots::LIMIT, e);
         }
