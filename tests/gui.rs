@@ -12,7 +12,7 @@ use gyrolab::app::document::Document;
 use gyrolab::app::playback::Layout;
 use gyrolab::app::results::Latest;
 use gyrolab::app::{Memory, Rerun, Tab, Workbench};
-use gyrolab::control::Curve;
+use gyrolab::control::{Assist, Curve, TrainerSpec};
 use gyrolab::optim::StopReason;
 use gyrolab::study::Fidelity;
 use std::path::{Path, PathBuf};
@@ -541,6 +541,12 @@ fn saving_keeps_comments_and_reloads_the_draft() {
     doc.draft.params = vec![5.5, 18.0, 4.25];
     doc.draft.target_distance_m = 180.0;
     doc.draft.optimizer.max_iterations = 7;
+    // The Fly view's lesson: the stick on the head, the engine failing at 9.5 s.
+    let lesson = TrainerSpec {
+        assist: Assist::Lateral,
+        engine_failure_s: Some(9.5),
+    };
+    doc.draft.trainer = lesson;
     doc.save_as(&path).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("# Classic takeoff"), "comments survive");
@@ -548,7 +554,14 @@ fn saving_keeps_comments_and_reloads_the_draft() {
     assert_eq!(again.parameter_values(), vec![5.5, 18.0, 4.25]);
     assert_eq!(again.setup.target_distance_m, 180.0);
     assert_eq!(again.optimizer.max_iterations, 7);
+    assert_eq!(again.trainer, lesson);
     assert!(!doc.is_modified());
+    doc.draft.trainer.engine_failure_s = None;
+    doc.save_as(&path).unwrap();
+    assert_eq!(
+        gyrolab::load_study(&path).unwrap().trainer.engine_failure_s,
+        None
+    );
 
     // A copy in another folder still finds its aircraft.
     let elsewhere = dir.join("elsewhere");

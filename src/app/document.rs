@@ -1,6 +1,7 @@
 //! The preset being edited: the study as loaded, the user's edits to it (the draft) with their undo history, and
 //! saving it back into the preset's own text, so that its comments and layout survive.
 
+use crate::control::TrainerSpec;
 use crate::error::{Error, Result};
 use crate::files::write_atomic;
 use crate::model::Aircraft;
@@ -27,6 +28,8 @@ pub struct Draft {
     pub aircraft: String,
     /// The equations of motion (`[dynamics] model`).
     pub dynamics: Model,
+    /// How the Fly view's flights are flown (`[trainer]`).
+    pub trainer: TrainerSpec,
 }
 
 /// An aircraft checked with the study, and whether it has what the 6-DOF model needs (asked once, not every
@@ -75,6 +78,7 @@ impl Document {
             conditions: loaded.conditions,
             aircraft: named.clone(),
             dynamics: loaded.dynamics.model,
+            trainer: loaded.trainer,
         };
         Ok(Document {
             path: path.to_path_buf(),
@@ -102,6 +106,7 @@ impl Document {
             study.aircraft = a.aircraft.clone();
         }
         study.conditions = self.draft.conditions;
+        study.trainer = self.draft.trainer;
         study.apply_conditions();
         // An aircraft without the 6-DOF tables flies 3 DOF: the window offers 6 DOF only for one that has them.
         if study.set_dynamics(self.draft.dynamics).is_err() {
@@ -165,6 +170,7 @@ impl Document {
             || self.draft.multi_max_evaluations != self.loaded.multi.max_evaluations
             || self.draft.conditions != self.loaded.conditions
             || self.draft.dynamics != self.loaded.dynamics.model
+            || self.draft.trainer != self.loaded.trainer
             || Some(&self.draft.aircraft) != aircraft_key(&self.text).as_ref()
     }
 
@@ -245,6 +251,9 @@ impl Document {
             }
             doc["dynamics"]["model"] = value(d.dynamics.key());
         }
+        if d.trainer != self.loaded.trainer {
+            write_trainer(&mut doc, &d.trainer);
+        }
         for (p, &v) in self.loaded.parameters.iter().zip(&d.params) {
             doc["parameters"][&p.name]["start"] = value(v);
         }
@@ -317,6 +326,22 @@ fn relative_to(path: &Path, dir: &Path) -> String {
     match path.strip_prefix(&dir) {
         Ok(rest) => rest.display().to_string(),
         Err(_) => path.display().to_string(),
+    }
+}
+
+/// The `[trainer]` table's keys written from `t` (the table's other lines and comments kept).
+fn write_trainer(doc: &mut DocumentMut, t: &TrainerSpec) {
+    if !doc.contains_table("trainer") {
+        doc["trainer"] = toml_edit::table();
+    }
+    doc["trainer"]["assist"] = value(t.assist.key());
+    match t.engine_failure_s {
+        Some(at) => doc["trainer"]["engine_failure_s"] = value(at),
+        None => {
+            if let Some(table) = doc["trainer"].as_table_mut() {
+                table.remove("engine_failure_s");
+            }
+        }
     }
 }
 

@@ -511,8 +511,7 @@ impl Workbench {
                 self.playback.ui(ui, &self.results.flights, live);
             }
             Tab::Fly => {
-                let study = self.doc.as_ref().map(Document::study);
-                let asked = self.fly.ui(ui, study.as_ref(), &self.results.flights);
+                let asked = self.fly.ui(ui, self.doc.as_mut(), &self.results.flights);
                 for a in asked {
                     actions.extend(self.fly_action(a));
                 }

@@ -36,6 +36,17 @@ pub enum Assist {
 }
 
 impl Assist {
+    pub const ALL: [Assist; 3] = [Assist::None, Assist::Lateral, Assist::Attitude];
+
+    /// Its name in a preset.
+    pub fn key(self) -> &'static str {
+        match self {
+            Assist::None => "none",
+            Assist::Lateral => "lateral",
+            Assist::Attitude => "attitude",
+        }
+    }
+
     /// Whether the pilot model flies the wings and the centre line.
     pub fn lateral(self) -> bool {
         self != Assist::None

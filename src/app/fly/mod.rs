@@ -11,16 +11,18 @@ mod score;
 pub use controls::{Keys, moved};
 pub use score::Next;
 
+use crate::app::document::Document;
 use crate::app::playback::scene::{self, Camera};
 use crate::app::playback::{Pose, Shown};
 use crate::app::results::Flight;
-use crate::control::Cockpit;
+use crate::control::{Assist, Cockpit, TrainerSpec};
 use crate::sim::Trajectory;
 use crate::study::Study;
 use crate::study::trainer::{PilotFlight, Score};
 use chase::Chase;
 use egui::{Key, Modifiers, Rect, RichText, Sense, UiBuilder};
 use gauges::Reading;
+use std::sync::Arc;
 
 /// The slow motions offered, times real time.
 pub const SPEEDS: [f64; 3] = [1.0, 0.5, 0.25];
@@ -45,6 +47,8 @@ pub enum FlyAction {
 
 pub struct Fly {
     flight: Option<PilotFlight>,
+    /// The study the flight was started from (the views draw its aircraft and limits).
+    study: Option<Arc<Study>>,
     /// The flight so far, as the views read it.
     shown: Trajectory,
     /// The flight time the physics is flown to [s]: the wall clock's since the start, times the slow motion,
@@ -70,6 +74,7 @@ impl Default for Fly {
     fn default() -> Fly {
         Fly {
             flight: None,
+            study: None,
             shown: Trajectory {
                 samples: Vec::new(),
                 liftoff: None,
@@ -91,14 +96,15 @@ impl Default for Fly {
 impl Fly {
     /// A new flight of `study` from its start, the controls where the start has them; an error (a 3-DOF study)
     /// is shown in the view.
-    pub fn start(&mut self, study: &Study) {
+    pub fn start(&mut self, study: Study) {
         self.score = None;
         self.clock = 0.0;
         self.last_frame = None;
         self.paused = false;
         self.hands = study.cockpit_at_start();
-        match PilotFlight::new(study, self.hands) {
+        match PilotFlight::new(&study, self.hands) {
             Ok(flight) => {
+                self.study = Some(Arc::new(study));
                 self.shown = Trajectory {
                     samples: flight.samples().to_vec(),
                     liftoff: None,
@@ -130,15 +136,16 @@ impl Fly {
         Some((flight.study().clone(), evaluation))
     }
 
-    /// The view; `study` is the open study, `flights` the session's (for the ghost).
+    /// The view; `doc` is the open study (its `[trainer]` settings edited here), `flights` the session's (for
+    /// the ghost).
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
-        study: Option<&Study>,
+        doc: Option<&mut Document>,
         flights: &[Flight],
     ) -> Vec<FlyAction> {
         let mut actions = Vec::new();
-        let Some(study) = study else {
+        let Some(doc) = doc else {
             ui.label("Open a preset (Ctrl+O) to fly it.");
             return actions;
         };
@@ -149,8 +156,10 @@ impl Fly {
                 .rposition(|f| f.name.starts_with("optimized"));
             self.ghost = optimum.or(flights.len().checked_sub(1));
         }
-        self.keys(ui, study);
-        self.toolbar(ui, study, flights);
+        let keys = self.keys(ui);
+        if self.toolbar(ui, &mut doc.draft.trainer, flights) || keys {
+            self.start(doc.study());
+        }
         // The frame's time, taken after a start (which forgets the last frame's), so that a flight starts at 0 s.
         let now = ui.input(|i| i.time);
         let frame = self
@@ -170,15 +179,20 @@ impl Fly {
             return actions;
         }
         let ghost = self.ghost.map(|i| Shown::of(&flights[i]));
-        self.view(ui, study, ghost, &mut actions);
+        let Some(study) = self.study.clone() else {
+            return actions;
+        };
+        if self.view(ui, &study, ghost, &mut actions) {
+            self.start(doc.study());
+        }
         actions
     }
 
-    /// The view's own keys: Enter flies, R restarts, Space pauses, M steps through the slow motions; and the
-    /// cockpit's.
-    fn keys(&mut self, ui: &egui::Ui, study: &Study) {
+    /// The view's own keys: Enter flies, R restarts, Space pauses, M steps through the slow motions; whether
+    /// a flight is to start.
+    fn keys(&mut self, ui: &egui::Ui) -> bool {
         if ui.ctx().text_edit_focused() {
-            return;
+            return false;
         }
         let (enter, restart, pause, slow) = ui.input_mut(|i| {
             (
@@ -188,9 +202,6 @@ impl Fly {
                 i.consume_key(Modifiers::NONE, Key::M),
             )
         });
-        if restart || (enter && !self.is_flying()) {
-            self.start(study);
-        }
         if pause && self.is_flying() {
             self.paused = !self.paused;
         }
@@ -198,18 +209,25 @@ impl Fly {
             let k = SPEEDS.iter().position(|&s| s == self.speed).unwrap_or(0);
             self.speed = SPEEDS[(k + 1) % SPEEDS.len()];
         }
+        restart || (enter && !self.is_flying())
     }
 
-    fn toolbar(&mut self, ui: &mut egui::Ui, study: &Study, flights: &[Flight]) {
+    /// The buttons, the slow motion, the ghost and the next flight's `[trainer]` settings; whether Fly was
+    /// pressed.
+    fn toolbar(
+        &mut self,
+        ui: &mut egui::Ui,
+        trainer: &mut TrainerSpec,
+        flights: &[Flight],
+    ) -> bool {
+        let mut fly = false;
         ui.horizontal_wrapped(|ui| {
             let label = if self.flight.is_some() {
                 "Fly again"
             } else {
                 "Fly"
             };
-            if ui.button(label).on_hover_text("Enter, R").clicked() {
-                self.start(study);
-            }
+            fly = ui.button(label).on_hover_text("Enter, R").clicked();
             ui.add_enabled_ui(self.is_flying(), |ui| {
                 let label = if self.paused { "Resume" } else { "Pause" };
                 if ui.button(label).on_hover_text("Space").clicked() {
@@ -245,6 +263,31 @@ impl Fly {
                 })
                 .response
                 .labelled_by(ghost.id);
+            ui.separator();
+            let assist = ui.label("assist");
+            egui::ComboBox::from_id_salt(assist.id)
+                .selected_text(trainer.assist.key())
+                .width(80.0)
+                .show_ui(ui, |ui| {
+                    for a in Assist::ALL {
+                        ui.selectable_value(&mut trainer.assist, a, a.key());
+                    }
+                })
+                .response
+                .labelled_by(assist.id)
+                .on_hover_text(
+                    "what the pilot model flies for you, from the next flight: attitude (the stick asks for \
+                     the disc's pitch to the horizon; wings level, centre line), lateral (wings level, centre \
+                     line), none",
+                );
+            let mut fails = trainer.engine_failure_s.is_some();
+            ui.checkbox(&mut fails, "engine fails at");
+            let mut at = trainer.engine_failure_s.unwrap_or(12.0);
+            ui.add_enabled(
+                fails,
+                egui::DragValue::new(&mut at).range(0.0..=600.0).suffix(" s").speed(0.1),
+            );
+            trainer.engine_failure_s = fails.then_some(at);
             if let Some(f) = &self.flight {
                 ui.separator();
                 ui.monospace(format!("t = {:.2} s", f.time()));
@@ -253,6 +296,7 @@ impl Fly {
                 }
             }
         });
+        fly
     }
 
     /// Moves the controls by the keys held and the flight on by the frame's time (none while paused or over).
@@ -288,17 +332,17 @@ impl Fly {
     }
 
     /// The chase view over the side view, the instruments and the coach line beside them, the score card
-    /// over the chase view once the flight is over.
+    /// over the chase view once the flight is over; whether the card asks to fly again.
     fn view(
         &mut self,
         ui: &mut egui::Ui,
         study: &Study,
         ghost: Option<Shown>,
         actions: &mut Vec<FlyAction>,
-    ) {
+    ) -> bool {
         let t = self.shown.final_time();
         let Some(me) = Reading::at(study, &self.shown, t) else {
-            return;
+            return false;
         };
         // The ghost while it flies: past its end it is gone, not held where it stopped.
         let other = ghost
@@ -347,12 +391,13 @@ impl Fly {
                 });
             });
             match next {
-                Some(Next::FlyAgain) => self.start(study),
+                Some(Next::FlyAgain) => return true,
                 Some(Next::SavePilot) => actions.push(FlyAction::SavePilot),
                 Some(Next::FitProcedure) => actions.push(FlyAction::FitProcedure),
                 None => {}
             }
         }
+        false
     }
 }
 
