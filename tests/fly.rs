@@ -1,6 +1,7 @@
 //! The Fly view driven by the keyboard as a student drives it (egui_kittest): Ctrl+6 opens it, Enter takes
 //! off, the arrows, A D and Q E held and let go frame by frame fly the classic takeoff past X, and the score card
-//! shows it; the flight joins the session's and its controls fly again headless to the same H(X).
+//! shows it; the flight joins the session's, is recorded for the Rerun viewer, and its controls fly again to the
+//! same H(X).
 
 mod common;
 
@@ -8,7 +9,10 @@ use common::student::student;
 use egui::{Key, Modifiers};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use gyrolab::app::{Memory, Tab, Workbench};
+use gyrolab::app::{Memory, Rerun, Tab, Workbench};
+use rerun::StoreKind;
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::log::{Chunk, LogMsg};
 use std::path::{Path, PathBuf};
 
 fn presets() -> PathBuf {
@@ -50,6 +54,10 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
     h.step();
     assert_eq!(h.state().memory.tab, Tab::Fly);
+    // Recorded for the Rerun viewer as a simulation is.
+    let dir = common::scratch("fly-recording");
+    let rrd = dir.join("trainer.rrd");
+    h.state_mut().memory.rerun = Rerun::File(rrd.clone());
     h.key_press(Key::Enter);
     h.step();
     let took_off = h.ctx.input(|i| i.time);
@@ -112,6 +120,10 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
         w.fly.clock
     );
     assert!(w.fly.clock - flight.time() < flight.step_s());
+    // The recording holds the rotor's speed every 0.1 s of the flight, to its end.
+    let rows = rows_of(&rrd, "rotor/rpm/simulation");
+    let every = (flight.time() / 0.1 + 1e-6).floor() as usize + 1;
+    assert_eq!(rows, every, "{} s flown", flight.time());
     // What the keys flew flies again from its controls, to the same bits.
     let again = study
         .from_cockpit(flight.history().clone())
@@ -119,4 +131,24 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
         .evaluate(&[])
         .unwrap();
     assert_eq!(again.objective_m.to_bits(), height.to_bits());
+}
+
+/// The temporal rows of `entity` in the recording at `path`.
+fn rows_of(path: &Path, entity: &str) -> usize {
+    let reader =
+        std::io::BufReader::new(std::fs::File::open(path).expect("the recording is written"));
+    let mut rows = 0;
+    for msg in DecoderApp::decode_lazy(reader) {
+        if let LogMsg::ArrowMsg(store, arrow) = msg.expect("a valid recording")
+            && store.kind() == StoreKind::Recording
+        {
+            let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+            if !chunk.is_static()
+                && chunk.entity_path().to_string().trim_start_matches('/') == entity
+            {
+                rows += chunk.num_rows();
+            }
+        }
+    }
+    rows
 }

@@ -173,6 +173,7 @@ impl Workbench {
             Kind::Optimize => self.journal_dir().map(|dir| RunJournal { dir, resume }),
             Kind::Simulate => None,
         };
+        let record = self.record_target();
         let Some(doc) = &mut self.doc else { return };
         if self.job.is_some() {
             return;
@@ -182,11 +183,6 @@ impl Workbench {
             self.interrupted = None;
         }
         doc.checkpoint();
-        let record = match &self.memory.rerun {
-            Rerun::Off => None,
-            Rerun::Viewer => Some(Target::Viewer),
-            Rerun::File(path) => Some(Target::File(path.clone())),
-        };
         self.error = None;
         let plan = self.memory.fidelity;
         self.status = match kind {
@@ -195,6 +191,15 @@ impl Workbench {
         };
         let study = Arc::new(doc.study());
         self.job = Some(Job::start(kind, study, plan, record, journal, ctx));
+    }
+
+    /// Where a run is streamed for the Rerun viewer, as the window's Rerun choice says.
+    fn record_target(&self) -> Option<Target> {
+        match &self.memory.rerun {
+            Rerun::Off => None,
+            Rerun::Viewer => Some(Target::Viewer),
+            Rerun::File(path) => Some(Target::File(path.clone())),
+        }
     }
 
     pub fn stop(&mut self) {
@@ -511,6 +516,7 @@ impl Workbench {
                 self.playback.ui(ui, &self.results.flights, live);
             }
             Tab::Fly => {
+                self.fly.record = self.record_target();
                 let asked = self.fly.ui(ui, self.doc.as_mut(), &self.results.flights);
                 for a in asked {
                     actions.extend(self.fly_action(a));

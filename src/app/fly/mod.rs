@@ -19,6 +19,8 @@ use crate::control::{Assist, Cockpit, TrainerSpec};
 use crate::sim::Trajectory;
 use crate::study::Study;
 use crate::study::trainer::{PilotFlight, Score};
+use crate::study::{FlightId, RunEvent};
+use crate::viz::{Recording, Target};
 use chase::Chase;
 use egui::{Key, Modifiers, Rect, RichText, Sense, UiBuilder};
 use gauges::Reading;
@@ -68,6 +70,10 @@ pub struct Fly {
     /// The score of the flight just ended, the ghost's beside it, and whether it was kept.
     pub score: Option<(Score, Option<Score>, bool)>,
     pub error: Option<String>,
+    /// Where each flight is streamed for the Rerun viewer (the window's Rerun choice), and the flight's
+    /// recording under way.
+    pub record: Option<Target>,
+    recording: Option<Recording>,
 }
 
 impl Default for Fly {
@@ -89,6 +95,8 @@ impl Default for Fly {
             ghost_picked: false,
             score: None,
             error: None,
+            record: None,
+            recording: None,
         }
     }
 }
@@ -102,8 +110,32 @@ impl Fly {
         self.last_frame = None;
         self.paused = false;
         self.hands = study.cockpit_at_start();
+        self.end_recording();
         match PilotFlight::new(&study, self.hands) {
             Ok(flight) => {
+                // Recorded as a simulation is: a viewer that cannot be reached is said, and the flight flies.
+                let warned = std::cell::RefCell::new(None);
+                let opened = Recording::open(
+                    self.record.as_ref(),
+                    flight.study(),
+                    FlightId::SIMULATION,
+                    &|w| *warned.borrow_mut() = Some(w),
+                );
+                self.recording = opened.unwrap_or_else(|e| {
+                    *warned.borrow_mut() = Some(e.to_string());
+                    None
+                });
+                self.error = warned.into_inner();
+                let mut record = Recording::sink(&mut self.recording);
+                record(&RunEvent::FlightStarted {
+                    flight: FlightId::SIMULATION,
+                });
+                for sample in flight.samples() {
+                    record(&RunEvent::Sample {
+                        flight: FlightId::SIMULATION,
+                        sample,
+                    });
+                }
                 self.study = Some(Arc::new(study));
                 self.shown = Trajectory {
                     samples: flight.samples().to_vec(),
@@ -111,7 +143,6 @@ impl Fly {
                     target: None,
                 };
                 self.flight = Some(flight);
-                self.error = None;
             }
             Err(e) => {
                 self.flight = None;
@@ -315,19 +346,40 @@ impl Fly {
             self.error = Some(e.to_string());
         }
         let samples = flight.samples();
-        self.shown
-            .samples
-            .extend_from_slice(&samples[self.shown.samples.len()..]);
+        let new = self.shown.samples.len()..samples.len();
+        self.shown.samples.extend_from_slice(&samples[new.clone()]);
         (self.shown.liftoff, self.shown.target) = flight.crossings();
-        if flight.ended() {
-            let score = flight.score();
-            let kept = score.height_at_target_m.is_some();
-            self.score = Some((score, None, kept));
-            if kept {
-                actions.push(FlyAction::Landed);
-            }
-        } else {
+        let mut record = Recording::sink(&mut self.recording);
+        for sample in &samples[new] {
+            record(&RunEvent::Sample {
+                flight: FlightId::SIMULATION,
+                sample,
+            });
+        }
+        if !flight.ended() {
             ui.ctx().request_repaint();
+            return;
+        }
+        if let Ok(evaluation) = flight.evaluation() {
+            record(&RunEvent::FlightFinished {
+                flight: FlightId::SIMULATION,
+                evaluation: &evaluation,
+            });
+        }
+        drop(record);
+        let score = flight.score();
+        let kept = score.height_at_target_m.is_some();
+        self.score = Some((score, None, kept));
+        if kept {
+            actions.push(FlyAction::Landed);
+        }
+        self.end_recording();
+    }
+
+    /// Closes the flight's recording (a file is renamed into place).
+    fn end_recording(&mut self) {
+        if let Err(e) = Recording::close(self.recording.take(), Ok(()), &|_| {}) {
+            self.error = Some(e.to_string());
         }
     }
 
