@@ -9,6 +9,7 @@
 //! interpolation with the exact state derivatives at both ends.
 
 mod contacts;
+mod hands;
 mod point_mass;
 pub mod six_dof;
 pub mod state;

@@ -13,8 +13,8 @@ use super::state::{
     X, Y, Z,
 };
 use super::{BodySample, ContactState, Sample, Simulator, State};
-use crate::control::pilot::{self, Cues, PilotSpec, smooth_clamp};
-use crate::control::{Assist, Cockpit, Form, TrainerSpec};
+use crate::control::pilot::{self, Cues, PilotSpec};
+use crate::control::{Form, TrainerSpec};
 use crate::model::Aircraft;
 use crate::model::aero::{Aerodynamics, StepEnd, Teeter};
 use crate::model::gear::{Contact, ContactMotion, WheelsSpec, heading};
@@ -26,9 +26,6 @@ use crate::model::tail::{Surface, Wash};
 use crate::model::vector::{AXES, Attitude, Vec3, add, cross, dot, lift, scale, sub};
 use crate::real::Real;
 use std::f64::consts::PI;
-
-/// Half-width of the smooth stops of the head and the pedals, in their units' share of the range.
-const STOP_ROUNDING: f64 = 0.02;
 
 /// The aircraft prepared for the 6-DOF flight: its points from the reference point (body frame), its inertia,
 /// its gear, tail and head, and the pilot.
@@ -107,31 +104,6 @@ impl SixDof {
         })
     }
 
-    /// The head's tilt from the pilot model's stick states, inside its stops [rad].
-    fn head_tilt<T: Real>(&self, s: &State<T>) -> (T, T) {
-        let h = &self.head;
-        let (lo, hi) = (h.pitch_min_deg.to_radians(), h.pitch_max_deg.to_radians());
-        let roll = h.roll_max_deg.to_radians();
-        (
-            smooth_clamp(s[STICK], lo, hi, STOP_ROUNDING * (hi - lo)),
-            smooth_clamp(s[STICK + 1], -roll, roll, STOP_ROUNDING * 2.0 * roll),
-        )
-    }
-
-    fn pedal<T: Real>(s: &State<T>) -> T {
-        smooth_clamp(s[STICK + 2], -1.0, 1.0, STOP_ROUNDING * 2.0)
-    }
-
-    /// The head's tilt [rad] and the pedal for a pilot's stick and pedal positions (−1 to 1): the stick's travel
-    /// spans the head's stops.
-    fn head_for<T: Real>(&self, c: &Cockpit) -> ((T, T), T) {
-        let h = &self.head;
-        let (lo, hi) = (h.pitch_min_deg.to_radians(), h.pitch_max_deg.to_radians());
-        let pitch = lo + 0.5 * (c.stick_pitch + 1.0) * (hi - lo);
-        let roll = c.stick_roll * h.roll_max_deg.to_radians();
-        ((T::from(pitch), T::from(roll)), T::from(c.pedal))
-    }
-
     /// The gear's contacts in state `y` with derivative `f`: heights, rates and accelerations.
     pub fn contact_states<T: Real>(&self, y: &State<T>, f: &State<T>) -> [ContactState<T>; 4] {
         let k = Kinematics::new(y);
@@ -148,18 +120,6 @@ impl SixDof {
             }
         })
     }
-}
-
-/// What the pilot's hands set at one instant: the head's tilt [rad] and the pedal (−1 to 1), the shares of the
-/// engine's power, of the pre-rotator's drive and of the brakes' friction (0 to 1), and the attitude commanded.
-struct Hands<T> {
-    head: (T, T),
-    pedal: T,
-    throttle: f64,
-    clutch: f64,
-    brake: f64,
-    /// The disc's pitch to the horizon the stick commands, where the pilot model holds it [rad].
-    command: Option<T>,
 }
 
 /// The forces on the airframe (body frame) and their moment about the centre of gravity.
@@ -222,51 +182,6 @@ impl<T: Real> Kinematics<T> {
 }
 
 impl<T: Real> Simulator<'_, T> {
-    /// The controls at `t` in state `s`: a pilot's own from the cockpit (with what the assist adds), else the
-    /// pilot model's stick and pedal with full throttle, and the pre-rotator and brakes on until the setup's
-    /// times.
-    fn hands(&self, m: &SixDof, t: f64, s: &State<T>) -> Hands<T> {
-        let Form::Cockpit(history) = &self.procedure.form else {
-            let on_until = |end: f64| if t < end { 1.0 } else { 0.0 };
-            return Hands {
-                head: m.head_tilt(s),
-                pedal: SixDof::pedal(s),
-                throttle: 1.0,
-                clutch: on_until(self.setup.prerotator_off_s),
-                brake: on_until(self.setup.brakes_off_s),
-                command: None,
-            };
-        };
-        let c = history.at(t);
-        let ((pitch, roll), pedal) = m.head_for(&c);
-        let assist = m.trainer.assist;
-        let (roll, pedal) = if assist.lateral() {
-            // The pilot model's roll and pedals, the student's added, inside the stops.
-            let stop = m.head.roll_max_deg.to_radians();
-            (
-                smooth_clamp(s[STICK + 1] + roll, -stop, stop, STOP_ROUNDING * 2.0 * stop),
-                smooth_clamp(s[STICK + 2] + pedal, -1.0, 1.0, STOP_ROUNDING * 2.0),
-            )
-        } else {
-            (roll, pedal)
-        };
-        // Commanding the attitude, the stick's travel spans the same angles as the disc's pitch to the horizon,
-        // and the pilot model's stick is the head's.
-        let (pitch, command) = match assist {
-            Assist::Attitude => (m.head_tilt(s).0, Some(pitch)),
-            _ => (pitch, None),
-        };
-        let failed = m.trainer.engine_failure_s.is_some_and(|at| t >= at);
-        Hands {
-            head: (pitch, roll),
-            pedal,
-            throttle: if failed { 0.0 } else { c.throttle },
-            clutch: c.prerotator,
-            brake: c.brake,
-            command,
-        }
-    }
-
     /// The air's velocity over the ground at a point of the runway frame.
     fn wind_at(&self, p: Vec3<T>) -> Vec3<T> {
         let height = p[2].max(T::from(0.0));
