@@ -1,7 +1,7 @@
 //! The Fly view driven by the keyboard as a student drives it (egui_kittest): Ctrl+6 opens it, Enter takes
 //! off, the arrows, A D and Q E held and let go frame by frame fly the classic takeoff past X, and the score card
 //! shows it; the flight joins the session's, is recorded for the Rerun viewer, and its controls fly again to the
-//! same H(X).
+//! same H(X); the on-screen stick follows a drag; a small window flies too, and another view holds the flight.
 
 mod common;
 
@@ -131,6 +131,121 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
         .evaluate(&[])
         .unwrap();
     assert_eq!(again.objective_m.to_bits(), height.to_bits());
+    // The procedure fitted to the flight goes into the editor, inside its boxes: the student held the disc at
+    // 16° from 4 s on, the collective at 3°.
+    let fitted = study.fit_procedure(&flight.trajectory()).unwrap();
+    h.get_by_label("Fit a procedure to this flight").click();
+    h.step();
+    h.step();
+    let w = h.state();
+    assert_eq!(w.memory.tab, Tab::Editor);
+    let draft = &w.doc.as_ref().unwrap().draft.params;
+    assert_eq!(draft, &fitted);
+    for (v, p) in draft.iter().zip(&study.parameters) {
+        assert!((p.min..=p.max).contains(v), "{} = {v}", p.name);
+    }
+    assert!(
+        (draft[1] - 16.0).abs() < 1.0 && (draft[2] - 3.0).abs() < 1e-3,
+        "{draft:?}"
+    );
+}
+
+/// In a small, zoomed window the view still lays out and flies to the score card; while another view is shown
+/// the flight waits, and it goes on from where it was when the Fly view is back.
+#[test]
+fn a_small_window_flies_and_another_view_holds_the_flight() {
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.open(&presets().join("classic.toml"));
+    let mut h = Harness::builder()
+        .with_size([640.0, 420.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    h.ctx.set_zoom_factor(1.5);
+    h.step();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
+    h.key_press(Key::Enter);
+    h.step();
+    assert!(h.state().fly.is_flying(), "{:?}", h.state().fly.error);
+    for _ in 0..60 {
+        h.step();
+    }
+    assert!(
+        h.state().fly.clock > 0.9,
+        "{} s after a second",
+        h.state().fly.clock
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num4);
+    h.step();
+    assert_eq!(h.state().memory.tab, Tab::Playback);
+    let before = h.state().fly.clock;
+    for _ in 0..120 {
+        h.step();
+    }
+    assert_eq!(
+        h.state().fly.clock,
+        before,
+        "the flight waits in another view"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
+    h.step();
+    let after = h.state().fly.clock - before;
+    assert!(
+        (0.0..1.5 / 60.0).contains(&after),
+        "it goes on from where it was: {after} s"
+    );
+    let mut frames = 0;
+    while h.state().fly.is_flying() {
+        frames += 1;
+        assert!(frames < 60 * 90, "still flying after 90 s");
+        h.step();
+    }
+    h.step();
+    assert!(h.state().fly.score.is_some());
+}
+
+/// Dragging the on-screen stick moves the stick: to the top right of its box is forward and right.
+#[test]
+fn dragging_the_on_screen_stick_moves_it() {
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.open(&presets().join("classic.toml"));
+    let mut h = Harness::builder()
+        .with_size([1440.0, 900.0])
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    h.step();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
+    h.key_press(Key::Enter);
+    h.step();
+    h.step();
+    let stick = h.get_by_label("stick").rect();
+    let (from, to) = (
+        stick.center(),
+        egui::pos2(
+            stick.center().x + 0.25 * stick.width(),
+            stick.top() + 0.1 * stick.height(),
+        ),
+    );
+    h.hover_at(from);
+    h.step();
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    h.event(button(from, true));
+    h.step();
+    for k in 1..=5 {
+        h.event(egui::Event::PointerMoved(
+            from + (to - from) * (k as f32 / 5.0),
+        ));
+        h.step();
+    }
+    let hands = h.state().fly.hands;
+    assert!(hands.stick_pitch < -0.8, "forward: {hands:?}");
+    assert!(hands.stick_roll > 0.5, "right: {hands:?}");
+    h.event(button(to, false));
+    h.step();
 }
 
 /// The temporal rows of `entity` in the recording at `path`.

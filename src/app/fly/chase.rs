@@ -121,6 +121,9 @@ impl Chase {
     /// The sky, the ground to the horizon, the runway and its marks, and the target pole at `target_m`.
     pub fn world(&self, painter: &Painter, target_m: f64) {
         let rect = self.rect;
+        if !rect.is_positive() {
+            return;
+        }
         let (s, c) = self.tilt;
         let horizon = (f64::from(rect.center().y) - self.focal * s / c) as f32;
         let horizon = horizon.clamp(rect.top(), rect.bottom());

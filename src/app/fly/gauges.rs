@@ -88,7 +88,7 @@ pub fn panel(
     ghost: Option<&Reading>,
     hands: &Cockpit,
 ) -> Option<[f64; 2]> {
-    let size = ((ui.available_width() - 8.0) / 2.0).min(150.0);
+    let size = ((ui.available_width() - 8.0) / 2.0).clamp(40.0, 150.0);
     let envelope = study.aircraft.envelope();
     let dials = [
         Dial {
@@ -147,6 +147,7 @@ pub fn panel(
             let (rect, _) = ui.allocate_exact_size(vec2(size, size), Sense::hover());
             attitude(&ui.painter_at(rect), rect, me, ghost);
             let (rect, response) = ui.allocate_exact_size(vec2(size, size), Sense::drag());
+            response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "stick"));
             let square = stick_box(&ui.painter_at(rect), rect, me, ghost, hands);
             if response.dragged()
                 && let Some(p) = response.interact_pointer_pos()

@@ -54,10 +54,10 @@ pub struct Fly {
     /// The flight so far, as the views read it.
     shown: Trajectory,
     /// The flight time the physics is flown to [s]: the wall clock's since the start, times the slow motion,
-    /// paused time left out.
+    /// paused time and time in other views left out.
     pub clock: f64,
-    /// The input's time at the last frame [s].
-    last_frame: Option<f64>,
+    /// The window's frame number and the input's time [s] when the view was last drawn.
+    last_frame: Option<(u64, f64)>,
     pub paused: bool,
     /// Times real time, one of `SPEEDS`.
     pub speed: f64,
@@ -191,12 +191,14 @@ impl Fly {
         if self.toolbar(ui, &mut doc.draft.trainer, flights) || keys {
             self.start(doc.study());
         }
-        // The frame's time, taken after a start (which forgets the last frame's), so that a flight starts at 0 s.
-        let now = ui.input(|i| i.time);
-        let frame = self
-            .last_frame
-            .map_or(0.0, |t| (now - t).clamp(0.0, MAX_FRAME_S));
-        self.last_frame = Some(now);
+        // The frame's time, taken after a start (which forgets the last frame's) so that a flight starts at 0 s;
+        // none after frames in another view, which hold the flight where it was.
+        let (number, now) = (ui.ctx().cumulative_frame_nr(), ui.input(|i| i.time));
+        let frame = match self.last_frame {
+            Some((last, t)) if number <= last + 1 => (now - t).clamp(0.0, MAX_FRAME_S),
+            _ => 0.0,
+        };
+        self.last_frame = Some((number, now));
         if let Some(e) = &self.error {
             ui.colored_label(crate::app::plots::LIMIT, e);
         }
@@ -401,9 +403,12 @@ impl Fly {
             .filter(|g| t <= g.trajectory.final_time())
             .and_then(|g| Reading::at(g.study, g.trajectory, t));
         let area = ui.available_rect_before_wrap();
-        let (scene_rect, side) = area.split_left_right_at_x(area.right() - PANEL_WIDTH);
+        // A small window keeps a share of itself for the views.
+        let panel = PANEL_WIDTH.min(0.45 * area.width());
+        let side_height = SIDE_VIEW_HEIGHT.min(0.3 * area.height());
+        let (scene_rect, side) = area.split_left_right_at_x(area.right() - panel);
         let (chase_rect, side_view) =
-            scene_rect.split_top_bottom_at_y(scene_rect.bottom() - SIDE_VIEW_HEIGHT);
+            scene_rect.split_top_bottom_at_y(scene_rect.bottom() - side_height);
         ui.allocate_rect(scene_rect, Sense::hover());
         let painter = ui.painter_at(scene_rect);
         let target = study.setup.target_distance_m;
