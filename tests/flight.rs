@@ -98,12 +98,7 @@ fn energy_is_conserved_with_aerodynamics_off() {
         ..s.setup.clone()
     };
     let procedure = s.procedure(&s.parameter_values());
-    let sim = Simulator {
-        aircraft: &s.aircraft,
-        setup: &run,
-        procedure: &procedure,
-        stop: None,
-    };
+    let sim = Simulator::new(&s.aircraft, &run, &procedure, None);
     let ac = &s.aircraft;
     let energy = |y: &State| {
         let spring = 0.5 * ac.gear.stiffness_n_per_m * (-y[1]).max(0.0).powi(2);
@@ -157,12 +152,7 @@ fn rotor_spin_down_matches_the_energy_balance() {
         values: vec![1.0, 0.0, 0.0],
         prop_pitch: Schedule::new(vec![(0.0, 0.0)]).unwrap(),
     };
-    let sim = Simulator {
-        aircraft: &s.aircraft,
-        setup: &run,
-        procedure: &procedure,
-        stop: None,
-    };
+    let sim = Simulator::new(&s.aircraft, &run, &procedure, None);
     let t = sim
         .run(&mut gyrolab::model::aero::BetFlight::new(&s.aircraft.rotor))
         .expect("runs");

@@ -116,12 +116,7 @@ fn whole_dual_flight<const N: usize>(
         ..study.setup.clone()
     };
     let procedure = study.procedure_of((0..N).map(|i| Dual::<N>::input(x[i], i)).collect());
-    let simulator = gyrolab::sim::Simulator {
-        aircraft: &study.aircraft,
-        setup: &setup,
-        procedure: &procedure,
-        stop: None,
-    };
+    let simulator = gyrolab::sim::Simulator::new(&study.aircraft, &setup, &procedure, None);
     let flight = simulator
         .run(&mut gyrolab::model::aero::BetFlight::new(
             &study.aircraft.rotor,

@@ -541,10 +541,11 @@ fn saving_keeps_comments_and_reloads_the_draft() {
     doc.draft.params = vec![5.5, 18.0, 4.25];
     doc.draft.target_distance_m = 180.0;
     doc.draft.optimizer.max_iterations = 7;
-    // The Fly view's lesson: the stick on the head, the engine failing at 9.5 s.
+    // The Fly view's lesson: the stick on the head, the engine failing at 9.5 s or 4 m up.
     let lesson = TrainerSpec {
         assist: Assist::Lateral,
         engine_failure_s: Some(9.5),
+        engine_failure_height_m: Some(4.0),
     };
     doc.draft.trainer = lesson;
     doc.save_as(&path).unwrap();

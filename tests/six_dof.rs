@@ -145,12 +145,7 @@ fn gravity_alone_is_a_free_fall() {
         ..s.setup.clone()
     };
     let procedure = s.procedure(&s.parameter_values());
-    let sim = Simulator {
-        aircraft: &s.aircraft,
-        setup: &setup,
-        procedure: &procedure,
-        stop: None,
-    };
+    let sim = Simulator::new(&s.aircraft, &setup, &procedure, None);
     let aero = gyrolab::model::aero::BetFlight::new(&s.aircraft.rotor);
     let mut y0 = sim.initial_state(&aero);
     let z0 = 20.0;
@@ -193,12 +188,7 @@ fn at_rest_the_wheels_carry_the_static_split_of_the_weight() {
             ..s.setup.clone()
         };
         let procedure = s.procedure(&s.parameter_values());
-        let sim = Simulator {
-            aircraft: &s.aircraft,
-            setup: &setup,
-            procedure: &procedure,
-            stop: None,
-        };
+        let sim = Simulator::new(&s.aircraft, &setup, &procedure, None);
         let mut aero = gyrolab::model::aero::BetFlight::new(&s.aircraft.rotor);
         let mut y0 = sim.initial_state(&aero);
         y0[Z] = 0.03;

@@ -233,7 +233,8 @@ fn bad_pilot_files_are_refused_with_their_line_and_column() {
 }
 
 /// A `[trainer]` engine failure stops the propeller's thrust at its time and not before: the student's takeoff
-/// then falls short of the powered one.
+/// then falls short of the powered one; one at a height stops it from the step that reaches the height, in the
+/// flight and in its replay alike.
 #[test]
 fn the_engine_fails_when_the_scenario_says() {
     let mut study = classic();
@@ -250,4 +251,35 @@ fn the_engine_fails_when_the_scenario_says() {
     }
     let ran = |s: &gyrolab::study::trainer::Score| s.distance_m;
     assert!(ran(&failed.score()) < ran(&powered), "{:?}", failed.score());
+
+    // At a height: from the end of the first step whose wheels are 3 m up, and the same when flown again.
+    study.trainer.engine_failure_s = None;
+    study.trainer.engine_failure_height_m = Some(3.0);
+    let failed = fly_as_the_trainer(&study);
+    let samples = failed.samples();
+    let at = samples
+        .iter()
+        .position(|s| s.height() >= 3.0)
+        .expect("3 m up");
+    for (k, s) in samples.iter().enumerate() {
+        let thrust = s.propeller.thrust;
+        if k >= at {
+            assert!(thrust.abs() < 1e-6, "thrust {thrust} N at {} s", s.t);
+        } else {
+            assert!(thrust > 1000.0, "thrust {thrust} N at {} s", s.t);
+        }
+    }
+    let again = study
+        .from_cockpit(failed.history().clone())
+        .expect("6 DOF")
+        .evaluate(&[])
+        .expect("flies");
+    for (a, b) in samples.iter().zip(&again.trajectory.samples) {
+        assert!(
+            a.state
+                .iter()
+                .zip(&b.state)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+    }
 }

@@ -335,11 +335,16 @@ fn write_trainer(doc: &mut DocumentMut, t: &TrainerSpec) {
         doc["trainer"] = toml_edit::table();
     }
     doc["trainer"]["assist"] = value(t.assist.key());
-    match t.engine_failure_s {
-        Some(at) => doc["trainer"]["engine_failure_s"] = value(at),
-        None => {
-            if let Some(table) = doc["trainer"].as_table_mut() {
-                table.remove("engine_failure_s");
+    for (key, set) in [
+        ("engine_failure_s", t.engine_failure_s),
+        ("engine_failure_height_m", t.engine_failure_height_m),
+    ] {
+        match set {
+            Some(v) => doc["trainer"][key] = value(v),
+            None => {
+                if let Some(table) = doc["trainer"].as_table_mut() {
+                    table.remove(key);
+                }
             }
         }
     }

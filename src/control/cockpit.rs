@@ -18,6 +18,8 @@ pub struct TrainerSpec {
     /// The engine stops at this flight time [s] (none: it never does): no power from then on, whatever the
     /// throttle.
     pub engine_failure_s: Option<f64>,
+    /// Or the first time the wheels reach this height [m], at the end of that step of the flight.
+    pub engine_failure_height_m: Option<f64>,
 }
 
 /// The axes the pilot model flies with the student.
@@ -55,10 +57,13 @@ impl Assist {
 
 impl Bounded for TrainerSpec {
     fn bounds(&self) -> Vec<Bound> {
-        self.engine_failure_s
-            .map(|t| Bound::new("engine_failure_s", t, 0.0, 600.0, "s"))
-            .into_iter()
-            .collect()
+        let time = self
+            .engine_failure_s
+            .map(|t| Bound::new("engine_failure_s", t, 0.0, 600.0, "s"));
+        let height = self
+            .engine_failure_height_m
+            .map(|h| Bound::new("engine_failure_height_m", h, 0.0, 1000.0, "m"));
+        time.into_iter().chain(height).collect()
     }
 }
 

@@ -85,7 +85,12 @@ impl<T: Real> Simulator<'_, T> {
             Assist::Attitude => (m.head_tilt(s).0, Some(pitch)),
             _ => (pitch, None),
         };
-        let failed = m.trainer.engine_failure_s.is_some_and(|at| t >= at);
+        let failed = m
+            .trainer
+            .engine_failure_s
+            .into_iter()
+            .chain(self.engine_failed_at())
+            .any(|at| t >= at);
         Hands {
             head: (pitch, roll),
             pedal,

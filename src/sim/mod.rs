@@ -27,6 +27,7 @@ use crate::model::runway::Runway;
 use crate::model::wind::Wind;
 use crate::real::Real;
 use state::{OMEGA, VX, VZ, X, Z};
+use std::cell::Cell;
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -89,6 +90,39 @@ pub struct Simulator<'a, T = f64> {
     pub procedure: &'a Procedure<T>,
     /// When set, the flight ends with an error at the next step (a superseded preview, a stopped run).
     pub stop: Option<&'a AtomicBool>,
+    /// When the engine failed at the height a trainer's scenario sets, in the flight being flown: a latch the
+    /// integrator sets at the end of the step that reaches it, and keeps in the [`Flight`] between calls.
+    engine_failed_at: Cell<Option<f64>>,
+}
+
+impl<'a, T> Simulator<'a, T> {
+    pub fn new(
+        aircraft: &'a Aircraft,
+        setup: &'a FlightSetup,
+        procedure: &'a Procedure<T>,
+        stop: Option<&'a AtomicBool>,
+    ) -> Simulator<'a, T> {
+        Simulator {
+            aircraft,
+            setup,
+            procedure,
+            stop,
+            engine_failed_at: Cell::new(None),
+        }
+    }
+
+    /// When the engine failed by the trainer's height, so far.
+    pub(crate) fn engine_failed_at(&self) -> Option<f64> {
+        self.engine_failed_at.get()
+    }
+
+    /// The height at which the trainer's scenario fails the engine, for a flight from the cockpit.
+    fn engine_failure_height(&self) -> Option<f64> {
+        match (&self.procedure.form, &self.setup.dynamics) {
+            (Form::Cockpit(_), Dynamics::SixDof(m)) => m.trainer.engine_failure_height_m,
+            _ => None,
+        }
+    }
 }
 
 impl<T: Real> Simulator<'_, T> {
@@ -210,6 +244,7 @@ impl<T: Real> Simulator<'_, T> {
             liftoff: None,
             target: None,
             kinks_passed: 0,
+            engine_failed_at: None,
             ended: false,
         }
     }
@@ -234,6 +269,8 @@ impl<T: Real> Simulator<'_, T> {
             .peekable();
         let (mut y, mut f) = (flight.y, flight.f);
         let mut t = flight.step as f64 * dt;
+        self.engine_failed_at.set(flight.engine_failed_at);
+        let failure_height = self.engine_failure_height();
         for step in flight.step + 1..=steps {
             if flight.ended {
                 break;
@@ -282,6 +319,14 @@ impl<T: Real> Simulator<'_, T> {
                 return Err(Error::run(format!(
                     "the rotor stopped at t = {t1:.2} s (below {ROTOR_STOPPED_RPM} rpm)"
                 )));
+            }
+            // The trainer's engine failure at a height: from the end of the step that reaches it.
+            if let Some(h) = failure_height
+                && flight.engine_failed_at.is_none()
+                && y1[Z].re() >= h
+            {
+                flight.engine_failed_at = Some(t1);
+                self.engine_failed_at.set(Some(t1));
             }
             aero.after_step(&|| self.step_end(t1, &y1))
                 .map_err(Error::run)?;
@@ -353,6 +398,8 @@ pub struct Flight<T = f64> {
     target: Option<Crossing<T>>,
     /// How many of the procedure's kinks are behind.
     kinks_passed: usize,
+    /// When the engine failed at the trainer's height, if it has.
+    engine_failed_at: Option<f64>,
     ended: bool,
 }
 
@@ -392,6 +439,7 @@ impl<T: Real> Flight<T> {
             liftoff: self.liftoff.map(crossing),
             target: self.target.map(crossing),
             kinks_passed: self.kinks_passed,
+            engine_failed_at: self.engine_failed_at,
             ended: self.ended,
         }
     }

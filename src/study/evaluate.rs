@@ -350,12 +350,7 @@ impl Study {
         setup: &'a FlightSetup,
         stop: Option<&'a AtomicBool>,
     ) -> Simulator<'a, T> {
-        Simulator {
-            aircraft: &self.aircraft,
-            setup,
-            procedure,
-            stop,
-        }
+        Simulator::new(&self.aircraft, setup, procedure, stop)
     }
 
     /// Flies the procedure for `params` with `setup` and the rotor's loads from `aero`, handing each sample

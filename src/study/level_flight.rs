@@ -138,12 +138,7 @@ impl<'a> HandsOff<'a> {
             values: vec![1.0, 0.0, self.aircraft.flight_collective_deg],
             prop_pitch: Schedule::constant(prop_pitch.to_degrees()),
         };
-        let sim = Simulator {
-            aircraft: self.aircraft,
-            setup: &self.setup,
-            procedure: &procedure,
-            stop: None,
-        };
+        let sim = Simulator::new(self.aircraft, &self.setup, &procedure, None);
         sim.derivative(&BetFlight::new(&self.aircraft.rotor), 0.0, s)
             .0
     }

@@ -245,12 +245,7 @@ fn simulator<'a>(
     procedure: &'a Procedure,
     setup: &'a FlightSetup,
 ) -> Simulator<'a> {
-    Simulator {
-        aircraft: &study.aircraft,
-        setup,
-        procedure,
-        stop: None,
-    }
+    Simulator::new(&study.aircraft, setup, procedure, None)
 }
 
 /// What a takeoff is judged by: the score card's numbers.

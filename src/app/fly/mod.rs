@@ -313,14 +313,7 @@ impl Fly {
                      the disc's pitch to the horizon; wings level, centre line), lateral (wings level, centre \
                      line), none",
                 );
-            let mut fails = trainer.engine_failure_s.is_some();
-            ui.checkbox(&mut fails, "engine fails at");
-            let mut at = trainer.engine_failure_s.unwrap_or(12.0);
-            ui.add_enabled(
-                fails,
-                egui::DragValue::new(&mut at).range(0.0..=600.0).suffix(" s").speed(0.1),
-            );
-            trainer.engine_failure_s = fails.then_some(at);
+            engine_failure(ui, trainer);
             if let Some(f) = &self.flight {
                 ui.separator();
                 ui.monospace(format!("t = {:.2} s", f.time()));
@@ -456,6 +449,45 @@ impl Fly {
         }
         false
     }
+}
+
+/// The next flight's engine failure: none, at a flight time, or once the wheels reach a height.
+fn engine_failure(ui: &mut egui::Ui, trainer: &mut TrainerSpec) {
+    optional(
+        ui,
+        "engine fails at",
+        &mut trainer.engine_failure_s,
+        (12.0, 600.0),
+        " s",
+    );
+    optional(
+        ui,
+        "or at",
+        &mut trainer.engine_failure_height_m,
+        (5.0, 1000.0),
+        " m up",
+    );
+}
+
+/// A value that may be set: a checkbox, and the value (`default` when first set, 0 to `max`) beside it.
+fn optional(
+    ui: &mut egui::Ui,
+    label: &str,
+    value: &mut Option<f64>,
+    (default, max): (f64, f64),
+    unit: &str,
+) {
+    let mut set = value.is_some();
+    ui.checkbox(&mut set, label);
+    let mut v = value.unwrap_or(default);
+    ui.add_enabled(
+        set,
+        egui::DragValue::new(&mut v)
+            .range(0.0..=max)
+            .suffix(unit)
+            .speed(0.1),
+    );
+    *value = set.then_some(v);
 }
 
 /// The side view of the takeoff as the playback draws it: the runway, the path so far, the aircraft and the
