@@ -217,15 +217,6 @@ impl CockpitHistory {
             polyline(&self.times, &self.channels[c], t)
         }))
     }
-
-    /// The history up to and including `t`: what was recorded by then.
-    pub fn truncated(&self, t: f64) -> CockpitHistory {
-        let n = self.times.partition_point(|&q| q <= t).max(1);
-        CockpitHistory {
-            times: self.times[..n].to_vec(),
-            channels: std::array::from_fn(|c| self.channels[c][..n].to_vec()),
-        }
-    }
 }
 
 #[cfg(test)]
@@ -260,7 +251,6 @@ mod tests {
         assert_eq!(h.at(1.0).brake, 0.5);
         assert_eq!(h.at(9.0).stick_pitch, 1.0);
         assert_eq!(h.at(2.0), h.row(1));
-        assert_eq!(h.truncated(1.9).len(), 1);
     }
 
     #[test]

@@ -163,10 +163,6 @@ impl PilotFlight {
         self.flight.ended() || self.failure.is_some()
     }
 
-    pub fn failure(&self) -> Option<&str> {
-        self.failure.as_deref()
-    }
-
     pub fn samples(&self) -> &[Sample] {
         self.flight.samples()
     }

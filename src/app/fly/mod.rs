@@ -8,8 +8,8 @@ mod controls;
 mod gauges;
 mod score;
 
-pub use controls::{Keys, moved};
-pub use score::Next;
+use controls::{Keys, moved};
+use score::Next;
 
 use crate::app::document::Document;
 use crate::app::playback::scene::{self, Camera};
