@@ -3,7 +3,7 @@
 //! procedure closest to what was flown, so that an optimization can start from a pilot's own takeoff.
 
 use super::{Model, Study};
-use crate::control::{Cockpit, CockpitHistory, Form, Procedure};
+use crate::control::{Cockpit, CockpitHistory, Form, Procedure, cockpit};
 use crate::error::{Error, Result};
 use crate::model::aero::BetFlight;
 use crate::optim::{self, Gradient, Problem, Sense};
@@ -52,12 +52,16 @@ impl Study {
             2.0 * (controls.phi_r.to_degrees() - lo) / (hi - lo) - 1.0
         });
         let on = |until: f64| if until > 0.0 { 1.0 } else { 0.0 };
+        let collective = cockpit::RANGES[4];
         Cockpit {
             stick_pitch: stick.clamp(-1.0, 1.0),
             stick_roll: 0.0,
             pedal: 0.0,
             throttle: 1.0,
-            collective_deg: controls.theta0.to_degrees().clamp(-10.0, 30.0),
+            collective_deg: controls
+                .theta0
+                .to_degrees()
+                .clamp(collective.0, collective.1),
             prerotator: on(self.setup.prerotator_off_s),
             brake: on(self.setup.brakes_off_s),
         }
