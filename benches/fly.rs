@@ -6,6 +6,9 @@
 //!
 //! `cargo bench --bench fly` prints the frame times' distribution and the clock's drift.
 
+mod common;
+
+use common::{frame, report};
 use egui::Key;
 use egui_kittest::Harness;
 use gyrolab::app::{Memory, Tab, Workbench};
@@ -23,12 +26,7 @@ fn main() {
     let wall = Instant::now();
     let step = |h: &mut Harness<Workbench>| {
         h.input_mut().time = Some(wall.elapsed().as_secs_f64());
-        let start = Instant::now();
-        h.step();
-        let shapes = h.output().shapes.clone();
-        let ppp = h.output().pixels_per_point;
-        std::hint::black_box(h.ctx.tessellate(shapes, ppp));
-        start.elapsed()
+        frame(h)
     };
     // An optimum for the ghost, then the takeoff: the stick pulled back for 1.07 s (to the disc at 16°).
     let ctx = h.ctx.clone();
@@ -58,16 +56,9 @@ fn main() {
     let fly = &h.state().fly;
     let flight = fly.flight().expect("a flight");
     let score = fly.score.as_ref().map(|s| s.0.clone());
-    frames.sort();
-    let ms = |d: Duration| d.as_secs_f64() * 1e3;
-    let at = |q: f64| ms(frames[((frames.len() - 1) as f64 * q).round() as usize]);
-    println!(
-        "Fly view frame, classic.toml with the optimum as the ghost: {} frames, median {:.2} ms, p95 {:.2} ms, \
-         max {:.2} ms",
-        frames.len(),
-        at(0.5),
-        at(0.95),
-        at(1.0)
+    report(
+        "Fly view frame, classic.toml with the optimum as the ghost",
+        frames,
     );
     println!(
         "the flight's clock {:.3} s, its physics {:.3} s (step {} s), the wall clock {flown:.3} s from the takeoff \

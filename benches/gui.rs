@@ -6,35 +6,15 @@
 //!
 //! `cargo bench --bench gui` prints the distributions.
 
+mod common;
+
+use common::{frame, report};
 use egui_kittest::Harness;
 use gyrolab::app::playback::Layout;
 use gyrolab::app::{Memory, Tab, Workbench};
 use gyrolab::study::Model;
 use std::path::Path;
 use std::time::{Duration, Instant};
-
-/// A frame: the UI pass, then tessellation of what it drew.
-fn frame(h: &mut Harness<Workbench>) -> Duration {
-    let start = Instant::now();
-    h.step();
-    let shapes = h.output().shapes.clone();
-    let ppp = h.output().pixels_per_point;
-    std::hint::black_box(h.ctx.tessellate(shapes, ppp));
-    start.elapsed()
-}
-
-fn report(what: &str, mut samples: Vec<Duration>) {
-    samples.sort();
-    let ms = |d: Duration| d.as_secs_f64() * 1e3;
-    let at = |q: f64| ms(samples[((samples.len() - 1) as f64 * q).round() as usize]);
-    println!(
-        "{what}: {} samples, median {:.2} ms, p95 {:.2} ms, max {:.2} ms",
-        samples.len(),
-        at(0.5),
-        at(0.95),
-        at(1.0)
-    );
-}
 
 /// Frames while `preset` is optimized a second time, the window showing `tab` with the first optimization's
 /// results (the Results view redraws its six plots and the live objective every frame).

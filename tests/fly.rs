@@ -19,6 +19,16 @@ fn presets() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("presets")
 }
 
+/// The window on the classic takeoff at `size` points, its frames 1/60 s apart.
+fn window(size: [f32; 2]) -> Harness<'static, Workbench> {
+    let mut app = Workbench::new(Memory::default(), &presets());
+    app.open(&presets().join("classic.toml"));
+    Harness::builder()
+        .with_size(size)
+        .with_step_dt(1.0 / 60.0)
+        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app)
+}
+
 /// A control moved by two keys toward where the student wants it: the key that moves it that way held while
 /// it is more than `band` off, both let go inside it.
 fn steer(
@@ -44,12 +54,7 @@ fn steer(
 
 #[test]
 fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
-    let mut app = Workbench::new(Memory::default(), &presets());
-    app.open(&presets().join("classic.toml"));
-    let mut h = Harness::builder()
-        .with_size([1440.0, 900.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    let mut h = window([1440.0, 900.0]);
     h.step();
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
     h.step();
@@ -154,12 +159,7 @@ fn the_keyboard_flies_a_takeoff_past_x_in_the_fly_view() {
 /// the flight waits, and it goes on from where it was when the Fly view is back.
 #[test]
 fn a_small_window_flies_and_another_view_holds_the_flight() {
-    let mut app = Workbench::new(Memory::default(), &presets());
-    app.open(&presets().join("classic.toml"));
-    let mut h = Harness::builder()
-        .with_size([640.0, 420.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    let mut h = window([640.0, 420.0]);
     h.ctx.set_zoom_factor(1.5);
     h.step();
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
@@ -206,12 +206,7 @@ fn a_small_window_flies_and_another_view_holds_the_flight() {
 /// Dragging the on-screen stick moves the stick: to the top right of its box is forward and right.
 #[test]
 fn dragging_the_on_screen_stick_moves_it() {
-    let mut app = Workbench::new(Memory::default(), &presets());
-    app.open(&presets().join("classic.toml"));
-    let mut h = Harness::builder()
-        .with_size([1440.0, 900.0])
-        .with_step_dt(1.0 / 60.0)
-        .build_ui_state(|ui, app: &mut Workbench| app.ui(ui), app);
+    let mut h = window([1440.0, 900.0]);
     h.step();
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num6);
     h.key_press(Key::Enter);

@@ -5,15 +5,19 @@
 mod common;
 
 use common::student::student;
-use common::{assert_bad_input, gyrolab, read_json, scratch, stderr};
+use common::{assert_bad_input, read_json, scratch, simulate, stderr};
 use gyrolab::control::{Assist, Cockpit, CockpitHistory};
 use gyrolab::sim::Trajectory;
 use gyrolab::study::Study;
 use gyrolab::study::trainer::PilotFlight;
-use std::path::Path;
+use std::path::PathBuf;
+
+fn classic_path() -> PathBuf {
+    PathBuf::from("presets/classic.toml")
+}
 
 fn classic() -> Study {
-    gyrolab::load_study(Path::new("presets/classic.toml")).expect("preset loads")
+    gyrolab::load_study(&classic_path()).expect("preset loads")
 }
 
 /// The student's flight flown as the trainer flies it: on at 60 frames a second, each frame's controls (from
@@ -113,15 +117,7 @@ fn a_students_flight_flies_again_bit_for_bit_from_its_controls() {
     let pilot = dir.join("pilot.csv");
     std::fs::write(&pilot, gyrolab::output::pilot_csv(&history)).unwrap();
     let out = dir.join("out");
-    let o = gyrolab(&[
-        "--headless",
-        "simulate",
-        "presets/classic.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--pilot",
-        pilot.to_str().unwrap(),
-    ]);
+    let o = simulate(&classic_path(), &out, &["--pilot", pilot.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let summary = read_json(&out.join("summary.json"));
     assert_eq!(
@@ -176,6 +172,7 @@ fn a_procedure_fitted_to_a_flight_flown_from_one_recovers_it() {
 #[test]
 fn bad_pilot_files_are_refused_with_their_line_and_column() {
     let dir = scratch("trainer-bad");
+    let out = dir.join("out");
     let header = "t_s,stick_pitch,stick_roll,pedal,throttle,collective_deg,prerotator,brake";
     let row = "0,0,0,0,1,3,0,0";
     let huge = format!("{header}\n{}", "0,0,0,0,1,3,0,0\n".repeat(3_000_000));
@@ -205,30 +202,16 @@ fn bad_pilot_files_are_refused_with_their_line_and_column() {
     ] {
         let path = dir.join(format!("{name}.csv"));
         std::fs::write(&path, text).unwrap();
-        let o = gyrolab(&[
-            "--headless",
-            "simulate",
-            "presets/classic.toml",
-            "--out",
-            dir.join("out").to_str().unwrap(),
-            "--pilot",
-            path.to_str().unwrap(),
-        ]);
+        let o = simulate(&classic_path(), &out, &["--pilot", path.to_str().unwrap()]);
         assert_bad_input(&o, &says);
     }
     let pilot = dir.join("ok.csv");
     std::fs::write(&pilot, format!("{header}\n{row}\n")).unwrap();
-    let o = gyrolab(&[
-        "--headless",
-        "simulate",
-        "presets/classic.toml",
-        "--out",
-        dir.join("out").to_str().unwrap(),
-        "--pilot",
-        pilot.to_str().unwrap(),
-        "--dynamics",
-        "3dof",
-    ]);
+    let o = simulate(
+        &classic_path(),
+        &out,
+        &["--pilot", pilot.to_str().unwrap(), "--dynamics", "3dof"],
+    );
     assert_bad_input(&o, &["6-DOF", "--dynamics 6dof"]);
 }
 

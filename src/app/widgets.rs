@@ -2,6 +2,21 @@
 
 use std::path::{Path, PathBuf};
 
+/// A labelled choice of speed among `speeds`, times real time (the playback's, the Fly view's slow motion).
+pub fn speed_choice(ui: &mut egui::Ui, speed: &mut f64, speeds: &[f64]) -> egui::Response {
+    let label = ui.label("speed");
+    egui::ComboBox::from_id_salt(label.id)
+        .selected_text(format!("×{speed}"))
+        .width(60.0)
+        .show_ui(ui, |ui| {
+            for &s in speeds {
+                ui.selectable_value(speed, s, format!("×{s}"));
+            }
+        })
+        .response
+        .labelled_by(label.id)
+}
+
 /// A menu entry: whether it was clicked (the menu then closes).
 pub fn menu_item(ui: &mut egui::Ui, enabled: bool, label: &str) -> bool {
     let clicked = ui.add_enabled(enabled, egui::Button::new(label)).clicked();

@@ -15,6 +15,7 @@ use crate::app::document::Document;
 use crate::app::playback::scene::{self, Camera};
 use crate::app::playback::{Pose, Shown};
 use crate::app::results::Flight;
+use crate::app::widgets::speed_choice;
 use crate::control::{Assist, Cockpit, TrainerSpec};
 use crate::sim::Trajectory;
 use crate::study::Study;
@@ -267,18 +268,7 @@ impl Fly {
                     self.paused = !self.paused;
                 }
             });
-            let speed = ui.label("speed");
-            egui::ComboBox::from_id_salt(speed.id)
-                .selected_text(format!("×{}", self.speed))
-                .width(60.0)
-                .show_ui(ui, |ui| {
-                    for s in SPEEDS {
-                        ui.selectable_value(&mut self.speed, s, format!("×{s}"));
-                    }
-                })
-                .response
-                .labelled_by(speed.id)
-                .on_hover_text("M");
+            speed_choice(ui, &mut self.speed, &SPEEDS).on_hover_text("M");
             ui.separator();
             let ghost = ui.label("ghost");
             let name = |i: Option<usize>| i.map_or("none".to_string(), |i| flights[i].name.clone());

@@ -11,6 +11,7 @@ pub use pose::Pose;
 
 use crate::app::flow_pictures::planes_at;
 use crate::app::results::Flight;
+use crate::app::widgets::speed_choice;
 use crate::flow::{Plane, PlaneField};
 use crate::sim::Trajectory;
 use crate::study::{Model, Study};
@@ -226,17 +227,7 @@ impl Playback {
                 if scrub.changed() && (scrub.dragged() || scrub.clicked() || scrub.has_focus()) {
                     self.seek(t);
                 }
-                let speed = ui.label("speed");
-                egui::ComboBox::from_id_salt(speed.id)
-                    .selected_text(format!("×{}", self.speed))
-                    .width(60.0)
-                    .show_ui(ui, |ui| {
-                        for s in SPEEDS {
-                            ui.selectable_value(&mut self.speed, s, format!("×{s}"));
-                        }
-                    })
-                    .response
-                    .labelled_by(speed.id);
+                speed_choice(ui, &mut self.speed, &SPEEDS);
                 ui.checkbox(&mut self.looping, "loop");
             });
             if live {
