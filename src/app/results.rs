@@ -212,7 +212,7 @@ impl Results {
                 let files = optimization_files(&stages);
                 let names: Vec<&str> = files.iter().map(String::as_str).collect();
                 let set = ResultSet::open(dir, "export", &names)?;
-                write_optimization(set.staging(), study, optimization, None)?;
+                write_optimization(set.staging(), study, optimization, None, None)?;
                 set.publish()
             }
         }

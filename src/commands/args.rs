@@ -1,6 +1,6 @@
 //! The command line's value syntaxes: `NAME=VALUE`, `NAME=LO:HI:N`, `LO:HI:STEP`.
 
-use crate::study::Axis;
+use crate::study::{Axis, Limit};
 
 /// Parses `NAME=VALUE` (the `--set` option).
 pub fn parse_assignment(s: &str) -> Result<(String, f64), String> {
@@ -15,6 +15,14 @@ pub fn parse_assignment(s: &str) -> Result<(String, f64), String> {
         return Err(format!("`{value}` is not a finite number"));
     }
     Ok((name.trim().to_string(), v))
+}
+
+/// Parses a limit's key (the `--pareto` option).
+pub fn parse_limit(s: &str) -> Result<Limit, String> {
+    Limit::from_key(s.trim()).ok_or_else(|| {
+        let keys: Vec<&str> = Limit::ALL.iter().map(|l| l.key()).collect();
+        format!("`{s}` is not a limit: one of {}", keys.join(", "))
+    })
 }
 
 /// Most values of one swept parameter (and points of a whole sweep).

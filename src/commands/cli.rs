@@ -1,7 +1,7 @@
 //! The command line's grammar (clap): the options of the DESIGN.md contract.
 
-use super::args::{parse_assignment, parse_axis, parse_condition, parse_range};
-use crate::study::{Ask, Axis, ExecutorKind, Fidelity, FidelityPlan, Model};
+use super::args::{parse_assignment, parse_axis, parse_condition, parse_limit, parse_range};
+use crate::study::{Ask, Axis, ExecutorKind, Fidelity, FidelityPlan, Limit, Model};
 use crate::viz::Target;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -156,7 +156,8 @@ pub enum Command {
     /// trajectories.
     #[command(
         after_help = "Examples:\n  gyrolab --headless optimize presets/classic.toml --out out --fidelity multi\n  \
-                      gyrolab --headless optimize presets/classic.toml --out out --procedure free --knots 32"
+                      gyrolab --headless optimize presets/classic.toml --out out --procedure free --knots 32\n  \
+                      gyrolab --headless optimize presets/classic.toml --out out --pareto rotor_floor --points 12"
     )]
     Optimize {
         #[command(flatten)]
@@ -178,6 +179,15 @@ pub enum Command {
         /// The knots of each free-form curve, evenly spaced over the flight to X [default: 32].
         #[arg(long, value_name = "N")]
         knots: Option<usize>,
+        /// Then the Pareto front of H(X) against this limit's margin, from the optimum to the safest procedure
+        /// found (DIR/pareto.csv, result.json pareto): rotor_floor, touchdown, overspeed, teeter, ground_run
+        /// (the metres saved), height_after_target, and in 6 DOF load_factor, bank, tail_strike, pitch_rate.
+        /// With the BET model, on this machine's cores.
+        #[arg(long, value_name = "MARGIN", value_parser = parse_limit)]
+        pareto: Option<Limit>,
+        /// The points of the --pareto front, its two ends included.
+        #[arg(long, value_name = "N", requires = "pareto", default_value_t = 10)]
+        points: usize,
     },
     /// H at the target distance over a grid of one or two parameters: DIR/sweep.csv.
     #[command(

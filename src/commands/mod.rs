@@ -102,9 +102,14 @@ pub fn run(cli: Cli) -> Result<()> {
             executor,
             procedure,
             knots,
+            pareto,
+            points,
         } => {
-            let free = free_knots(procedure, knots)?;
-            optimize::run(&run, fidelity, resume, &executor, free, &signals)
+            let after = optimize::AfterOptimum {
+                free_knots: free_knots(procedure, knots)?,
+                pareto: pareto.map(|limit| (limit, points)),
+            };
+            optimize::run(&run, fidelity, resume, &executor, after, &signals)
         }
         Command::Sweep {
             preset,

@@ -8,42 +8,61 @@ use super::{executor_for, report_unsafe, warn};
 use crate::error::{Error, Result};
 use crate::optim::Event;
 use crate::output::{
-    FREE_FORM_FILES, FileJournal, JOURNAL, optimization_files, write_optimization,
+    FREE_FORM_FILES, FileJournal, JOURNAL, PARETO_FILE, optimization_files, write_optimization,
 };
-use crate::study::Measure;
-use crate::study::{FidelityPlan, FlightId, RunEvent, Sink};
+use crate::study::{FidelityPlan, FlightId, Limit, Measure, ParetoPoint, RunEvent, Sink};
 use crate::viz::Recording;
 
-/// Optimizes the preset's procedure with `plan`; with `free_knots`, then the free form on that many knots from
-/// its optimum.
+/// What an optimization goes on to from its optimum.
+pub struct AfterOptimum {
+    /// The free form on this many knots.
+    pub free_knots: Option<usize>,
+    /// The Pareto front against this limit on this many points (from the free form's optimum where there is
+    /// one).
+    pub pareto: Option<(Limit, usize)>,
+}
+
+/// Optimizes the preset's procedure with `plan`, then goes on as `after` says.
 pub fn run(
     args: &RunArgs,
     plan: FidelityPlan,
     resume: bool,
     executor: &ExecutorArgs,
-    free_knots: Option<usize>,
+    after: AfterOptimum,
     signals: &Signals,
 ) -> Result<()> {
+    let AfterOptimum { free_knots, pareto } = after;
     let (mut study, mut writer) = args.study(plan.last())?;
     study.check_start()?;
-    if free_knots.is_some() {
+    let option = match (free_knots, pareto) {
+        (Some(_), _) => Some("--procedure free"),
+        (None, Some(_)) => Some("--pareto"),
+        (None, None) => None,
+    };
+    if let Some(option) = option {
         if plan != FidelityPlan::Bet {
-            return Err(Error::input(
-                "--procedure free is optimized with the BET model: leave out --fidelity (or give bet)",
-            ));
+            return Err(Error::input(format!(
+                "{option} is optimized with the BET model: leave out --fidelity (or give bet)"
+            )));
         }
         if study.robust.is_some() {
             return Err(Error::in_file(
                 &study.path,
                 None,
-                "--procedure free optimizes in the study's own conditions, not over a [robust] set",
+                format!("{option} optimizes in the study's own conditions, not over a [robust] set"),
             ));
         }
+    }
+    if let Some((limit, count)) = pareto {
+        study.check_trade(limit, count)?;
     }
     let executor = executor_for(&mut study, executor)?;
     let mut files = optimization_files(plan.stages());
     if free_knots.is_some() {
         files.extend(FREE_FORM_FILES.iter().map(|f| f.to_string()));
+    }
+    if pareto.is_some() {
+        files.push(PARETO_FILE.to_string());
     }
     let names: Vec<&str> = files.iter().map(String::as_str).collect();
     let (set, mut recording) =
@@ -123,12 +142,43 @@ pub fn run(
         }
         None => None,
     };
+    let front = match pareto {
+        Some((limit, count)) => {
+            let (on, optimum) = match &free {
+                Some((s, f)) => (s, &f.optimized.params),
+                None => (&study, &r.optimized.params),
+            };
+            bar.set_prefix(format!("Pareto front against {}: ", limit.key()));
+            bar.set_length(count as u64);
+            bar.set_position(0);
+            let mut done = |_: usize, p: &ParetoPoint| {
+                bar.inc(1);
+                bar.set_message(format!(
+                    "margin {:.3} {}, H(X) {:.3} m",
+                    p.margin,
+                    limit.unit(),
+                    p.evaluation.objective_m
+                ));
+            };
+            let front = on.pareto(
+                limit,
+                count,
+                optimum,
+                &mut |_: &RunEvent| {},
+                signals.cancel(),
+                &mut done,
+            );
+            Some((on.clone(), signals.check(front)?))
+        }
+        None => None,
+    };
     bar.finish_and_clear();
     write_optimization(
         set.staging(),
         &study,
         &r,
         free.as_ref().map(|(s, f)| (s, f)),
+        front.as_ref().map(|(s, p)| (s, p)),
     )?;
     signals.check(set.publish())?;
     for stage in r.stages() {
@@ -204,6 +254,24 @@ pub fn run(
             f.outcome.stop.describe()
         );
         report_unsafe(&f.optimized);
+    }
+    if let Some((_, p)) = &front {
+        eprintln!(
+            "Pareto front against {} ({}), {} points:",
+            p.limit.key(),
+            p.limit.describe(),
+            p.points.len()
+        );
+        for q in &p.points {
+            eprintln!(
+                "  margin {:9.3} {:<5} H at target {:7.3} m{}{}",
+                q.margin,
+                p.limit.unit(),
+                q.evaluation.objective_m,
+                if q.evaluation.safe() { "" } else { " (unsafe)" },
+                if q.dominated { " (dominated)" } else { "" }
+            );
+        }
     }
     Ok(())
 }

@@ -4,7 +4,8 @@
 use crate::control::Form;
 use crate::optim::{FEASIBLE_SLACK, StateMargin};
 use crate::sim::{Sample, Trajectory};
-use crate::study::{Evaluation, Fidelity, Margin, Model, Optimization, Study};
+use super::results::PARETO_FILE;
+use crate::study::{Evaluation, Fidelity, Margin, Model, Optimization, Pareto, Study};
 use crate::vbm::GridReport;
 use serde_json::{Map, Value, json};
 
@@ -176,6 +177,38 @@ pub fn free_form_json(study: &Study, f: &Optimization, paper_m: f64) -> Value {
     );
     fields.insert("wall_time_s".into(), json!(f.wall_time_s));
     Value::Object(fields)
+}
+
+/// result.json's `pareto`: the limit traded, each point's required and kept margin, H(X), safety and
+/// parameters, from the optimum to the safest procedure (as pareto.csv).
+pub fn pareto_json(study: &Study, p: &Pareto) -> Value {
+    let points: Vec<Value> = p
+        .points
+        .iter()
+        .map(|q| {
+            json!({
+                "required_margin": q.required_margin,
+                "margin": q.margin,
+                "worst": q.worst,
+                "objective_m": q.evaluation.objective_m,
+                "ground_run_m": q.evaluation.trajectory.liftoff.map(|c| c.x),
+                "safe": q.evaluation.safe(),
+                "dominated": q.dominated,
+                "iterations": q.iterations,
+                "evaluations": q.evaluations,
+                "stop_description": q.stop,
+                "params": params_json(study, &q.evaluation.params),
+            })
+        })
+        .collect();
+    json!({
+        "limit": p.limit,
+        "what": p.limit.describe(),
+        "unit": p.limit.unit(),
+        "ground_run_reference_m": p.ground_run_reference_m,
+        "file": PARETO_FILE,
+        "points": points,
+    })
 }
 
 /// One stage of an optimization: its fidelity, the study's start and its optimum flown at that fidelity, and

@@ -1,11 +1,12 @@
 //! The result sets of the commands and of the window's export: every file of a run, the JSON last.
 
-use super::json::{free_form_json, result_json, summary_json};
+use super::json::{free_form_json, pareto_json, result_json, summary_json};
+use super::tables::pareto_csv;
 use super::trajectory::trajectory_csv;
 use crate::control::Form;
 use crate::error::Result;
 use crate::files::{write_atomic, write_json};
-use crate::study::{Evaluation, Fidelity, FlightId, Optimization, Role, Study};
+use crate::study::{Evaluation, Fidelity, FlightId, Optimization, Pareto, Role, Study};
 use std::path::Path;
 
 /// The files a simulation publishes.
@@ -45,14 +46,19 @@ pub fn write_simulation(
 /// The files a free-form optimization adds.
 pub const FREE_FORM_FILES: &[&str] = &["free_form.csv", "trajectory_free_form.csv"];
 
+/// The file a Pareto front adds.
+pub const PARETO_FILE: &str = "pareto.csv";
+
 /// Writes an optimization's trajectories and result.json; with `free`, the free-form study and its optimization
 /// from this one's optimum, also free_form.csv (the optimum's curves, which `simulate --procedure` flies), its
-/// trajectory and result.json's `free_form`.
+/// trajectory and result.json's `free_form`; with `front`, the study it was drawn in and the Pareto front,
+/// pareto.csv and result.json's `pareto`.
 pub fn write_optimization(
     out: &Path,
     study: &Study,
     result: &Optimization,
     free: Option<(&Study, &Optimization)>,
+    front: Option<(&Study, &Pareto)>,
 ) -> Result<()> {
     let stages = result.stages();
     for (k, stage) in stages.iter().enumerate() {
@@ -83,6 +89,15 @@ pub fn write_optimization(
                 "free_form".into(),
                 free_form_json(free_study, f, result.optimized.objective_m),
             );
+        }
+    }
+    if let Some((front_study, p)) = front {
+        write_atomic(
+            &out.join(PARETO_FILE),
+            pareto_csv(front_study, p).as_bytes(),
+        )?;
+        if let Some(fields) = json.as_object_mut() {
+            fields.insert("pareto".into(), pareto_json(front_study, p));
         }
     }
     write_json(&out.join("result.json"), &json)

@@ -6,7 +6,7 @@ use crate::control::cockpit::CHANNELS;
 use crate::study::level_flight::LevelFlight;
 use crate::study::modes::Mode;
 use crate::study::trim::TrimPoint;
-use crate::study::{Study, SweepPoint};
+use crate::study::{Pareto, Study, SweepPoint};
 use std::fmt::Write as _;
 
 /// sweep.csv: the swept parameters (named in `swept`), `objective_m`, `feasible`, `error` (why a flight failed;
@@ -30,6 +30,48 @@ pub fn sweep_csv(study: &Study, swept: &[&str], points: &[SweepPoint]) -> String
             Ok(h) => writeln!(csv, "{h},{},", p.feasible),
             Err(e) => writeln!(csv, "NaN,{},\"{}\"", p.feasible, e.replace('"', "'")),
         };
+    }
+    csv
+}
+
+/// pareto.csv: a front's points from the study's optimum to the safest procedure, each with the margin it was
+/// held to (empty at the ends), the margin it kept and the traded quantity's worst value (in the limit's unit,
+/// named in the columns: `margin_rpm`...), H(X), the ground run, whether every limit held, whether another point
+/// beats it, how its optimization ended, and its parameters (a free form's knot values).
+pub fn pareto_csv(study: &Study, p: &Pareto) -> String {
+    let unit = match p.limit.unit() {
+        "deg/s" => "dps",
+        u => u,
+    };
+    let mut csv = format!(
+        "point,required_margin_{unit},margin_{unit},worst_{unit},objective_m,ground_run_m,safe,dominated,\
+         iterations,evaluations,stop"
+    );
+    for q in &study.parameters {
+        let _ = write!(csv, ",{}", q.name);
+    }
+    csv.push('\n');
+    for (k, q) in p.points.iter().enumerate() {
+        let e = &q.evaluation;
+        let optional = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let _ = write!(
+            csv,
+            "{k},{},{},{},{},{},{},{},{},{},\"{}\"",
+            optional(q.required_margin),
+            q.margin,
+            q.worst,
+            e.objective_m,
+            optional(e.trajectory.liftoff.map(|c| c.x)),
+            e.safe(),
+            q.dominated,
+            q.iterations,
+            q.evaluations,
+            q.stop
+        );
+        for v in &e.params {
+            let _ = write!(csv, ",{v}");
+        }
+        csv.push('\n');
     }
     csv
 }

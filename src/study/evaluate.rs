@@ -214,11 +214,7 @@ impl Study {
                 let beyond = horizon.samples.partition_point(|s| s.t <= carried);
                 watched.extend(&horizon.samples[beyond..], Dual::unknown);
                 let margins: Vec<Dual<N>> = limits
-                    .margins_of(
-                        &watched,
-                        flight.liftoff().map(|c| c.t),
-                        flight.target().map(|c| c.t),
-                    )
+                    .margins_of(&watched, flight.liftoff(), flight.target().map(|c| c.t))
                     .iter()
                     .map(|m| m.margin)
                     .collect();

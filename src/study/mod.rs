@@ -17,6 +17,7 @@ pub mod level_flight;
 pub mod modes;
 mod optimization;
 mod optimize;
+mod pareto;
 pub mod robust;
 pub mod safety;
 mod sweep;
@@ -34,8 +35,9 @@ pub use fidelity::{Fidelity, FidelityPlan};
 pub use flight::{FlightId, Role};
 pub use journal::Journal;
 pub use optimization::Optimization;
+pub use pareto::{MAX_PARETO_POINTS, Pareto, ParetoPoint};
 pub use robust::{Case, Measure, Robust, RobustReport};
-pub use safety::{Margin, Safety, SafetyLimits};
+pub use safety::{Limit, Margin, Safety, SafetyLimits};
 pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};
 
 use crate::bounds::check_option;

@@ -7,6 +7,7 @@ use super::fidelity::{Fidelity, FidelityPlan};
 use super::flight::{FlightId, Role};
 use super::journal::Journal;
 use super::optimization::Optimization;
+use super::pareto::Trade;
 use super::robust::RobustProblem;
 use super::{Cancel, Study};
 use crate::error::{Error, Result};
@@ -60,6 +61,7 @@ impl Study {
                 fidelity,
                 surrogate: plan.surrogate(index),
                 earlier,
+                trade: None,
             };
             let mut stage = match self.optimize_from(&start, how, sink, cancel, journal, executor) {
                 Ok(stage) => stage,
@@ -74,7 +76,7 @@ impl Study {
     }
 
     /// One stage: optimizes from `start` as `how` says; `journal` with this stage's index.
-    fn optimize_from(
+    pub(super) fn optimize_from(
         &self,
         start: &[f64],
         how: StageOf,
@@ -87,7 +89,9 @@ impl Study {
             fidelity,
             surrogate,
             earlier,
+            trade,
         } = how;
+        let in_force = self.safety_limits().in_force();
         let started = Instant::now();
         // A stop ends the flights under way at their next step (in the flow solver they take minutes, on a
         // cluster they may wait in its queue), and the optimizer drops the batch they were in.
@@ -166,7 +170,12 @@ impl Study {
             recalled
                 .into_iter()
                 .map(|r| {
-                    r.unwrap_or_else(|| flown.next().unwrap_or_else(|| Err("not flown".into())))
+                    let value =
+                        r.unwrap_or_else(|| flown.next().unwrap_or_else(|| Err("not flown".into())));
+                    match trade {
+                        Some(t) => value.map(|v| t.apply(&in_force, v)),
+                        None => value,
+                    }
                 })
                 .collect()
         };
@@ -298,10 +307,13 @@ impl Study {
 }
 
 /// How a stage optimizes: its flights' fidelity, the cheaper fidelity that stands in for them corrected (if
-/// any), and whether a stage comes after it (its flights are then named for its fidelity).
+/// any), whether a stage comes after it (its flights are then named for its fidelity), and what a Pareto
+/// front's point asks of a margin (its flights' values traded before the optimizer sees them; the flights of
+/// the result keep their own).
 #[derive(Debug, Clone, Copy)]
-struct StageOf {
-    fidelity: Fidelity,
-    surrogate: Option<Fidelity>,
-    earlier: bool,
+pub(super) struct StageOf {
+    pub fidelity: Fidelity,
+    pub surrogate: Option<Fidelity>,
+    pub earlier: bool,
+    pub trade: Option<Trade>,
 }

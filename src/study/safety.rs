@@ -1,6 +1,6 @@
 //! The takeoff's safety limits as margins of a flown flight (≥ 0 holds): the rotor speed never below the
 //! aircraft's floor after liftoff, no touchdown after liftoff, no rotor overspeed, the teeter angle inside its
-//! stop, optionally a height kept after the target, and in 6 DOF the load factor's floor after liftoff, the
+//! stop, optionally a height kept after the target and a ground run inside the runway available, and in 6 DOF the load factor's floor after liftoff, the
 //! bank and pitch rate inside their limits and no tail strike. They are read over the whole flight and a horizon
 //! after the target crossing: a procedure that is high at X but lets the rotor decay or sinks back later is
 //! caught there. Each margin is a minimum or maximum over the flight's steps of a quantity continuous in the
@@ -10,7 +10,7 @@ use crate::bounds::{Bound, Bounded};
 use crate::model::envelope::Envelope;
 use crate::optim::StateConstraint;
 use crate::real::Real;
-use crate::sim::{Sample, Trajectory};
+use crate::sim::{Crossing, Sample, Trajectory};
 use serde::{Deserialize, Serialize};
 
 /// Seconds after liftoff before the touchdown check starts: the rotation into the climb, when the wheels are
@@ -25,6 +25,9 @@ pub struct Safety {
     pub horizon_s: f64,
     /// A height the wheels must keep from the target crossing to the horizon's end [m] (none: not checked).
     pub min_height_m: Option<f64>,
+    /// The runway available: the wheels must leave it within this distance of the start [m] (none: not
+    /// checked).
+    pub max_ground_run_m: Option<f64>,
     /// Whether the optimizer must respect the limits (otherwise they are only reported).
     pub enforce: bool,
 }
@@ -34,6 +37,7 @@ impl Default for Safety {
         Safety {
             horizon_s: 10.0,
             min_height_m: None,
+            max_ground_run_m: None,
             enforce: true,
         }
     }
@@ -44,6 +48,9 @@ impl Bounded for Safety {
         let mut b = vec![Bound::new("horizon_s", self.horizon_s, 0.0, 600.0, "s")];
         if let Some(h) = self.min_height_m {
             b.push(Bound::new("min_height_m", h, 0.0, 1000.0, "m"));
+        }
+        if let Some(g) = self.max_ground_run_m {
+            b.push(Bound::new("max_ground_run_m", g, 1.0, 10_000.0, "m"));
         }
         b
     }
@@ -64,6 +71,8 @@ pub enum Limit {
     Teeter,
     /// The lowest wheel height after the target over the height to keep [m].
     HeightAfterTarget,
+    /// The runway available over the ground run (the distance to liftoff) [m].
+    GroundRun,
     /// The lowest load factor after liftoff over the floor (6 DOF).
     LoadFactor,
     /// The bank limit over the largest bank [deg] (6 DOF).
@@ -75,6 +84,24 @@ pub enum Limit {
 }
 
 impl Limit {
+    pub const ALL: [Limit; 10] = [
+        Limit::RotorFloor,
+        Limit::Touchdown,
+        Limit::Overspeed,
+        Limit::Teeter,
+        Limit::HeightAfterTarget,
+        Limit::GroundRun,
+        Limit::LoadFactor,
+        Limit::Bank,
+        Limit::TailStrike,
+        Limit::PitchRate,
+    ];
+
+    /// The limit whose key is `key`.
+    pub fn from_key(key: &str) -> Option<Limit> {
+        Limit::ALL.into_iter().find(|l| l.key() == key)
+    }
+
     pub fn key(self) -> &'static str {
         match self {
             Limit::RotorFloor => "rotor_floor",
@@ -82,6 +109,7 @@ impl Limit {
             Limit::Overspeed => "overspeed",
             Limit::Teeter => "teeter",
             Limit::HeightAfterTarget => "height_after_target",
+            Limit::GroundRun => "ground_run",
             Limit::LoadFactor => "load_factor",
             Limit::Bank => "bank",
             Limit::TailStrike => "tail_strike",
@@ -92,7 +120,7 @@ impl Limit {
     pub fn unit(self) -> &'static str {
         match self {
             Limit::RotorFloor | Limit::Overspeed => "rpm",
-            Limit::Touchdown | Limit::HeightAfterTarget | Limit::TailStrike => "m",
+            Limit::Touchdown | Limit::HeightAfterTarget | Limit::GroundRun | Limit::TailStrike => "m",
             Limit::Teeter | Limit::Bank => "deg",
             Limit::LoadFactor => "g",
             Limit::PitchRate => "deg/s",
@@ -109,6 +137,7 @@ impl Limit {
             Limit::HeightAfterTarget => {
                 "lowest wheel height after the target, above the height to keep"
             }
+            Limit::GroundRun => "ground run, inside the runway available",
             Limit::LoadFactor => "lowest load factor after liftoff, above the floor",
             Limit::Bank => "largest bank, inside the limit",
             Limit::TailStrike => "lowest height of the tail contact, above the runway",
@@ -121,6 +150,7 @@ impl Limit {
         match self {
             Limit::RotorFloor | Limit::Overspeed => 10.0,
             Limit::Touchdown | Limit::HeightAfterTarget | Limit::TailStrike => 0.1,
+            Limit::GroundRun => 1.0,
             Limit::Teeter | Limit::Bank | Limit::PitchRate => 1.0,
             Limit::LoadFactor => 0.05,
         }
@@ -176,6 +206,9 @@ impl SafetyLimits {
         if self.safety.min_height_m.is_some() {
             limits.push(Limit::HeightAfterTarget);
         }
+        if self.safety.max_ground_run_m.is_some() {
+            limits.push(Limit::GroundRun);
+        }
         if self.six_dof {
             limits.extend([
                 Limit::LoadFactor,
@@ -206,21 +239,18 @@ impl SafetyLimits {
     pub fn margins<T: Real>(&self, flight: &Trajectory<T>) -> Vec<Margin<T>> {
         let mut watched = Watched::default();
         watched.extend(&flight.samples, |v| v);
-        self.margins_of(
-            &watched,
-            flight.liftoff.map(|c| c.t),
-            flight.target.map(|c| c.t),
-        )
+        self.margins_of(&watched, flight.liftoff, flight.target.map(|c| c.t))
     }
 
-    /// Every limit's margin over the `watched` quantities of a flight that lifted off at `liftoff` and crossed
-    /// the target at `target` (times).
+    /// Every limit's margin over the `watched` quantities of a flight that lifted off at `lifted_off` and crossed
+    /// the target at time `target_at`.
     pub fn margins_of<T: Real>(
         &self,
         watched: &Watched<T>,
-        liftoff_at: Option<T>,
+        lifted_off: Option<Crossing<T>>,
         target_at: Option<T>,
     ) -> Vec<Margin<T>> {
+        let liftoff_at = lifted_off.map(|c| c.t);
         let end = target_at.map_or(T::from(f64::INFINITY), |t| t + self.safety.horizon_s);
         let liftoff = liftoff_at.unwrap_or(T::from(f64::INFINITY));
         let start = T::from(f64::NEG_INFINITY);
@@ -262,6 +292,13 @@ impl SafetyLimits {
                         let w = height.lowest_between(from, end);
                         (h, w, w - h)
                     }
+                    // Still on the runway: the run so far, which joins the run of a flight that just lifts off
+                    // there.
+                    Limit::GroundRun => {
+                        let g = self.safety.max_ground_run_m.unwrap_or(f64::INFINITY);
+                        let w = lifted_off.map_or_else(|| watched.last_distance(), |c| c.x);
+                        (g, w, -w + g)
+                    }
                     Limit::LoadFactor if liftoff_at.is_none() => {
                         (e.min_load_factor, T::from(f64::NAN), T::from(0.0))
                     }
@@ -302,6 +339,7 @@ fn teeter_deg<T: Real>(s: &Sample<T>) -> T {
 #[derive(Debug, Clone, Default)]
 pub struct Watched<T> {
     times: Vec<f64>,
+    distance: Vec<T>,
     rpm: Vec<T>,
     height: Vec<T>,
     teeter: Vec<T>,
@@ -318,6 +356,7 @@ impl<T: Real> Watched<T> {
     pub fn extend<S: Real>(&mut self, samples: &[Sample<S>], number: impl Fn(S) -> T) {
         for s in samples {
             self.times.push(s.t);
+            self.distance.push(number(s.distance()));
             self.rpm.push(number(s.rotor_rpm()));
             self.height.push(number(s.height()));
             self.teeter.push(number(teeter_deg(s)));
@@ -329,6 +368,11 @@ impl<T: Real> Watched<T> {
                 .push(number(b.rates[1].hypot(S::from(0.0)).to_degrees()));
             self.tail.push(number(b.tail_height));
         }
+    }
+
+    /// The distance run by the last sample (none: zero) [m].
+    fn last_distance(&self) -> T {
+        self.distance.last().copied().unwrap_or(T::from(0.0))
     }
 
     /// The time of the last sample (none: minus infinity).

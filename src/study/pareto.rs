@@ -1,0 +1,263 @@
+//! The trade of H(X) against one safety margin: the Pareto front, by the ε-constraint method. Its ends are the
+//! study's optimum (the margin it happens to keep) and the safest procedure the optimizer finds that still
+//! climbs through X at a tenth of the optimum's height (the largest margin with H(X) held there: a procedure
+//! that never takes off keeps every rotor-speed margin and teaches nothing, and one that just leaves the ground
+//! at X sits on the kink of H(X) at liftoff, where the optimizer's linear models fail); between them each point maximizes H(X) with the margin held at a level
+//! evenly spaced between the ends. The points are solved from the safe end down, each from the point before
+//! it, which already holds the looser level: every optimization starts feasible.
+
+use super::events::Sink;
+use super::fidelity::Fidelity;
+use super::optimization::Optimization;
+use super::optimize::StageOf;
+use super::safety::{HOLD_TOLERANCE, Limit};
+use super::{Cancel, Evaluation, Study};
+use crate::error::{Error, Result};
+use crate::optim::Value;
+
+/// Most points a front is drawn with.
+pub const MAX_PARETO_POINTS: usize = 200;
+
+/// What an optimization asks of one limit's margin besides holding it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Trade {
+    /// Hold the margin of the limit at least at this level (in the limit's unit).
+    AtLeast(Limit, f64),
+    /// Maximize the margin of the limit in place of H(X), holding H(X) at least at this height [m] in the
+    /// margin's place (the margin cannot fall from a start that holds it: it is what is maximized).
+    Maximize(Limit, f64),
+}
+
+/// The safest end of a front climbs through X at least at this share of the optimum's height.
+pub const SAFEST_HEIGHT_SHARE: f64 = 0.1;
+
+/// The height at X that counts as one unit against the objective, as the touchdown's margin weighs it [m].
+const HEIGHT_SCALE: f64 = 0.1;
+
+impl Trade {
+    /// The value the optimizer sees in place of a flight's whose margins are those of `in_force`, in order.
+    pub fn apply(self, in_force: &[Limit], mut value: Value) -> Value {
+        let (Trade::AtLeast(limit, _) | Trade::Maximize(limit, _)) = self;
+        let Some(i) = in_force.iter().position(|&l| l == limit) else {
+            return value;
+        };
+        match self {
+            Trade::AtLeast(_, level) => value.margins[i] -= level,
+            // H(X) in the margin's units, so that the optimizer weighs a millimetre under the ground as it would
+            // the limit's own smallest violation.
+            Trade::Maximize(limit, floor) => {
+                let in_units = limit.scale() / HEIGHT_SCALE;
+                let height = value.objective;
+                value.objective = value.margins[i];
+                value.margins[i] = (height - floor) * in_units;
+                if let Some(g) = value.gradient.as_mut() {
+                    g.swap(0, 1 + i);
+                    g[1 + i].iter_mut().for_each(|d| *d *= in_units);
+                }
+            }
+        }
+        value
+    }
+}
+
+/// One point of a front: the procedure, flown in the study's own limits, and how its optimization ended.
+#[derive(Debug, Clone)]
+pub struct ParetoPoint {
+    /// The margin the point was held to (none: the study's optimum, or the safest end, which maximized it).
+    pub required_margin: Option<f64>,
+    pub evaluation: Evaluation,
+    /// The traded limit's margin in that flight.
+    pub margin: f64,
+    /// The traded quantity's worst value in that flight (the lowest rotor speed, the ground run...).
+    pub worst: f64,
+    pub iterations: usize,
+    pub evaluations: usize,
+    pub stop: &'static str,
+    /// Another point keeps as much margin or more and flies higher at X (the optimizer's local optimum was not
+    /// the front's).
+    pub dominated: bool,
+}
+
+/// A front: its points from the study's optimum to the safest procedure, the margin rising.
+#[derive(Debug, Clone)]
+pub struct Pareto {
+    pub limit: Limit,
+    /// The runway available the ground run was traded against, where the study had none (the optimum's own
+    /// ground run, so that the front's margins are the metres saved).
+    pub ground_run_reference_m: Option<f64>,
+    pub points: Vec<ParetoPoint>,
+}
+
+impl Study {
+    /// The limits a front can trade H(X) against in this study: those in force, and the ground run.
+    pub fn tradable_limits(&self) -> Vec<Limit> {
+        let mut limits = self.safety_limits().in_force();
+        if !limits.contains(&Limit::GroundRun) {
+            limits.push(Limit::GroundRun);
+        }
+        limits
+    }
+
+    /// A front of `count` points against `limit` can be drawn in this study: the limits enforced, the limit
+    /// one of [`Study::tradable_limits`].
+    pub fn check_trade(&self, limit: Limit, count: usize) -> Result<()> {
+        if !(2..=MAX_PARETO_POINTS).contains(&count) {
+            return Err(Error::input(format!(
+                "--points {count}: a front takes 2 to {MAX_PARETO_POINTS} points"
+            )));
+        }
+        if !self.safety.enforce {
+            return Err(Error::in_file(
+                &self.path,
+                None,
+                "`safety.enforce` is false: a front holds a margin, so the limits must be enforced",
+            ));
+        }
+        let tradable = self.tradable_limits();
+        if !tradable.contains(&limit) {
+            let keys: Vec<&str> = tradable.iter().map(|l| l.key()).collect();
+            return Err(Error::input(format!(
+                "--pareto {}: not a limit of this study (in {} DOF: {})",
+                limit.key(),
+                if self.safety_limits().six_dof { 6 } else { 3 },
+                keys.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+    /// The Pareto front of H(X) against `limit`'s margin on `count` points, from the study's `optimum` (the
+    /// parameters its own optimization reached), with the BET model on this machine's cores; `done` hears of
+    /// each point as it is solved.
+    pub fn pareto(
+        &self,
+        limit: Limit,
+        count: usize,
+        optimum: &[f64],
+        sink: &mut dyn Sink,
+        cancel: Cancel,
+        done: &mut dyn FnMut(usize, &ParetoPoint),
+    ) -> Result<Pareto> {
+        self.check_trade(limit, count)?;
+        let mut study = self.clone();
+        let mut reference = None;
+        if limit == Limit::GroundRun && study.safety.max_ground_run_m.is_none() {
+            let run = self
+                .evaluate(optimum)?
+                .trajectory
+                .liftoff
+                .map(|c| c.x)
+                .ok_or_else(|| Error::run("the optimum does not lift off: no ground run to trade"))?;
+            study.safety.max_ground_run_m = Some(run);
+            reference = Some(run);
+        }
+        let point = |required: Option<f64>, e: &Evaluation, o: Option<&Optimization>| {
+            let m = e
+                .margins
+                .iter()
+                .find(|m| m.limit == limit)
+                .ok_or_else(|| Error::run(format!("no {} margin in the flight", limit.key())))?;
+            Ok::<_, Error>(ParetoPoint {
+                required_margin: required,
+                evaluation: e.clone(),
+                margin: m.margin,
+                worst: m.worst,
+                iterations: o.map_or(0, |o| o.outcome.iterations.len().saturating_sub(1)),
+                evaluations: o.map_or(0, |o| o.outcome.evaluations),
+                stop: o.map_or("the study's optimum", |o| o.outcome.stop.describe()),
+                dominated: false,
+            })
+        };
+        let solve = |trade: Trade, from: &[f64], sink: &mut dyn Sink| {
+            let how = StageOf {
+                fidelity: Fidelity::Bet,
+                surrogate: None,
+                earlier: false,
+                trade: Some(trade),
+            };
+            study.optimize_from(from, how, sink, cancel, None, &super::Local)
+        };
+        let first = point(None, &study.evaluate(optimum)?, None)?;
+        done(0, &first);
+        let floor = SAFEST_HEIGHT_SHARE * first.evaluation.objective_m;
+        let safest = solve(Trade::Maximize(limit, floor), optimum, sink)?;
+        let last = point(None, &safest.optimized, Some(&safest))?;
+        let (low, high) = (first.margin, last.margin);
+        if high - low <= HOLD_TOLERANCE * limit.scale() {
+            return Err(Error::run(format!(
+                "no trade: the optimum keeps a {} margin of {low:.4} {} and the safest procedure found {high:.4}",
+                limit.key(),
+                limit.unit()
+            )));
+        }
+        let mut between = Vec::with_capacity(count);
+        let mut from = safest.optimized.params.clone();
+        for k in (1..count - 1).rev() {
+            let level = low + (high - low) * k as f64 / (count - 1) as f64;
+            let o = solve(Trade::AtLeast(limit, level), &from, sink)?;
+            from = o.optimized.params.clone();
+            between.push(point(Some(level), &o.optimized, Some(&o))?);
+            done(count - 1 - k, between.last().expect("pushed"));
+        }
+        done(count - 1, &last);
+        let mut points = vec![first];
+        points.extend(between.into_iter().rev());
+        points.push(last);
+        mark_dominated(&mut points, limit);
+        Ok(Pareto {
+            limit,
+            ground_run_reference_m: reference,
+            points,
+        })
+    }
+}
+
+/// Marks each safe point that another safe point beats: as much margin or more (to the limit's tolerance) and
+/// more than a millimetre higher at X.
+fn mark_dominated(points: &mut [ParetoPoint], limit: Limit) {
+    let tolerance = HOLD_TOLERANCE * limit.scale();
+    let safe: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.evaluation.safe())
+        .map(|p| (p.margin, p.evaluation.objective_m))
+        .collect();
+    for p in points.iter_mut() {
+        let (m, h) = (p.margin, p.evaluation.objective_m);
+        p.dominated = safe
+            .iter()
+            .any(|&(m2, h2)| m2 >= m - tolerance && h2 > h + 1e-3);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value() -> Value {
+        Value {
+            objective: 5.0,
+            margins: vec![20.0, 0.3],
+            gradient: Some(vec![vec![1.0, 2.0], vec![3.0, 4.0], vec![5.0, 6.0]]),
+        }
+    }
+
+    #[test]
+    fn a_required_level_shifts_its_margin_only_and_a_maximized_margin_becomes_the_objective() {
+        let in_force = [Limit::RotorFloor, Limit::Touchdown];
+        let held = Trade::AtLeast(Limit::Touchdown, 0.5).apply(&in_force, value());
+        assert_eq!(held.objective, 5.0);
+        assert_eq!(held.margins, vec![20.0, 0.3 - 0.5]);
+        assert_eq!(held.gradient, value().gradient);
+        // The rotor floor's scale is 10 rpm, the height's 0.1 m: a metre is 100 rpm.
+        let safest = Trade::Maximize(Limit::RotorFloor, 1.0).apply(&in_force, value());
+        assert_eq!(safest.objective, 20.0);
+        assert_eq!(safest.margins, vec![400.0, 0.3]);
+        let g = safest.gradient.unwrap();
+        assert_eq!(g, vec![vec![3.0, 4.0], vec![100.0, 200.0], vec![5.0, 6.0]]);
+        // A limit not in force leaves the value alone.
+        assert_eq!(
+            Trade::Maximize(Limit::Bank, 0.0).apply(&in_force, value()),
+            value()
+        );
+    }
+}
