@@ -807,6 +807,7 @@ fn no_two_lines_of_a_plot_share_colour_and_style() {
         study: study.clone(),
         optimization: Box::new(optimized),
         history: Vec::new(),
+        front: None,
     };
     let simulation = Latest::Simulation {
         study: study.clone(),
@@ -1002,4 +1003,57 @@ fn reopening_a_study_offers_to_resume_its_cut_short_optimization() {
         !kept.join("journal.gyrolab").exists(),
         "a run that ended in the window leaves no journal"
     );
+}
+
+/// Draw the front in the Results view: an optimization with the BET model, then its Pareto front against the
+/// limit picked (the rotor-speed floor, 4 points), drawn as the headless front is (the same numbers bit for
+/// bit); a click on a point takes its procedure into the editor.
+#[test]
+fn the_results_view_draws_the_pareto_front_and_a_click_takes_a_point() {
+    let mut h = workbench();
+    h.get_by_label("Results").click();
+    h.run_ok();
+    h.state_mut().front.points = 4;
+    h.get_by_label("Draw the front").click();
+    h.step();
+    assert!(h.state().is_running());
+    wait_for(&mut h, "the front", |w| !w.is_running());
+    assert_eq!(h.state().memory.tab, Tab::Results);
+    let (study, front) = h
+        .state()
+        .results
+        .front()
+        .map(|(s, f)| (s.clone(), f.clone()))
+        .unwrap_or_else(|| panic!("no front: {:?}", h.state().error));
+    assert_eq!(front.points.len(), 4);
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let cancel = gyrolab::study::Cancel::stop_only(&never);
+    let optimum = study
+        .optimize(
+            gyrolab::study::FidelityPlan::Bet,
+            &mut |_: &gyrolab::study::RunEvent| {},
+            cancel,
+        )
+        .unwrap();
+    let headless = study
+        .pareto(
+            gyrolab::study::Limit::RotorFloor,
+            4,
+            &optimum.optimized.params,
+            &mut |_: &gyrolab::study::RunEvent| {},
+            cancel,
+            &mut |_, _| {},
+        )
+        .unwrap();
+    for (a, b) in front.points.iter().zip(&headless.points) {
+        assert_eq!(
+            a.evaluation.objective_m.to_bits(),
+            b.evaluation.objective_m.to_bits()
+        );
+    }
+    h.get_by_label_contains("Click a point to take its procedure");
+    let drawn = h.state().front.drawn.clone();
+    assert_eq!(drawn.len(), 4);
+    click_at(&mut h, drawn[2]);
+    assert_eq!(params(&h), front.points[2].evaluation.params);
 }

@@ -122,7 +122,11 @@ fn the_front_is_the_best_an_exhaustive_grid_finds() {
     study.set_dynamics(Model::ThreeDof).expect("3 DOF");
     let never = AtomicBool::new(false);
     let optimum = study
-        .optimize(FidelityPlan::Bet, &mut |_: &RunEvent| {}, Cancel::stop_only(&never))
+        .optimize(
+            FidelityPlan::Bet,
+            &mut |_: &RunEvent| {},
+            Cancel::stop_only(&never),
+        )
         .expect("optimum");
     let front = study
         .pareto(
@@ -188,7 +192,10 @@ fn bad_fronts_are_refused() {
             vec!["--pareto", "load_factor", "--dynamics", "3dof"],
             "not a limit of this study",
         ),
-        (vec!["--pareto", "rotor_floor", "--points", "1"], "--points 1"),
+        (
+            vec!["--pareto", "rotor_floor", "--points", "1"],
+            "--points 1",
+        ),
         (vec!["--points", "5"], "--pareto"),
         (
             vec!["--pareto", "rotor_floor", "--fidelity", "multi"],

@@ -8,8 +8,8 @@ use crate::optim::{Event, IterationRecord};
 use crate::output::{FileJournal, JOURNAL};
 use crate::sim::{Sample, Trajectory};
 use crate::study::{
-    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Journal, Optimization, RunEvent, Study,
-    TaskState,
+    Cancel, Evaluation, Fidelity, FidelityPlan, FlightId, Journal, Limit, Optimization, Pareto,
+    RunEvent, Study, TaskState,
 };
 use crate::viz::{Recording, Target};
 use std::panic::AssertUnwindSafe;
@@ -24,12 +24,15 @@ use std::time::{Duration, Instant};
 pub enum Kind {
     Simulate,
     Optimize,
+    /// Optimize with the BET model, then draw the Pareto front of H(X) against the limit on so many points.
+    Front(Limit, usize),
 }
 
 /// What a finished run produced.
 pub enum Finished {
     Simulation(Evaluation),
-    Optimization(Box<Optimization>),
+    /// With the Pareto front drawn from its optimum, when one was asked for.
+    Optimization(Box<Optimization>, Option<Box<Pareto>>),
 }
 
 enum Update {
@@ -48,6 +51,8 @@ enum Update {
     /// How the flights of the batch under way stand.
     Tasks(Vec<TaskState>),
     Iteration(IterationRecord),
+    /// A point of the Pareto front is solved.
+    FrontPoint,
     Notice(String),
     Done(Result<Finished, String>),
 }
@@ -73,6 +78,8 @@ pub struct Progress {
     pub tasks: Vec<TaskState>,
     /// When the batch under way began (none between batches).
     batch_since: Option<Instant>,
+    /// The points of the Pareto front solved so far, once its optimum is found.
+    pub front_points: Option<usize>,
 }
 
 /// A batch is drawn once it has been under way this long: a local BET batch (milliseconds) never is, so the run
@@ -234,6 +241,9 @@ impl Job {
                         .map_or(0, |s| s.iterations_before);
                     self.progress.iterations.push(it)
                 }
+                Ok(Update::FrontPoint) => {
+                    *self.progress.front_points.get_or_insert(0) += 1;
+                }
                 Ok(Update::Notice(n)) => self.notices.push(n),
                 Ok(Update::Done(result)) => return Some(result),
                 Err(mpsc::TryRecvError::Empty) => return None,
@@ -247,14 +257,18 @@ impl Job {
     /// The fraction done and the time left, estimated from the rate so far. A flight's progress is its distance
     /// to the target; an optimization's is the larger share of its iteration and simulation budgets in the
     /// stage under way (whose flights cost what the next ones will), so its estimate is an upper bound for that
-    /// stage (it usually converges well before).
+    /// stage (it usually converges well before); a front's is its points solved.
     pub fn estimate(&self) -> (f32, Option<Duration>) {
         let (fraction, elapsed) = match (self.kind, &self.progress.stage) {
-            (Kind::Simulate, _) | (Kind::Optimize, None) => (
+            (Kind::Front(_, count), _) if self.progress.front_points.is_some() => (
+                self.progress.front_points.unwrap_or(0) as f64 / count as f64,
+                self.elapsed(),
+            ),
+            (Kind::Simulate, _) | (Kind::Optimize | Kind::Front(..), None) => (
                 self.progress.distance_m / self.study.setup.target_distance_m,
                 self.elapsed(),
             ),
-            (Kind::Optimize, Some(stage)) => {
+            (Kind::Optimize | Kind::Front(..), Some(stage)) => {
                 let (max_iterations, max_evaluations) =
                     self.study.stage_budget(self.plan, stage.index);
                 let iterations = self.progress.iterations.len() - stage.iterations_before;
@@ -296,7 +310,7 @@ fn run(
     let warn = |m: String| send(Update::Notice(m));
     let focus = match kind {
         Kind::Simulate => FlightId::SIMULATION,
-        Kind::Optimize => FlightId::OPTIMIZED,
+        Kind::Optimize | Kind::Front(..) => FlightId::OPTIMIZED,
     };
     let mut recording = Recording::open(record, study, focus, &warn)?;
     let result = {
@@ -365,7 +379,28 @@ fn run(
                     }
                     run
                 })
-                .map(|o| Finished::Optimization(Box::new(o))),
+                .map(|o| Finished::Optimization(Box::new(o), None)),
+            // The front's optimizations each start where the one before ended: its points are told as they are
+            // solved, their flights to nobody.
+            Kind::Front(limit, count) => study
+                .check_start()
+                .and_then(|()| study.check_trade(limit, count))
+                .and_then(|()| {
+                    let cancel = Cancel::stop_only(cancel);
+                    let optimum = study.optimize(FidelityPlan::Bet, &mut sink, cancel)?;
+                    let front = study.pareto(
+                        limit,
+                        count,
+                        &optimum.optimized.params,
+                        &mut |_: &RunEvent| {},
+                        cancel,
+                        &mut |_, _| send(Update::FrontPoint),
+                    )?;
+                    Ok(Finished::Optimization(
+                        Box::new(optimum),
+                        Some(Box::new(front)),
+                    ))
+                }),
         }
     };
     Recording::close(recording, result, &warn)

@@ -12,6 +12,7 @@ pub mod document;
 pub mod editor;
 mod flow_pictures;
 pub mod fly;
+pub mod front;
 pub mod jobs;
 pub mod landscape;
 mod menu;

@@ -10,9 +10,10 @@ use crate::error::Result;
 use crate::flow::PlaneField;
 use crate::optim::IterationRecord;
 use crate::output::{
-    ResultSet, SIMULATION_FILES, optimization_files, write_optimization, write_simulation,
+    PARETO_FILE, ResultSet, SIMULATION_FILES, optimization_files, write_optimization,
+    write_simulation,
 };
-use crate::study::{Evaluation, Fidelity, Optimization, Study};
+use crate::study::{Evaluation, Fidelity, Optimization, Pareto, Study};
 use egui_plot::{Line, Points};
 use std::path::Path;
 use std::sync::Arc;
@@ -43,6 +44,8 @@ pub enum Latest {
         optimization: Box<Optimization>,
         /// The iterations of all its stages, numbered on from one stage to the next.
         history: Vec<IterationRecord>,
+        /// The Pareto front drawn from its optimum, when one was asked for.
+        front: Option<Box<Pareto>>,
     },
 }
 
@@ -103,7 +106,12 @@ impl Results {
         });
     }
 
-    pub fn add_optimization(&mut self, study: Arc<Study>, optimization: Box<Optimization>) {
+    pub fn add_optimization(
+        &mut self,
+        study: Arc<Study>,
+        optimization: Box<Optimization>,
+        front: Option<Box<Pareto>>,
+    ) {
         self.runs += 1;
         let n = self.runs;
         let mut history = Vec::new();
@@ -136,7 +144,20 @@ impl Results {
             study,
             optimization,
             history,
+            front,
         });
+    }
+
+    /// The latest run's Pareto front and the study it was drawn in, when it drew one.
+    pub fn front(&self) -> Option<(&Study, &Pareto)> {
+        match &self.latest {
+            Some(Latest::Optimization {
+                study,
+                front: Some(front),
+                ..
+            }) => Some((study, front)),
+            _ => None,
+        }
     }
 
     /// The latest run's optimization and its iterations, when it was one of a study with the parameters of
@@ -147,14 +168,8 @@ impl Results {
                 study: optimized,
                 optimization,
                 history,
-            }) if optimized
-                .parameters
-                .iter()
-                .map(|p| &p.name)
-                .eq(study.parameters.iter().map(|p| &p.name)) =>
-            {
-                Some((optimization, history))
-            }
+                ..
+            }) if same_parameters(optimized, study) => Some((optimization, history)),
             _ => None,
         }
     }
@@ -189,7 +204,8 @@ impl Results {
     }
 
     /// Writes the latest run's files into `dir`, as the headless command would: summary.json and
-    /// trajectory.csv for a simulation; result.json and the two trajectories for an optimization.
+    /// trajectory.csv for a simulation; result.json and the two trajectories for an optimization (and
+    /// pareto.csv for its front).
     pub fn export(&self, dir: &Path) -> Result<()> {
         match &self.latest {
             None => Err(crate::Error::input("there is no result to export yet")),
@@ -206,13 +222,18 @@ impl Results {
             Some(Latest::Optimization {
                 study,
                 optimization,
+                front,
                 ..
             }) => {
                 let stages: Vec<_> = optimization.stages().iter().map(|s| s.fidelity).collect();
-                let files = optimization_files(&stages);
+                let mut files = optimization_files(&stages);
+                if front.is_some() {
+                    files.push(PARETO_FILE.to_string());
+                }
                 let names: Vec<&str> = files.iter().map(String::as_str).collect();
                 let set = ResultSet::open(dir, "export", &names)?;
-                write_optimization(set.staging(), study, optimization, None, None)?;
+                let front = front.as_deref().map(|f| (study.as_ref(), f));
+                write_optimization(set.staging(), study, optimization, None, front)?;
                 set.publish()
             }
         }
@@ -268,6 +289,14 @@ impl Results {
     pub fn flow_ui(&mut self, ui: &mut egui::Ui, planes: &[PlaneField], t: f64) {
         self.pictures.ui(ui, planes, t, 300.0);
     }
+}
+
+/// Whether the procedures of one study are drafts of the other: the same parameters by name.
+pub fn same_parameters(a: &Study, b: &Study) -> bool {
+    a.parameters
+        .iter()
+        .map(|p| &p.name)
+        .eq(b.parameters.iter().map(|p| &p.name))
 }
 
 fn summary_line(ui: &mut egui::Ui, latest: &Latest) {

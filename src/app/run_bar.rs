@@ -94,7 +94,12 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
     let p = &job.progress;
     let text = match job.kind {
         Kind::Simulate => format!("flying: x = {:.0} m", p.distance_m),
-        Kind::Optimize => {
+        Kind::Front(limit, count) if p.front_points.is_some() => format!(
+            "Pareto front against {}: {} of {count} points",
+            limit.key().replace('_', " "),
+            p.front_points.unwrap_or(0)
+        ),
+        Kind::Optimize | Kind::Front(..) => {
             let best = p
                 .iterations
                 .last()
@@ -115,7 +120,7 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
     };
     let eta = left.map_or(String::new(), |d| match job.kind {
         Kind::Simulate => format!(" · {:.1} s left", d.as_secs_f64()),
-        Kind::Optimize => format!(" · at most {:.0} s left", d.as_secs_f64()),
+        Kind::Optimize | Kind::Front(..) => format!(" · at most {:.0} s left", d.as_secs_f64()),
     });
     ui.add(
         egui::ProgressBar::new(fraction)

@@ -6,6 +6,7 @@ use super::dialogs::Dialogs;
 use super::document::{self, Document};
 use super::editor::Editor;
 use super::fly::{Fly, FlyAction};
+use super::front::{FrontChoice, FrontPanel};
 use super::jobs::{Finished, Job, Kind, RunJournal, interrupted_flights};
 use super::landscape::Landscape;
 use super::menu::MenuBar;
@@ -20,6 +21,7 @@ use super::widgets::shown;
 use super::{Memory, Rerun, Tab};
 use crate::checksum::fnv1a64_hex;
 use crate::output::JOURNAL;
+use crate::study::FidelityPlan;
 use crate::viz::Target;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -40,6 +42,8 @@ pub struct Workbench {
     pub playback: Playback,
     pub landscape: Landscape,
     pub fly: Fly,
+    /// The Pareto front the Results view's Draw the front computes next.
+    pub front: FrontChoice,
     /// Where the bundled presets are.
     presets_dir: PathBuf,
     study_panel: StudyPanel,
@@ -73,6 +77,7 @@ impl Workbench {
             results: Results::default(),
             playback: Playback::default(),
             landscape: Landscape::default(),
+            front: FrontChoice::default(),
             fly: Fly::default(),
             presets_dir: presets_dir.to_path_buf(),
             study_panel: StudyPanel::new(presets_dir),
@@ -171,7 +176,7 @@ impl Workbench {
     fn launch(&mut self, kind: Kind, resume: bool, ctx: &egui::Context) {
         let journal = match kind {
             Kind::Optimize => self.journal_dir().map(|dir| RunJournal { dir, resume }),
-            Kind::Simulate => None,
+            Kind::Simulate | Kind::Front(..) => None,
         };
         let record = self.record_target();
         let Some(doc) = &mut self.doc else { return };
@@ -184,10 +189,18 @@ impl Workbench {
         }
         doc.checkpoint();
         self.error = None;
-        let plan = self.memory.fidelity;
+        // A front is drawn with the BET model, whatever the window's fidelity.
+        let plan = match kind {
+            Kind::Front(..) => FidelityPlan::Bet,
+            _ => self.memory.fidelity,
+        };
         self.status = match kind {
             Kind::Simulate => format!("simulating ({})…", plan.last().name()),
             Kind::Optimize => format!("optimizing ({})…", plan.name()),
+            Kind::Front(limit, _) => format!(
+                "drawing the Pareto front against {} (BET)…",
+                limit.key().replace('_', " ")
+            ),
         };
         let study = Arc::new(doc.study());
         self.job = Some(Job::start(kind, study, plan, record, journal, ctx));
@@ -381,16 +394,29 @@ impl Workbench {
                 self.playback.show_run(self.results.flights.len(), false);
                 self.memory.tab = Tab::Playback;
             }
-            Ok(Finished::Optimization(o)) => {
-                self.status = format!(
-                    "optimized ({}) in {:.2} s: {}",
-                    job.plan.name(),
-                    job.elapsed().as_secs_f64(),
-                    o.outcome.stop.describe()
-                );
-                self.results.add_optimization(job.study, o);
+            Ok(Finished::Optimization(o, front)) => {
+                self.status = match &front {
+                    Some(f) => format!(
+                        "drew the Pareto front against {} on {} points in {:.2} s",
+                        f.limit.key().replace('_', " "),
+                        f.points.len(),
+                        job.elapsed().as_secs_f64()
+                    ),
+                    None => format!(
+                        "optimized ({}) in {:.2} s: {}",
+                        job.plan.name(),
+                        job.elapsed().as_secs_f64(),
+                        o.outcome.stop.describe()
+                    ),
+                };
+                // A front is read where it was asked for; an optimization is watched flying.
+                self.memory.tab = if front.is_some() {
+                    Tab::Results
+                } else {
+                    Tab::Playback
+                };
+                self.results.add_optimization(job.study, o, front);
                 self.playback.show_run(self.results.flights.len(), true);
-                self.memory.tab = Tab::Playback;
             }
             Err(e) => {
                 self.status = "the run failed".into();
@@ -494,6 +520,14 @@ impl Workbench {
                     self.results.flow_ui(ui, planes, *t);
                     ui.separator();
                 }
+                let panel = FrontPanel {
+                    choice: &mut self.front,
+                    open: self.doc.as_ref().map(Document::loaded),
+                    front: self.results.front(),
+                    can_start: self.doc.is_some() && self.job.is_none(),
+                };
+                actions.extend(panel.ui(ui, 220.0));
+                ui.separator();
                 actions.extend(self.results.ui(ui, live, self.playback.t).map(Action::Seek));
                 if let Some(path) = self.png_to.take() {
                     save_plots_png(ui.ctx(), rect, path);

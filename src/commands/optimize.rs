@@ -49,7 +49,9 @@ pub fn run(
             return Err(Error::in_file(
                 &study.path,
                 None,
-                format!("{option} optimizes in the study's own conditions, not over a [robust] set"),
+                format!(
+                    "{option} optimizes in the study's own conditions, not over a [robust] set"
+                ),
             ));
         }
     }

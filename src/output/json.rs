@@ -1,10 +1,10 @@
 //! The JSON of the result files: summary.json of a simulation, result.json of an optimization (DESIGN.md
 //! contract, plus what a user needs to judge the result).
 
+use super::results::PARETO_FILE;
 use crate::control::Form;
 use crate::optim::{FEASIBLE_SLACK, StateMargin};
 use crate::sim::{Sample, Trajectory};
-use super::results::PARETO_FILE;
 use crate::study::{Evaluation, Fidelity, Margin, Model, Optimization, Pareto, Study};
 use crate::vbm::GridReport;
 use serde_json::{Map, Value, json};

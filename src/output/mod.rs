@@ -18,7 +18,8 @@ pub use journal::{FileJournal, JOURNAL};
 pub use json::{result_json, summary_json};
 pub use point::{POINT_FILE, Point, read_point, write_point};
 pub use results::{
-    FREE_FORM_FILES, PARETO_FILE, SIMULATION_FILES, optimization_files, write_optimization, write_simulation,
+    FREE_FORM_FILES, PARETO_FILE, SIMULATION_FILES, optimization_files, write_optimization,
+    write_simulation,
 };
 pub use set::{MANIFEST, ResultSet};
 pub use tables::{level_flight_csv, modes_csv, pareto_csv, pilot_csv, sweep_csv, trim_csv};

@@ -170,8 +170,8 @@ impl Study {
             recalled
                 .into_iter()
                 .map(|r| {
-                    let value =
-                        r.unwrap_or_else(|| flown.next().unwrap_or_else(|| Err("not flown".into())));
+                    let value = r
+                        .unwrap_or_else(|| flown.next().unwrap_or_else(|| Err("not flown".into())));
                     match trade {
                         Some(t) => value.map(|v| t.apply(&in_force, v)),
                         None => value,

@@ -147,16 +147,17 @@ impl Study {
                 .trajectory
                 .liftoff
                 .map(|c| c.x)
-                .ok_or_else(|| Error::run("the optimum does not lift off: no ground run to trade"))?;
+                .ok_or_else(|| {
+                    Error::run("the optimum does not lift off: no ground run to trade")
+                })?;
             study.safety.max_ground_run_m = Some(run);
             reference = Some(run);
         }
         let point = |required: Option<f64>, e: &Evaluation, o: Option<&Optimization>| {
-            let m = e
-                .margins
-                .iter()
-                .find(|m| m.limit == limit)
-                .ok_or_else(|| Error::run(format!("no {} margin in the flight", limit.key())))?;
+            let m =
+                e.margins.iter().find(|m| m.limit == limit).ok_or_else(|| {
+                    Error::run(format!("no {} margin in the flight", limit.key()))
+                })?;
             Ok::<_, Error>(ParetoPoint {
                 required_margin: required,
                 evaluation: e.clone(),
@@ -196,8 +197,9 @@ impl Study {
             let level = low + (high - low) * k as f64 / (count - 1) as f64;
             let o = solve(Trade::AtLeast(limit, level), &from, sink)?;
             from = o.optimized.params.clone();
-            between.push(point(Some(level), &o.optimized, Some(&o))?);
-            done(count - 1 - k, between.last().expect("pushed"));
+            let p = point(Some(level), &o.optimized, Some(&o))?;
+            done(count - 1 - k, &p);
+            between.push(p);
         }
         done(count - 1, &last);
         let mut points = vec![first];

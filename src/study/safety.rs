@@ -120,7 +120,9 @@ impl Limit {
     pub fn unit(self) -> &'static str {
         match self {
             Limit::RotorFloor | Limit::Overspeed => "rpm",
-            Limit::Touchdown | Limit::HeightAfterTarget | Limit::GroundRun | Limit::TailStrike => "m",
+            Limit::Touchdown | Limit::HeightAfterTarget | Limit::GroundRun | Limit::TailStrike => {
+                "m"
+            }
             Limit::Teeter | Limit::Bank => "deg",
             Limit::LoadFactor => "g",
             Limit::PitchRate => "deg/s",
