@@ -15,6 +15,7 @@
 #   scripts/jump_feasibility.py        the 6-DOF jump's feasibility search: some 250 flights, minutes
 #   scripts/free_form_convergence.py   the free-form bound on 8-64 knots (docs/free_form.md): some 25 minutes
 #   scripts/plot_free_form.py          its figure, from that script's folder
+#   scripts/pareto_fronts.py FOLDER    the Pareto fronts and their figure (docs/pareto.md): about a minute
 #   cargo bench                        the benchmarks: some 20 minutes
 set -euo pipefail
 cd "$(dirname "$0")/.."
