@@ -214,3 +214,51 @@ fn bad_fronts_are_refused() {
     }
     assert!(!dir.join("o").join("result.json").exists());
 }
+
+/// `[safety] max_ground_run_m` is a limit like the others, and the front's ground-run levels are that limit:
+/// the classic's 3-DOF optimum held to a runway 2.5 m shorter than its own ground run lifts off within it, at
+/// an H(X) between the front's two points around that level (to 5 mm: each is an optimizer's result).
+#[test]
+fn the_runway_available_holds_the_ground_run_as_the_front_does() {
+    let mut study = gyrolab::load_study(Path::new("presets/classic.toml")).expect("preset");
+    study.set_dynamics(Model::ThreeDof).expect("3 DOF");
+    let never = AtomicBool::new(false);
+    let cancel = Cancel::stop_only(&never);
+    let optimum = study
+        .optimize(FidelityPlan::Bet, &mut |_: &RunEvent| {}, cancel)
+        .expect("optimum");
+    let front = study
+        .pareto(
+            Limit::GroundRun,
+            10,
+            &optimum.optimized.params,
+            &mut |_: &RunEvent| {},
+            cancel,
+            &mut |_, _| {},
+        )
+        .expect("front");
+    let own = front.ground_run_reference_m.expect("traded against its own run");
+    let saved = 2.5;
+    study.safety.max_ground_run_m = Some(own - saved);
+    let held = study
+        .optimize(FidelityPlan::Bet, &mut |_: &RunEvent| {}, cancel)
+        .expect("held to the runway");
+    let e = &held.optimized;
+    let run = e.trajectory.liftoff.expect("lifts off").x;
+    assert!(run <= own - saved + 0.01, "{run} m on a {} m runway", own - saved);
+    assert!(e.margins.iter().any(|m| m.limit == Limit::GroundRun && m.holds()));
+    let k = front
+        .points
+        .iter()
+        .position(|p| p.margin >= saved)
+        .expect("the front reaches the level");
+    let (above, below) = (&front.points[k - 1], &front.points[k]);
+    let h = e.objective_m;
+    let (hi, lo) = (above.evaluation.objective_m, below.evaluation.objective_m);
+    assert!(
+        h <= hi + 0.005 && h >= lo - 0.005,
+        "{h} m, the front {hi} m at {} m saved and {lo} m at {} m",
+        above.margin,
+        below.margin
+    );
+}
