@@ -237,7 +237,9 @@ fn the_runway_available_holds_the_ground_run_as_the_front_does() {
             &mut |_, _| {},
         )
         .expect("front");
-    let own = front.ground_run_reference_m.expect("traded against its own run");
+    let own = front
+        .ground_run_reference_m
+        .expect("traded against its own run");
     let saved = 2.5;
     study.safety.max_ground_run_m = Some(own - saved);
     let held = study
@@ -245,8 +247,16 @@ fn the_runway_available_holds_the_ground_run_as_the_front_does() {
         .expect("held to the runway");
     let e = &held.optimized;
     let run = e.trajectory.liftoff.expect("lifts off").x;
-    assert!(run <= own - saved + 0.01, "{run} m on a {} m runway", own - saved);
-    assert!(e.margins.iter().any(|m| m.limit == Limit::GroundRun && m.holds()));
+    assert!(
+        run <= own - saved + 0.01,
+        "{run} m on a {} m runway",
+        own - saved
+    );
+    assert!(
+        e.margins
+            .iter()
+            .any(|m| m.limit == Limit::GroundRun && m.holds())
+    );
     let k = front
         .points
         .iter()
