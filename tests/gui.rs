@@ -807,7 +807,7 @@ fn no_two_lines_of_a_plot_share_colour_and_style() {
         study: study.clone(),
         optimization: Box::new(optimized),
         history: Vec::new(),
-        front: None,
+        beyond: Default::default(),
     };
     let simulation = Latest::Simulation {
         study: study.clone(),
@@ -1013,7 +1013,7 @@ fn the_results_view_draws_the_pareto_front_and_a_click_takes_a_point() {
     let mut h = workbench();
     h.get_by_label("Results").click();
     h.run_ok();
-    h.state_mut().front.points = 4;
+    h.state_mut().beyond.points = 4;
     h.get_by_label("Draw the front").click();
     h.step();
     assert!(h.state().is_running());
@@ -1052,8 +1052,77 @@ fn the_results_view_draws_the_pareto_front_and_a_click_takes_a_point() {
         );
     }
     h.get_by_label_contains("Click a point to take its procedure");
-    let drawn = h.state().front.drawn.clone();
+    let drawn = h.state().beyond.drawn.clone();
     assert_eq!(drawn.len(), 4);
     click_at(&mut h, drawn[2]);
     assert_eq!(params(&h), front.points[2].evaluation.params);
+}
+
+/// Find the bound in the Results view: the classic's free form on 8 knots in 3 DOF from the window's optimum,
+/// as the headless study finds it (bit for bit); the results state the paper form's share of it, the editor
+/// draws its curves beside the draft's, and the landscape states it beside its own best.
+#[test]
+fn the_bound_is_found_in_the_window_and_shown_by_the_results_the_editor_and_the_landscape() {
+    let mut h = workbench();
+    if let Some(doc) = h.state_mut().doc.as_mut() {
+        doc.draft.dynamics = gyrolab::study::Model::ThreeDof;
+    }
+    h.get_by_label("Results").click();
+    h.run_ok();
+    h.state_mut().beyond.knots = 8;
+    h.get_by_label("Find the bound").click();
+    h.step();
+    assert!(h.state().is_running());
+    wait_for(&mut h, "the bound", |w| !w.is_running());
+    assert_eq!(h.state().memory.tab, Tab::Results);
+    let loaded = h.state().doc.as_ref().unwrap().loaded().clone();
+    let (found, paper) = {
+        let Some(Latest::Optimization { optimization, .. }) = &h.state().results.latest else {
+            panic!("no optimization: {:?}", h.state().error);
+        };
+        let free = h
+            .state()
+            .results
+            .free_form_for(&loaded)
+            .expect("a bound for the open study");
+        (
+            free.optimization.optimized.objective_m,
+            optimization.optimized.objective_m,
+        )
+    };
+    let mut study = gyrolab::load_study(&presets().join("classic.toml")).unwrap();
+    study.set_dynamics(gyrolab::study::Model::ThreeDof).unwrap();
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let cancel = gyrolab::study::Cancel::stop_only(&never);
+    let quiet = |_: &gyrolab::study::RunEvent| {};
+    let optimum = study
+        .optimize(gyrolab::study::FidelityPlan::Bet, &mut { quiet }, cancel)
+        .unwrap();
+    let start = &optimum.optimized.params;
+    let free = study.free_form(study.knots_to_target(start, 8).unwrap(), start);
+    let bound = free
+        .optimize(gyrolab::study::FidelityPlan::Bet, &mut { quiet }, cancel)
+        .unwrap();
+    assert_eq!(found.to_bits(), bound.optimized.objective_m.to_bits());
+    assert!(
+        found > paper,
+        "{found} m against the paper form's {paper} m"
+    );
+    h.get_by_label_contains(&format!(
+        "reaches {:.0} % of the best possible",
+        100.0 * paper / found
+    ));
+    h.get_by_label("Editor").click();
+    h.run_ok();
+    assert!(
+        h.query_all_by_label_contains("free-form bound").count() >= 2,
+        "both curves' plots name the bound"
+    );
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num5);
+    h.run_ok();
+    h.state_mut().landscape.points = 5;
+    h.get_by_label("Compute").click();
+    h.run_ok();
+    wait_for(&mut h, "the landscape", |w| !w.landscape.is_running());
+    h.get_by_label_contains(&format!("The free-form bound: {found:.2} m at X"));
 }

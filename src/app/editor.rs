@@ -3,6 +3,7 @@
 //! fields in step with the handles, and the preview flight.
 
 use super::document::Document;
+use super::jobs::FreeForm;
 use super::plots::{self, COLLECTIVE, LIMIT, PATH, PROPELLER_PITCH, SHAFT_TILT};
 use super::preview::Preview;
 use crate::control::{Curve, Handle, Procedure};
@@ -32,8 +33,15 @@ pub struct Editor {
 }
 
 impl Editor {
-    /// Draws the editor; returns whether the draft changed.
-    pub fn ui(&mut self, ui: &mut egui::Ui, doc: &mut Document, preview: &Preview) -> bool {
+    /// Draws the editor, with the curves of the latest free-form `bound` of the same study dotted beside the
+    /// draft's; returns whether the draft changed.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        doc: &mut Document,
+        preview: &Preview,
+        bound: Option<&FreeForm>,
+    ) -> bool {
         let before = doc.draft.params.clone();
         egui::Panel::left("parameters")
             .resizable(false)
@@ -41,14 +49,26 @@ impl Editor {
             .show(ui, |ui| parameter_fields(ui, doc, preview));
         let h = plots::row_height(ui, 4, 0.0);
         self.transforms.clear();
-        self.curve_plot(ui, doc, Curve::PhiR, h);
-        self.curve_plot(ui, doc, Curve::Theta0, h);
+        let bound = bound.map(|b| {
+            let e = &b.optimization.optimized;
+            (b.study.procedure(&e.params), e.objective_m)
+        });
+        self.curve_plot(ui, doc, Curve::PhiR, h, bound.as_ref());
+        self.curve_plot(ui, doc, Curve::Theta0, h, bound.as_ref());
         propeller_plot(ui, doc, h);
         preview_plot(ui, doc, preview, h);
         doc.draft.params != before
     }
 
-    fn curve_plot(&mut self, ui: &mut egui::Ui, doc: &mut Document, curve: Curve, height: f32) {
+    /// One curve's plot; `bound` is the free-form optimum's procedure and its H(X).
+    fn curve_plot(
+        &mut self,
+        ui: &mut egui::Ui,
+        doc: &mut Document,
+        curve: Curve,
+        height: f32,
+        bound: Option<&(Procedure, f64)>,
+    ) {
         let study = doc.loaded();
         let takeoff = study.takeoff;
         let values = doc.draft.params.clone();
@@ -106,6 +126,15 @@ impl Editor {
                     Curve::Theta0 => COLLECTIVE.color,
                 };
                 let color = if broken.is_empty() { own } else { LIMIT };
+                if let Some((free, h)) = bound {
+                    plot.line(
+                        curve_line(free, curve, view.t_end)
+                            .name(format!("free-form bound, {h:.2} m at X"))
+                            .color(own)
+                            .style(LineStyle::dotted_dense())
+                            .allow_hover(false),
+                    );
+                }
                 plot.line(
                     curve_line(&procedure, curve, view.t_end)
                         .color(color)

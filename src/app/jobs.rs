@@ -26,13 +26,27 @@ pub enum Kind {
     Optimize,
     /// Optimize with the BET model, then draw the Pareto front of H(X) against the limit on so many points.
     Front(Limit, usize),
+    /// Optimize with the BET model, then the free form on so many knots from the optimum: the bound.
+    FreeForm(usize),
 }
 
 /// What a finished run produced.
 pub enum Finished {
     Simulation(Evaluation),
-    /// With the Pareto front drawn from its optimum, when one was asked for.
-    Optimization(Box<Optimization>, Option<Box<Pareto>>),
+    Optimization(Box<Optimization>, Beyond),
+}
+
+/// What a run drew from its optimum besides it, when asked: the free form's bound, the Pareto front.
+#[derive(Default)]
+pub struct Beyond {
+    pub free: Option<FreeForm>,
+    pub front: Option<Box<Pareto>>,
+}
+
+/// The free-form optimization from an optimum, with its study (the optimized study's free-form twin).
+pub struct FreeForm {
+    pub study: Arc<Study>,
+    pub optimization: Box<Optimization>,
 }
 
 enum Update {
@@ -53,6 +67,8 @@ enum Update {
     Iteration(IterationRecord),
     /// A point of the Pareto front is solved.
     FrontPoint,
+    /// The run goes on past its optimization with this.
+    Phase(&'static str),
     Notice(String),
     Done(Result<Finished, String>),
 }
@@ -80,6 +96,8 @@ pub struct Progress {
     batch_since: Option<Instant>,
     /// The points of the Pareto front solved so far, once its optimum is found.
     pub front_points: Option<usize>,
+    /// What the run is doing past its optimization (the free form), for the run bar.
+    pub phase: Option<&'static str>,
 }
 
 /// A batch is drawn once it has been under way this long: a local BET batch (milliseconds) never is, so the run
@@ -241,6 +259,7 @@ impl Job {
                         .map_or(0, |s| s.iterations_before);
                     self.progress.iterations.push(it)
                 }
+                Ok(Update::Phase(phase)) => self.progress.phase = Some(phase),
                 Ok(Update::FrontPoint) => {
                     *self.progress.front_points.get_or_insert(0) += 1;
                 }
@@ -264,11 +283,11 @@ impl Job {
                 self.progress.front_points.unwrap_or(0) as f64 / count as f64,
                 self.elapsed(),
             ),
-            (Kind::Simulate, _) | (Kind::Optimize | Kind::Front(..), None) => (
+            (Kind::Simulate, _) | (Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_), None) => (
                 self.progress.distance_m / self.study.setup.target_distance_m,
                 self.elapsed(),
             ),
-            (Kind::Optimize | Kind::Front(..), Some(stage)) => {
+            (Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_), Some(stage)) => {
                 let (max_iterations, max_evaluations) =
                     self.study.stage_budget(self.plan, stage.index);
                 let iterations = self.progress.iterations.len() - stage.iterations_before;
@@ -310,7 +329,7 @@ fn run(
     let warn = |m: String| send(Update::Notice(m));
     let focus = match kind {
         Kind::Simulate => FlightId::SIMULATION,
-        Kind::Optimize | Kind::Front(..) => FlightId::OPTIMIZED,
+        Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_) => FlightId::OPTIMIZED,
     };
     let mut recording = Recording::open(record, study, focus, &warn)?;
     let result = {
@@ -379,7 +398,7 @@ fn run(
                     }
                     run
                 })
-                .map(|o| Finished::Optimization(Box::new(o), None)),
+                .map(|o| Finished::Optimization(Box::new(o), Beyond::default())),
             // The front's optimizations each start where the one before ended: its points are told as they are
             // solved, their flights to nobody.
             Kind::Front(limit, count) => study
@@ -396,11 +415,29 @@ fn run(
                         cancel,
                         &mut |_, _| send(Update::FrontPoint),
                     )?;
-                    Ok(Finished::Optimization(
-                        Box::new(optimum),
-                        Some(Box::new(front)),
-                    ))
+                    let beyond = Beyond {
+                        front: Some(Box::new(front)),
+                        ..Beyond::default()
+                    };
+                    Ok(Finished::Optimization(Box::new(optimum), beyond))
                 }),
+            // The free form's iterations go on in the run bar from the optimization's.
+            Kind::FreeForm(knots) => study.check_start().and_then(|()| {
+                let cancel = Cancel::stop_only(cancel);
+                let optimum = study.optimize(FidelityPlan::Bet, &mut sink, cancel)?;
+                let start = &optimum.optimized.params;
+                let free = study.free_form(study.knots_to_target(start, knots)?, start);
+                send(Update::Phase("free form"));
+                let bound = free.optimize(FidelityPlan::Bet, &mut sink, cancel)?;
+                let beyond = Beyond {
+                    free: Some(FreeForm {
+                        study: Arc::new(free),
+                        optimization: Box::new(bound),
+                    }),
+                    ..Beyond::default()
+                };
+                Ok(Finished::Optimization(Box::new(optimum), beyond))
+            }),
         }
     };
     Recording::close(recording, result, &warn)

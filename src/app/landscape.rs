@@ -7,6 +7,7 @@
 
 use super::action::Action;
 use super::document::Document;
+use super::jobs::FreeForm;
 use super::plots::{self, LIMIT, palette};
 use crate::optim::IterationRecord;
 use crate::study::{Axis, Grid, Study, SweepPoint, coarse_to_fine};
@@ -163,12 +164,13 @@ impl Landscape {
 
     /// The view: the parameter choice, the picture, its scale and what is marked on it. `doc` holds the draft
     /// (its study is made only when Compute is pressed), `history` the latest optimization's iterations of the
-    /// same study. Returns the point clicked.
+    /// same study, `bound` its free-form bound. Returns the point clicked.
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
         doc: &Document,
         history: Option<&[IterationRecord]>,
+        bound: Option<&FreeForm>,
     ) -> Vec<Action> {
         let mut actions = Vec::new();
         let names: Vec<String> = doc
@@ -231,6 +233,15 @@ impl Landscape {
              flight failed. Click to take a point into the draft.",
             run.study.setup.target_distance_m, range.0, range.1
         ));
+        // The bound holds over any procedure: the landscape's brightest point is a share of it.
+        if let Some(b) = bound {
+            let h = b.optimization.optimized.objective_m;
+            ui.strong(format!(
+                "The free-form bound: {h:.2} m at X (on {} knots); this landscape's best is {:.0} % of it.",
+                b.study.parameters.len() / 2,
+                100.0 * range.1 / h
+            ));
+        }
         let half = |a: &Axis| 0.5 * (a.hi - a.lo) / (a.count.max(2) - 1) as f64;
         let response = plots::plot("landscape")
             .height(ui.available_height() - 8.0)

@@ -5,6 +5,7 @@
 //! is a struct whose `ui()` returns [`action::Action`]s. Runs go on background threads ([`jobs`]).
 
 pub mod action;
+pub mod beyond;
 pub mod compare;
 mod conditions_panel;
 mod dialogs;
@@ -12,7 +13,6 @@ pub mod document;
 pub mod editor;
 mod flow_pictures;
 pub mod fly;
-pub mod front;
 pub mod jobs;
 pub mod landscape;
 mod menu;

@@ -31,11 +31,13 @@ pub mod palette {
 pub const LIMIT: Color32 = palette::VERMILLION;
 
 /// How a flight is drawn in a plot that shows two: the flight of interest (the optimum, a simulation, the
-/// comparison's flight B) solid, the one it is measured against (the start, flight A) dashed and dimmer.
+/// comparison's flight B) solid, the one it is measured against (the start, flight A) dashed and dimmer, and
+/// the free-form bound beside an optimum dotted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Role {
     Main,
     Reference,
+    Bound,
 }
 
 impl Role {
@@ -43,13 +45,14 @@ impl Role {
         match self {
             Role::Main => LineStyle::Solid,
             Role::Reference => LineStyle::dashed_loose(),
+            Role::Bound => LineStyle::dotted_dense(),
         }
     }
 
     /// The colour of `quantity` for this flight.
     pub fn tint(self, color: Color32) -> Color32 {
         match self {
-            Role::Main => color,
+            Role::Main | Role::Bound => color,
             Role::Reference => color.gamma_multiply(0.75),
         }
     }

@@ -2,6 +2,7 @@
 //! plots and table, and the export of the results. The comparison of two flights is in [`super::compare`].
 
 use super::flow_pictures::{FlowHistory, FlowPictures, planes_at};
+use super::jobs::{Beyond, FreeForm};
 use super::plots::{
     self, COLLECTIVE, Figure, GEAR_REACTION, HEIGHT, OBJECTIVE, PATH, PROPELLER_THRUST,
     ROTOR_SPEED, ROTOR_THRUST, Role, SHAFT_TILT, Series,
@@ -10,8 +11,8 @@ use crate::error::Result;
 use crate::flow::PlaneField;
 use crate::optim::IterationRecord;
 use crate::output::{
-    PARETO_FILE, ResultSet, SIMULATION_FILES, optimization_files, write_optimization,
-    write_simulation,
+    FREE_FORM_FILES, PARETO_FILE, ResultSet, SIMULATION_FILES, optimization_files,
+    write_optimization, write_simulation,
 };
 use crate::study::{Evaluation, Fidelity, Optimization, Pareto, Study};
 use egui_plot::{Line, Points};
@@ -44,8 +45,8 @@ pub enum Latest {
         optimization: Box<Optimization>,
         /// The iterations of all its stages, numbered on from one stage to the next.
         history: Vec<IterationRecord>,
-        /// The Pareto front drawn from its optimum, when one was asked for.
-        front: Option<Box<Pareto>>,
+        /// The free form's bound and the Pareto front drawn from its optimum, when asked for.
+        beyond: Beyond,
     },
 }
 
@@ -110,7 +111,7 @@ impl Results {
         &mut self,
         study: Arc<Study>,
         optimization: Box<Optimization>,
-        front: Option<Box<Pareto>>,
+        beyond: Beyond,
     ) {
         self.runs += 1;
         let n = self.runs;
@@ -138,14 +139,33 @@ impl Results {
             optimization.optimized.clone(),
             Arc::default(),
         );
+        if let Some(free) = &beyond.free {
+            let name = format!("free form {n} ({} knots)", free.study.parameters.len() / 2);
+            let bound = free.optimization.optimized.clone();
+            self.keep(name, &free.study, bound, Arc::default());
+        }
         let last = self.flights.len() - 1;
         self.compare = (last - 1, last);
         self.latest = Some(Latest::Optimization {
             study,
             optimization,
             history,
-            front,
+            beyond,
         });
+    }
+
+    /// The latest run's free-form bound, when it drew one for a study with the parameters of `study`.
+    pub fn free_form_for(&self, study: &Study) -> Option<&FreeForm> {
+        match &self.latest {
+            Some(Latest::Optimization {
+                study: optimized,
+                beyond: Beyond {
+                    free: Some(free), ..
+                },
+                ..
+            }) if same_parameters(optimized, study) => Some(free),
+            _ => None,
+        }
     }
 
     /// The latest run's Pareto front and the study it was drawn in, when it drew one.
@@ -153,7 +173,9 @@ impl Results {
         match &self.latest {
             Some(Latest::Optimization {
                 study,
-                front: Some(front),
+                beyond: Beyond {
+                    front: Some(front), ..
+                },
                 ..
             }) => Some((study, front)),
             _ => None,
@@ -205,7 +227,7 @@ impl Results {
 
     /// Writes the latest run's files into `dir`, as the headless command would: summary.json and
     /// trajectory.csv for a simulation; result.json and the two trajectories for an optimization (and
-    /// pareto.csv for its front).
+    /// free_form.csv with its trajectory for its bound, pareto.csv for its front).
     pub fn export(&self, dir: &Path) -> Result<()> {
         match &self.latest {
             None => Err(crate::Error::input("there is no result to export yet")),
@@ -222,18 +244,25 @@ impl Results {
             Some(Latest::Optimization {
                 study,
                 optimization,
-                front,
+                beyond,
                 ..
             }) => {
                 let stages: Vec<_> = optimization.stages().iter().map(|s| s.fidelity).collect();
                 let mut files = optimization_files(&stages);
-                if front.is_some() {
+                if beyond.free.is_some() {
+                    files.extend(FREE_FORM_FILES.iter().map(|f| f.to_string()));
+                }
+                if beyond.front.is_some() {
                     files.push(PARETO_FILE.to_string());
                 }
                 let names: Vec<&str> = files.iter().map(String::as_str).collect();
                 let set = ResultSet::open(dir, "export", &names)?;
-                let front = front.as_deref().map(|f| (study.as_ref(), f));
-                write_optimization(set.staging(), study, optimization, None, front)?;
+                let free = beyond
+                    .free
+                    .as_ref()
+                    .map(|f| (f.study.as_ref(), f.optimization.as_ref()));
+                let front = beyond.front.as_deref().map(|f| (study.as_ref(), f));
+                write_optimization(set.staging(), study, optimization, free, front)?;
                 set.publish()
             }
         }
@@ -320,6 +349,7 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
         Latest::Optimization {
             study,
             optimization: o,
+            beyond,
             ..
         } => {
             ui.heading(format!(
@@ -330,6 +360,24 @@ fn summary_line(ui: &mut egui::Ui, latest: &Latest) {
                 o.optimized.objective_m,
                 o.optimized.objective_m - o.initial.objective_m
             ));
+            if let Some(free) = &beyond.free {
+                let f = &free.optimization;
+                let bound = f.optimized.objective_m;
+                ui.strong(format!(
+                    "The paper's {} form reaches {:.0} % of the best possible: the free form on {} knots \
+                     reaches {bound:.3} m{} ({} iterations, {:.1} s; dotted in the plots)",
+                    study.takeoff.key(),
+                    100.0 * o.optimized.objective_m / bound,
+                    free.study.parameters.len() / 2,
+                    if f.optimized.safe() {
+                        ", every limit held"
+                    } else {
+                        ", breaking a limit"
+                    },
+                    f.outcome.iterations.len().saturating_sub(1),
+                    f.wall_time_s
+                ));
+            }
             for stage in o.stages() {
                 let start = stage.outcome.iterations[0].value;
                 ui.label(format!(
@@ -379,18 +427,32 @@ pub fn series(latest: &Latest) -> Vec<Series<'_>> {
             trajectory: &evaluation.trajectory,
             role: Role::Main,
         }],
-        Latest::Optimization { optimization, .. } => vec![
-            Series {
-                name: "start",
-                trajectory: &optimization.initial.trajectory,
-                role: Role::Reference,
-            },
-            Series {
-                name: "optimized",
-                trajectory: &optimization.optimized.trajectory,
-                role: Role::Main,
-            },
-        ],
+        Latest::Optimization {
+            optimization,
+            beyond,
+            ..
+        } => {
+            let mut flights = vec![
+                Series {
+                    name: "start",
+                    trajectory: &optimization.initial.trajectory,
+                    role: Role::Reference,
+                },
+                Series {
+                    name: "optimized",
+                    trajectory: &optimization.optimized.trajectory,
+                    role: Role::Main,
+                },
+            ];
+            if let Some(free) = &beyond.free {
+                flights.push(Series {
+                    name: "free form",
+                    trajectory: &free.optimization.optimized.trajectory,
+                    role: Role::Bound,
+                });
+            }
+            flights
+        }
     }
 }
 

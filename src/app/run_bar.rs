@@ -99,7 +99,7 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
             limit.key().replace('_', " "),
             p.front_points.unwrap_or(0)
         ),
-        Kind::Optimize | Kind::Front(..) => {
+        Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_) => {
             let best = p
                 .iterations
                 .last()
@@ -111,6 +111,10 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
                 .map_or(String::new(), |s| {
                     format!("{} stage {}/{} · ", s.fidelity.name(), s.index + 1, s.count)
                 });
+            let stage = match p.phase {
+                Some(phase) => format!("{phase} · "),
+                None => stage,
+            };
             format!(
                 "{stage}iteration {} · best H(X) {best} · {} simulations",
                 p.iterations.len().saturating_sub(1),
@@ -120,7 +124,9 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
     };
     let eta = left.map_or(String::new(), |d| match job.kind {
         Kind::Simulate => format!(" · {:.1} s left", d.as_secs_f64()),
-        Kind::Optimize | Kind::Front(..) => format!(" · at most {:.0} s left", d.as_secs_f64()),
+        Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_) => {
+            format!(" · at most {:.0} s left", d.as_secs_f64())
+        }
     });
     ui.add(
         egui::ProgressBar::new(fraction)

@@ -2,11 +2,11 @@
 //! applied. The window only reads what the runs report ([`super::jobs`]) and never waits for them.
 
 use super::action::{Action, Dialog};
+use super::beyond::{BeyondChoice, BeyondPanel};
 use super::dialogs::Dialogs;
 use super::document::{self, Document};
 use super::editor::Editor;
 use super::fly::{Fly, FlyAction};
-use super::front::{FrontChoice, FrontPanel};
 use super::jobs::{Finished, Job, Kind, RunJournal, interrupted_flights};
 use super::landscape::Landscape;
 use super::menu::MenuBar;
@@ -42,8 +42,8 @@ pub struct Workbench {
     pub playback: Playback,
     pub landscape: Landscape,
     pub fly: Fly,
-    /// The Pareto front the Results view's Draw the front computes next.
-    pub front: FrontChoice,
+    /// The free form and the Pareto front the Results view computes next.
+    pub beyond: BeyondChoice,
     /// Where the bundled presets are.
     presets_dir: PathBuf,
     study_panel: StudyPanel,
@@ -77,7 +77,7 @@ impl Workbench {
             results: Results::default(),
             playback: Playback::default(),
             landscape: Landscape::default(),
-            front: FrontChoice::default(),
+            beyond: BeyondChoice::default(),
             fly: Fly::default(),
             presets_dir: presets_dir.to_path_buf(),
             study_panel: StudyPanel::new(presets_dir),
@@ -176,7 +176,7 @@ impl Workbench {
     fn launch(&mut self, kind: Kind, resume: bool, ctx: &egui::Context) {
         let journal = match kind {
             Kind::Optimize => self.journal_dir().map(|dir| RunJournal { dir, resume }),
-            Kind::Simulate | Kind::Front(..) => None,
+            Kind::Simulate | Kind::Front(..) | Kind::FreeForm(_) => None,
         };
         let record = self.record_target();
         let Some(doc) = &mut self.doc else { return };
@@ -189,10 +189,10 @@ impl Workbench {
         }
         doc.checkpoint();
         self.error = None;
-        // A front is drawn with the BET model, whatever the window's fidelity.
+        // A front and a free form are drawn with the BET model, whatever the window's fidelity.
         let plan = match kind {
-            Kind::Front(..) => FidelityPlan::Bet,
-            _ => self.memory.fidelity,
+            Kind::Front(..) | Kind::FreeForm(_) => FidelityPlan::Bet,
+            Kind::Simulate | Kind::Optimize => self.memory.fidelity,
         };
         self.status = match kind {
             Kind::Simulate => format!("simulating ({})…", plan.last().name()),
@@ -201,6 +201,9 @@ impl Workbench {
                 "drawing the Pareto front against {} (BET)…",
                 limit.key().replace('_', " ")
             ),
+            Kind::FreeForm(knots) => {
+                format!("optimizing, then the free form on {knots} knots (BET)…")
+            }
         };
         let study = Arc::new(doc.study());
         self.job = Some(Job::start(kind, study, plan, record, journal, ctx));
@@ -394,28 +397,33 @@ impl Workbench {
                 self.playback.show_run(self.results.flights.len(), false);
                 self.memory.tab = Tab::Playback;
             }
-            Ok(Finished::Optimization(o, front)) => {
-                self.status = match &front {
-                    Some(f) => format!(
-                        "drew the Pareto front against {} on {} points in {:.2} s",
+            Ok(Finished::Optimization(o, beyond)) => {
+                let took = job.elapsed().as_secs_f64();
+                self.status = match (&beyond.front, &beyond.free) {
+                    (Some(f), _) => format!(
+                        "drew the Pareto front against {} on {} points in {took:.2} s",
                         f.limit.key().replace('_', " "),
-                        f.points.len(),
-                        job.elapsed().as_secs_f64()
+                        f.points.len()
                     ),
-                    None => format!(
-                        "optimized ({}) in {:.2} s: {}",
+                    (None, Some(f)) => format!(
+                        "the free form on {} knots reaches {:.3} m at X (the optimum {:.1} % of it) in {took:.2} s",
+                        f.study.parameters.len() / 2,
+                        f.optimization.optimized.objective_m,
+                        100.0 * o.optimized.objective_m / f.optimization.optimized.objective_m
+                    ),
+                    (None, None) => format!(
+                        "optimized ({}) in {took:.2} s: {}",
                         job.plan.name(),
-                        job.elapsed().as_secs_f64(),
                         o.outcome.stop.describe()
                     ),
                 };
-                // A front is read where it was asked for; an optimization is watched flying.
-                self.memory.tab = if front.is_some() {
+                // A front or a bound is read where it was asked for; an optimization is watched flying.
+                self.memory.tab = if beyond.front.is_some() || beyond.free.is_some() {
                     Tab::Results
                 } else {
                     Tab::Playback
                 };
-                self.results.add_optimization(job.study, o, front);
+                self.results.add_optimization(job.study, o, beyond);
                 self.playback.show_run(self.results.flights.len(), true);
             }
             Err(e) => {
@@ -492,7 +500,8 @@ impl Workbench {
         match self.memory.tab {
             Tab::Editor => match &mut self.doc {
                 Some(doc) => {
-                    self.editor.ui(ui, doc, &self.preview);
+                    let bound = self.results.free_form_for(doc.loaded());
+                    self.editor.ui(ui, doc, &self.preview, bound);
                 }
                 None => {
                     ui.label("Open a preset (Ctrl+O), or drop one on the window.");
@@ -520,8 +529,8 @@ impl Workbench {
                     self.results.flow_ui(ui, planes, *t);
                     ui.separator();
                 }
-                let panel = FrontPanel {
-                    choice: &mut self.front,
+                let panel = BeyondPanel {
+                    choice: &mut self.beyond,
                     open: self.doc.as_ref().map(Document::loaded),
                     front: self.results.front(),
                     can_start: self.doc.is_some() && self.job.is_none(),
@@ -559,7 +568,8 @@ impl Workbench {
             Tab::Landscape => match &self.doc {
                 Some(doc) => {
                     let history = self.results.history_for(doc.loaded());
-                    actions.extend(self.landscape.ui(ui, doc, history));
+                    let bound = self.results.free_form_for(doc.loaded());
+                    actions.extend(self.landscape.ui(ui, doc, history, bound));
                 }
                 None => {
                     ui.label("Open a preset (Ctrl+O), or drop one on the window.");

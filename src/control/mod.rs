@@ -27,6 +27,13 @@ pub enum Takeoff {
 }
 
 impl Takeoff {
+    pub fn key(self) -> &'static str {
+        match self {
+            Takeoff::Classic => "classic",
+            Takeoff::Jump => "jump",
+        }
+    }
+
     /// Names of the design parameters, in the order of a parameter vector.
     pub fn parameter_names(self) -> &'static [&'static str] {
         match self {

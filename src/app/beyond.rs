@@ -1,26 +1,31 @@
-//! The trade-off in the Results view: the Pareto front of H(X) against a safety margin the user picks, computed
-//! by Draw the front (an optimization with the BET model, then the front from its optimum) and drawn from the
-//! latest front; a click on a point takes its procedure into the editor.
+//! The Results view's rows past the optimum: the bound (Find the bound: an optimization with the BET model, then
+//! the free form on so many knots from its optimum) and the trade-off (Draw the front: the optimization, then
+//! the Pareto front of H(X) against a safety margin the user picks from its optimum), the latest front drawn
+//! below them; a click on a point takes its procedure into the editor.
 
 use super::action::Action;
 use super::jobs::Kind;
 use super::plots::{self, LIMIT, OBJECTIVE, palette};
 use super::results::same_parameters;
+use crate::control::free_form::MAX_FREE_KNOTS;
 use crate::study::{Limit, MAX_PARETO_POINTS, Pareto, Study};
 use egui_plot::{Line, MarkerShape, Points};
 
-/// The front the next Draw the front computes, and where the latest front's points were drawn.
+/// The free form and the front the next runs compute, and where the latest front's points were drawn.
 #[derive(Debug, Clone)]
-pub struct FrontChoice {
+pub struct BeyondChoice {
+    /// The knots of each free-form curve.
+    pub knots: usize,
     pub limit: Limit,
     pub points: usize,
     /// Each point of the front on the screen in the last frame, for the pointer to find.
     pub drawn: Vec<egui::Pos2>,
 }
 
-impl Default for FrontChoice {
+impl Default for BeyondChoice {
     fn default() -> Self {
-        FrontChoice {
+        BeyondChoice {
+            knots: 32,
             limit: Limit::RotorFloor,
             points: 10,
             drawn: Vec::new(),
@@ -28,8 +33,8 @@ impl Default for FrontChoice {
     }
 }
 
-pub struct FrontPanel<'a> {
-    pub choice: &'a mut FrontChoice,
+pub struct BeyondPanel<'a> {
+    pub choice: &'a mut BeyondChoice,
     /// The open study: the limits it can trade, and whether a front's procedures fit its editor.
     pub open: Option<&'a Study>,
     /// The latest front and the study it was drawn in.
@@ -37,10 +42,28 @@ pub struct FrontPanel<'a> {
     pub can_start: bool,
 }
 
-impl FrontPanel<'_> {
+impl BeyondPanel<'_> {
     pub fn ui(self, ui: &mut egui::Ui, height: f32) -> Vec<Action> {
         let mut actions = Vec::new();
         ui.horizontal(|ui| {
+            ui.strong("Bound:");
+            ui.add(
+                egui::DragValue::new(&mut self.choice.knots)
+                    .range(2..=MAX_FREE_KNOTS)
+                    .suffix(" knots"),
+            );
+            if ui
+                .add_enabled(self.can_start, egui::Button::new("Find the bound"))
+                .on_hover_text(
+                    "optimize with the BET model, then φ_R(t) and θ₀(t) free between the knots from the \
+                     optimum, under the same limits: what any procedure could reach (as optimize --procedure \
+                     free)",
+                )
+                .clicked()
+            {
+                actions.push(Action::Run(Kind::FreeForm(self.choice.knots)));
+            }
+            ui.separator();
             ui.strong("Trade-off:");
             let label = ui.label("H(X) against");
             let limits = self.open.map_or_else(Vec::new, Study::tradable_limits);
