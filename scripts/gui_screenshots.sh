@@ -2,7 +2,7 @@
 # Starts the real workbench window under a private Xvfb, drives it with the keyboard as a user would, and takes
 # screenshots of the whole screen: the procedure editor, the results after an optimization, the comparison of the
 # start and optimized procedures, the playback of both at the optimum's liftoff (the start as a ghost, then in
-# lanes), the trainer's Fly view mid-takeoff beside the optimum as a ghost and its score card, a 6-DOF takeoff in a crosswind played back as the nose wheel comes up and at liftoff, the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
+# lanes), the trainer's Fly view mid-takeoff beside the optimum as a ghost and its score card, a 6-DOF takeoff in a crosswind played back as the nose wheel comes up and at liftoff, the free-form bound in the results and the editor and the Pareto front (3 DOF), the landscape of H(X) with the optimizer's path, presenter mode (the window zoomed), the jump
 # takeoff's editor, the offer to resume an optimization cut short, and (with a Slurm cluster up,
 # scripts/slurm_local.sh start) an optimization's batch waiting in the cluster's queue, and (with CFD=1) a flight
 # in the flow with its planes. The Compute button is clicked where it is at 1440 x 900.
@@ -35,10 +35,12 @@ XVFB=$!
 APP=
 CLUSTER_PRESET=
 SIX_DOF_PRESET=
+BEYOND_PRESET=
 cleanup() {
     [ -n "$APP" ] && kill "$APP" 2> /dev/null || true
     [ -n "$CLUSTER_PRESET" ] && rm -f "$CLUSTER_PRESET"
     [ -n "$SIX_DOF_PRESET" ] && rm -f "$SIX_DOF_PRESET"
+    [ -n "$BEYOND_PRESET" ] && rm -f "$BEYOND_PRESET"
     kill "$XVFB" 2> /dev/null || true
     rm -rf "$STATE"
 }
@@ -138,6 +140,28 @@ shot workbench_playback_6dof
 close_window
 rm -f "$SIX_DOF_PRESET"
 SIX_DOF_PRESET=
+
+# Past the optimum, in 3 DOF (a study beside the bundled ones, removed on exit): the Results view's Find the
+# bound (the free form on 32 knots, some 8 s here), the results with the free form dotted, the editor with its
+# curves beside the draft's, then Draw the front against the rotor floor (10 points, some 3 s); the buttons
+# clicked where they are at 1440 x 900 (the bound's row moves down once there is a result to use).
+BEYOND_PRESET=presets/classic_3dof_beyond.toml
+cp presets/classic.toml "$BEYOND_PRESET"
+printf '\n[dynamics]\nmodel = "3dof"\n' >> "$BEYOND_PRESET"
+open_window "$BEYOND_PRESET"
+xdotool key ctrl+2
+sleep 1
+xdotool mousemove 452 75 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+shot workbench_free_form_bound "${BOUND_WAIT:-20}"
+xdotool key ctrl+1
+shot workbench_editor_bound 2
+xdotool key ctrl+2
+sleep 1
+xdotool mousemove 905 98 click 1 mousemove 1000 $((${SIZE#*x} - 10))
+shot workbench_pareto_front "${FRONT_WAIT:-12}"
+close_window
+rm -f "$BEYOND_PRESET"
+BEYOND_PRESET=
 
 # With CFD=1: the classic takeoff flown in the flow (the fidelity's button clicked where it is at 1440 x 900; the
 # flight takes some three minutes at the default grid), its results with the flow's planes at 10 s, and those
