@@ -341,6 +341,13 @@ fn bad_problems_are_refused_before_any_evaluation() {
         go(&disc_problem(), &[2.0, 0.0]),
         Err(OptimError::InfeasibleStart(_))
     ));
+    // A start past a bound by round-off of the scaled space (an optimizer's own result, as a next run's start)
+    // is taken; one past it by a millionth of the box is not.
+    assert!(go(&disc_problem(), &[1.5 + 1e-10, 0.0]).is_ok());
+    assert!(matches!(
+        go(&disc_problem(), &[1.5 + 6.5e-6, 0.0]),
+        Err(OptimError::InfeasibleStart(_))
+    ));
     let fails = |_: &[f64]| Err::<f64, _>("no".to_string());
     let r = optim::optimize(
         &fails,

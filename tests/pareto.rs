@@ -46,7 +46,7 @@ fn the_classic_front_against_the_rotor_floor_runs_from_the_optimum_to_the_safest
     assert!(o.status.success(), "{}", stderr(&o));
     let (header, rows) = rows(&out.join("pareto.csv"));
     assert_eq!(
-        header[..11],
+        header[..12],
         [
             "point",
             "required_margin_rpm",
@@ -58,10 +58,11 @@ fn the_classic_front_against_the_rotor_floor_runs_from_the_optimum_to_the_safest
             "dominated",
             "iterations",
             "evaluations",
-            "stop"
+            "stop",
+            "solved_from"
         ]
     );
-    assert_eq!(header[11..], ["D1", "F1", "F2"]);
+    assert_eq!(header[12..], ["D1", "F1", "F2"]);
     assert_eq!(rows.len(), 10);
     let num = |r: &[String], i: usize| r[i].parse::<f64>().unwrap();
     let result = read_json(&out.join("result.json"));
@@ -72,8 +73,9 @@ fn the_classic_front_against_the_rotor_floor_runs_from_the_optimum_to_the_safest
         assert_eq!(r[6], "true", "point {k} holds every limit");
         assert_eq!(r[7], "false", "point {k} is beaten by another");
         if !r[1].is_empty() {
-            // Held to the level, to the limits' hold tolerance (0.1 rpm).
+            // Held to the level, to the limits' hold tolerance (0.1 rpm), by the better of the two sweeps.
             assert!(num(r, 2) >= num(r, 1) - 0.1, "point {k}: {r:?}");
+            assert!(["safe_end", "optimum"].contains(&r[11].as_str()), "{r:?}");
         }
         if k > 0 {
             let before = &rows[k - 1];
@@ -96,7 +98,7 @@ fn the_classic_front_against_the_rotor_floor_runs_from_the_optimum_to_the_safest
     for k in [3, 9] {
         let r = &rows[k];
         let set: Vec<String> = (0..3)
-            .map(|i| format!("{}={}", header[11 + i], r[11 + i]))
+            .map(|i| format!("{}={}", header[12 + i], r[12 + i]))
             .collect();
         let mut args = vec!["--dynamics", "3dof"];
         for s in &set {

@@ -65,8 +65,8 @@ enum Update {
     /// How the flights of the batch under way stand.
     Tasks(Vec<TaskState>),
     Iteration(IterationRecord),
-    /// A point of the Pareto front is solved.
-    FrontPoint,
+    /// So many of the Pareto front's optimizations are done, of so many.
+    FrontSolved(usize, usize),
     /// The run goes on past its optimization with this.
     Phase(&'static str),
     Notice(String),
@@ -94,8 +94,8 @@ pub struct Progress {
     pub tasks: Vec<TaskState>,
     /// When the batch under way began (none between batches).
     batch_since: Option<Instant>,
-    /// The points of the Pareto front solved so far, once its optimum is found.
-    pub front_points: Option<usize>,
+    /// The Pareto front's optimizations done and their number, once its optimum is found.
+    pub front_solved: Option<(usize, usize)>,
     /// What the run is doing past its optimization (the free form), for the run bar.
     pub phase: Option<&'static str>,
 }
@@ -260,9 +260,7 @@ impl Job {
                     self.progress.iterations.push(it)
                 }
                 Ok(Update::Phase(phase)) => self.progress.phase = Some(phase),
-                Ok(Update::FrontPoint) => {
-                    *self.progress.front_points.get_or_insert(0) += 1;
-                }
+                Ok(Update::FrontSolved(done, of)) => self.progress.front_solved = Some((done, of)),
                 Ok(Update::Notice(n)) => self.notices.push(n),
                 Ok(Update::Done(result)) => return Some(result),
                 Err(mpsc::TryRecvError::Empty) => return None,
@@ -276,13 +274,12 @@ impl Job {
     /// The fraction done and the time left, estimated from the rate so far. A flight's progress is its distance
     /// to the target; an optimization's is the larger share of its iteration and simulation budgets in the
     /// stage under way (whose flights cost what the next ones will), so its estimate is an upper bound for that
-    /// stage (it usually converges well before); a front's is its points solved.
+    /// stage (it usually converges well before); a front's is its optimizations done.
     pub fn estimate(&self) -> (f32, Option<Duration>) {
         let (fraction, elapsed) = match (self.kind, &self.progress.stage) {
-            (Kind::Front(_, count), _) if self.progress.front_points.is_some() => (
-                self.progress.front_points.unwrap_or(0) as f64 / count as f64,
-                self.elapsed(),
-            ),
+            (Kind::Front(..), _) if let Some((done, of)) = self.progress.front_solved => {
+                (done as f64 / of as f64, self.elapsed())
+            }
             (Kind::Simulate, _) | (Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_), None) => (
                 self.progress.distance_m / self.study.setup.target_distance_m,
                 self.elapsed(),
@@ -413,7 +410,7 @@ fn run(
                         &optimum.optimized.params,
                         &mut |_: &RunEvent| {},
                         cancel,
-                        &mut |_, _| send(Update::FrontPoint),
+                        &mut |done, of| send(Update::FrontSolved(done, of)),
                     )?;
                     let beyond = Beyond {
                         front: Some(Box::new(front)),

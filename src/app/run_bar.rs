@@ -94,10 +94,9 @@ fn progress(ui: &mut egui::Ui, job: &Job) {
     let p = &job.progress;
     let text = match job.kind {
         Kind::Simulate => format!("flying: x = {:.0} m", p.distance_m),
-        Kind::Front(limit, count) if p.front_points.is_some() => format!(
-            "Pareto front against {}: {} of {count} points",
-            limit.key().replace('_', " "),
-            p.front_points.unwrap_or(0)
+        Kind::Front(limit, count) if let Some((done, of)) = p.front_solved => format!(
+            "Pareto front against {} on {count} points: {done} of {of} optimizations",
+            limit.key().replace('_', " ")
         ),
         Kind::Optimize | Kind::Front(..) | Kind::FreeForm(_) => {
             let best = p

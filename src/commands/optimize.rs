@@ -10,7 +10,7 @@ use crate::optim::Event;
 use crate::output::{
     FREE_FORM_FILES, FileJournal, JOURNAL, PARETO_FILE, optimization_files, write_optimization,
 };
-use crate::study::{FidelityPlan, FlightId, Limit, Measure, ParetoPoint, RunEvent, Sink};
+use crate::study::{FidelityPlan, FlightId, Limit, Measure, RunEvent, Sink};
 use crate::viz::Recording;
 
 /// What an optimization goes on to from its optimum.
@@ -150,17 +150,15 @@ pub fn run(
                 Some((s, f)) => (s, &f.optimized.params),
                 None => (&study, &r.optimized.params),
             };
-            bar.set_prefix(format!("Pareto front against {}: ", limit.key()));
-            bar.set_length(count as u64);
+            bar.set_prefix(format!(
+                "Pareto front against {} on {count} points, optimization ",
+                limit.key()
+            ));
             bar.set_position(0);
-            let mut done = |_: usize, p: &ParetoPoint| {
-                bar.inc(1);
-                bar.set_message(format!(
-                    "margin {:.3} {}, H(X) {:.3} m",
-                    p.margin,
-                    limit.unit(),
-                    p.evaluation.objective_m
-                ));
+            bar.set_message("");
+            let mut done = |solved: usize, of: usize| {
+                bar.set_length(of as u64);
+                bar.set_position(solved as u64);
             };
             let front = on.pareto(
                 limit,
@@ -259,10 +257,11 @@ pub fn run(
     }
     if let Some((_, p)) = &front {
         eprintln!(
-            "Pareto front against {} ({}), {} points:",
+            "Pareto front against {} ({}), {} points, {} flights:",
             p.limit.key(),
             p.limit.describe(),
-            p.points.len()
+            p.points.len(),
+            p.flights
         );
         for q in &p.points {
             eprintln!(
@@ -272,6 +271,12 @@ pub fn run(
                 q.evaluation.objective_m,
                 if q.evaluation.safe() { "" } else { " (unsafe)" },
                 if q.dominated { " (dominated)" } else { "" }
+            );
+        }
+        if p.points[0].dominated {
+            eprintln!(
+                "  the optimum is beaten by a point of the front (as much margin, higher at X): its \
+                 optimization ended in a local optimum"
             );
         }
     }

@@ -197,6 +197,7 @@ pub fn pareto_json(study: &Study, p: &Pareto) -> Value {
                 "iterations": q.iterations,
                 "evaluations": q.evaluations,
                 "stop_description": q.stop,
+                "solved_from": q.sweep.map(|s| s.key()),
                 "params": params_json(study, &q.evaluation.params),
             })
         })
@@ -207,6 +208,7 @@ pub fn pareto_json(study: &Study, p: &Pareto) -> Value {
         "unit": p.limit.unit(),
         "ground_run_reference_m": p.ground_run_reference_m,
         "file": PARETO_FILE,
+        "flights": p.flights,
         "points": points,
     })
 }

@@ -37,7 +37,8 @@ pub fn sweep_csv(study: &Study, swept: &[&str], points: &[SweepPoint]) -> String
 /// pareto.csv: a front's points from the study's optimum to the safest procedure, each with the margin it was
 /// held to (empty at the ends), the margin it kept and the traded quantity's worst value (in the limit's unit,
 /// named in the columns: `margin_rpm`...), H(X), the ground run, whether every limit held, whether another point
-/// beats it, how its optimization ended, and its parameters (a free form's knot values).
+/// beats it, how its optimization ended and which sweep it came from, and its parameters (a free form's knot
+/// values).
 pub fn pareto_csv(study: &Study, p: &Pareto) -> String {
     let unit = match p.limit.unit() {
         "deg/s" => "dps",
@@ -45,7 +46,7 @@ pub fn pareto_csv(study: &Study, p: &Pareto) -> String {
     };
     let mut csv = format!(
         "point,required_margin_{unit},margin_{unit},worst_{unit},objective_m,ground_run_m,safe,dominated,\
-         iterations,evaluations,stop"
+         iterations,evaluations,stop,solved_from"
     );
     for q in &study.parameters {
         let _ = write!(csv, ",{}", q.name);
@@ -56,7 +57,7 @@ pub fn pareto_csv(study: &Study, p: &Pareto) -> String {
         let optional = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = write!(
             csv,
-            "{k},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{k},{},{},{},{},{},{},{},{},{},\"{}\",{}",
             optional(q.required_margin),
             q.margin,
             q.worst,
@@ -66,7 +67,8 @@ pub fn pareto_csv(study: &Study, p: &Pareto) -> String {
             q.dominated,
             q.iterations,
             q.evaluations,
-            q.stop
+            q.stop,
+            q.sweep.map_or("", |s| s.key())
         );
         for v in &e.params {
             let _ = write!(csv, ",{v}");

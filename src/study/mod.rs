@@ -35,7 +35,7 @@ pub use fidelity::{Fidelity, FidelityPlan};
 pub use flight::{FlightId, Role};
 pub use journal::Journal;
 pub use optimization::Optimization;
-pub use pareto::{MAX_PARETO_POINTS, Pareto, ParetoPoint};
+pub use pareto::{MAX_PARETO_POINTS, Pareto, ParetoPoint, Sweep};
 pub use robust::{Case, Measure, Robust, RobustReport};
 pub use safety::{Limit, Margin, Safety, SafetyLimits};
 pub use sweep::{Axis, Grid, SweepPoint, coarse_to_fine};

@@ -15,6 +15,9 @@ use super::{Cancel, Evaluation, Study};
 use crate::error::{Error, Result};
 use crate::optim::Value;
 
+/// Most passes that solve the beaten points of a front again from the points that beat them.
+const REPAIR_PASSES: usize = 3;
+
 /// Most points a front is drawn with.
 pub const MAX_PARETO_POINTS: usize = 200;
 
@@ -73,9 +76,32 @@ pub struct ParetoPoint {
     pub iterations: usize,
     pub evaluations: usize,
     pub stop: &'static str,
+    /// Which sweep's solution it is (none at the ends).
+    pub sweep: Option<Sweep>,
     /// Another point keeps as much margin or more and flies higher at X (the optimizer's local optimum was not
     /// the front's).
     pub dominated: bool,
+}
+
+/// The sweep a point between a front's ends was solved in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sweep {
+    /// Down from the safe end.
+    FromSafeEnd,
+    /// Up from the optimum.
+    FromOptimum,
+    /// Again from a point that beat it.
+    FromBetterPoint,
+}
+
+impl Sweep {
+    pub fn key(self) -> &'static str {
+        match self {
+            Sweep::FromSafeEnd => "safe_end",
+            Sweep::FromOptimum => "optimum",
+            Sweep::FromBetterPoint => "better_point",
+        }
+    }
 }
 
 /// A front: its points from the study's optimum to the safest procedure, the margin rising.
@@ -86,6 +112,8 @@ pub struct Pareto {
     /// ground run, so that the front's margins are the metres saved).
     pub ground_run_reference_m: Option<f64>,
     pub points: Vec<ParetoPoint>,
+    /// The flights it took, over all its optimizations (each point's own are its `evaluations`).
+    pub flights: usize,
 }
 
 impl Study {
@@ -127,8 +155,8 @@ impl Study {
     }
 
     /// The Pareto front of H(X) against `limit`'s margin on `count` points, from the study's `optimum` (the
-    /// parameters its own optimization reached), with the BET model on this machine's cores; `done` hears of
-    /// each point as it is solved.
+    /// parameters its own optimization reached), with the BET model on this machine's cores; `progress` hears
+    /// how many of the front's optimizations are done, of how many.
     pub fn pareto(
         &self,
         limit: Limit,
@@ -136,7 +164,7 @@ impl Study {
         optimum: &[f64],
         sink: &mut dyn Sink,
         cancel: Cancel,
-        done: &mut dyn FnMut(usize, &ParetoPoint),
+        progress: &mut dyn FnMut(usize, usize),
     ) -> Result<Pareto> {
         self.check_trade(limit, count)?;
         let mut study = self.clone();
@@ -166,9 +194,12 @@ impl Study {
                 iterations: o.map_or(0, |o| o.outcome.iterations.len().saturating_sub(1)),
                 evaluations: o.map_or(0, |o| o.outcome.evaluations),
                 stop: o.map_or("the study's optimum", |o| o.outcome.stop.describe()),
+                sweep: None,
                 dominated: false,
             })
         };
+        // Every flight of every optimization the front ran, the flights of their results too.
+        let flights = std::cell::Cell::new(0);
         let solve = |trade: Trade, from: &[f64], sink: &mut dyn Sink| {
             let how = StageOf {
                 fidelity: Fidelity::Bet,
@@ -176,13 +207,17 @@ impl Study {
                 earlier: false,
                 trade: Some(trade),
             };
-            study.optimize_from(from, how, sink, cancel, None, &super::Local)
+            let o = study.optimize_from(from, how, sink, cancel, None, &super::Local)?;
+            flights.set(flights.get() + o.outcome.evaluations + 2);
+            Ok::<_, Error>(o)
         };
+        // The safest end, then each level between the ends from both sides.
+        let solves = 1 + 2 * (count - 2);
         let first = point(None, &study.evaluate(optimum)?, None)?;
-        done(0, &first);
         let floor = SAFEST_HEIGHT_SHARE * first.evaluation.objective_m;
         let safest = solve(Trade::Maximize(limit, floor), optimum, sink)?;
         let last = point(None, &safest.optimized, Some(&safest))?;
+        progress(1, solves);
         let (low, high) = (first.margin, last.margin);
         if high - low <= HOLD_TOLERANCE * limit.scale() {
             return Err(Error::run(format!(
@@ -191,43 +226,108 @@ impl Study {
                 limit.unit()
             )));
         }
-        let mut between = Vec::with_capacity(count);
-        let mut from = safest.optimized.params.clone();
-        for k in (1..count - 1).rev() {
-            let level = low + (high - low) * k as f64 / (count - 1) as f64;
-            let o = solve(Trade::AtLeast(limit, level), &from, sink)?;
-            from = o.optimized.params.clone();
-            let p = point(Some(level), &o.optimized, Some(&o))?;
-            done(count - 1 - k, &p);
-            between.push(p);
-        }
-        done(count - 1, &last);
+        let levels: Vec<f64> = (1..count - 1)
+            .map(|k| low + (high - low) * k as f64 / (count - 1) as f64)
+            .collect();
+        let mut solved = 1;
+        let mut sweep = |side: Sweep, start: &[f64], levels: &mut dyn Iterator<Item = f64>| {
+            let mut from = start.to_vec();
+            let mut found = Vec::new();
+            for level in levels {
+                let o = solve(Trade::AtLeast(limit, level), &from, sink)?;
+                from = o.optimized.params.clone();
+                let mut p = point(Some(level), &o.optimized, Some(&o))?;
+                p.sweep = Some(side);
+                found.push(p);
+                solved += 1;
+                progress(solved, solves);
+            }
+            Ok::<_, Error>(found)
+        };
+        let mut down = sweep(
+            Sweep::FromSafeEnd,
+            &safest.optimized.params,
+            &mut levels.iter().rev().copied(),
+        )?;
+        down.reverse();
+        let up = sweep(Sweep::FromOptimum, optimum, &mut levels.iter().copied())?;
+        let tolerance = HOLD_TOLERANCE * limit.scale();
+        let rank = |p: &ParetoPoint| {
+            let holds =
+                p.evaluation.safe() && p.margin >= p.required_margin.unwrap_or(0.0) - tolerance;
+            (holds, p.evaluation.objective_m)
+        };
+        let better = |a: &ParetoPoint, b: &ParetoPoint| {
+            let (ra, rb) = (rank(a), rank(b));
+            (ra.0 && !rb.0) || (ra.0 == rb.0 && ra.1 > rb.1)
+        };
         let mut points = vec![first];
-        points.extend(between.into_iter().rev());
+        points.extend(
+            down.into_iter()
+                .zip(up)
+                .map(|(d, u)| if better(&u, &d) { u } else { d }),
+        );
         points.push(last);
+        // Each pass may lift a point that then beats its neighbours.
+        for _ in 0..REPAIR_PASSES {
+            let mut improved = false;
+            for i in 1..count - 1 {
+                let Some(j) = beater(&points, i, limit) else {
+                    continue;
+                };
+                let level = levels[i - 1];
+                let o = solve(
+                    Trade::AtLeast(limit, level),
+                    &points[j].evaluation.params,
+                    sink,
+                )?;
+                let mut again = point(Some(level), &o.optimized, Some(&o))?;
+                again.sweep = Some(Sweep::FromBetterPoint);
+                let mut start = points[j].clone();
+                start.required_margin = Some(level);
+                start.sweep = Some(Sweep::FromBetterPoint);
+                start.stop = "kept the point that beat it: the optimizer from there ended lower";
+                (start.iterations, start.evaluations) = (again.iterations, again.evaluations);
+                let found = if better(&start, &again) { start } else { again };
+                if better(&found, &points[i]) {
+                    points[i] = found;
+                    improved = true;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
         mark_dominated(&mut points, limit);
         Ok(Pareto {
             limit,
             ground_run_reference_m: reference,
             points,
+            flights: flights.get(),
         })
     }
 }
 
-/// Marks each safe point that another safe point beats: as much margin or more (to the limit's tolerance) and
-/// more than a millimetre higher at X.
-fn mark_dominated(points: &mut [ParetoPoint], limit: Limit) {
+/// The safe point that beats point `i` by most: as much margin or more (to the limit's tolerance) and more than
+/// a millimetre higher at X, the highest of those.
+fn beater(points: &[ParetoPoint], i: usize, limit: Limit) -> Option<usize> {
     let tolerance = HOLD_TOLERANCE * limit.scale();
-    let safe: Vec<(f64, f64)> = points
-        .iter()
-        .filter(|p| p.evaluation.safe())
-        .map(|p| (p.margin, p.evaluation.objective_m))
-        .collect();
-    for p in points.iter_mut() {
-        let (m, h) = (p.margin, p.evaluation.objective_m);
-        p.dominated = safe
-            .iter()
-            .any(|&(m2, h2)| m2 >= m - tolerance && h2 > h + 1e-3);
+    let (m, h) = (points[i].margin, points[i].evaluation.objective_m);
+    (0..points.len())
+        .filter(|&j| {
+            let q = &points[j];
+            q.evaluation.safe() && q.margin >= m - tolerance && q.evaluation.objective_m > h + 1e-3
+        })
+        .max_by(|&a, &b| {
+            let height = |k: usize| points[k].evaluation.objective_m;
+            height(a).total_cmp(&height(b))
+        })
+}
+
+/// Marks each point that another safe point beats.
+fn mark_dominated(points: &mut [ParetoPoint], limit: Limit) {
+    for i in 0..points.len() {
+        points[i].dominated = beater(points, i, limit).is_some();
     }
 }
 

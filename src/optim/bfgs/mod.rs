@@ -137,8 +137,10 @@ pub fn optimize_batches(
             c.name, c.scale
         )));
     }
+    // A start the iterations would take as feasible is one: an optimizer's own result, as a next run's start,
+    // can lie past a bound by the scaled space's tolerance.
     let violations = problem.violations(x0);
-    if !violations.is_empty() {
+    if !violations.is_empty() && !space.is_feasible(&space.to_z(x0)) {
         return Err(OptimError::InfeasibleStart(violations));
     }
     let z0 = space.to_z(x0);
