@@ -43,6 +43,35 @@ pub struct Beyond {
     pub front: Option<Box<Pareto>>,
 }
 
+impl Beyond {
+    /// Whether the run drew nothing past its optimum.
+    pub fn is_empty(&self) -> bool {
+        self.free.is_none() && self.front.is_none()
+    }
+
+    /// The status line of the finished optimization `o` that drew this, run with `plan` in `took` seconds.
+    pub fn status(&self, o: &Optimization, plan: FidelityPlan, took: f64) -> String {
+        match (&self.front, &self.free) {
+            (Some(f), _) => format!(
+                "drew the Pareto front against {} on {} points in {took:.2} s",
+                f.limit.key().replace('_', " "),
+                f.points.len()
+            ),
+            (None, Some(f)) => format!(
+                "the free form on {} knots reaches {:.3} m at X (the optimum {:.1} % of it) in {took:.2} s",
+                f.study.parameters.len() / 2,
+                f.optimization.optimized.objective_m,
+                100.0 * o.optimized.objective_m / f.optimization.optimized.objective_m
+            ),
+            (None, None) => format!(
+                "optimized ({}) in {took:.2} s: {}",
+                plan.name(),
+                o.outcome.stop.describe()
+            ),
+        }
+    }
+}
+
 /// The free-form optimization from an optimum, with its study (the optimized study's free-form twin).
 pub struct FreeForm {
     pub study: Arc<Study>,

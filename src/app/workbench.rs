@@ -398,30 +398,12 @@ impl Workbench {
                 self.memory.tab = Tab::Playback;
             }
             Ok(Finished::Optimization(o, beyond)) => {
-                let took = job.elapsed().as_secs_f64();
-                self.status = match (&beyond.front, &beyond.free) {
-                    (Some(f), _) => format!(
-                        "drew the Pareto front against {} on {} points in {took:.2} s",
-                        f.limit.key().replace('_', " "),
-                        f.points.len()
-                    ),
-                    (None, Some(f)) => format!(
-                        "the free form on {} knots reaches {:.3} m at X (the optimum {:.1} % of it) in {took:.2} s",
-                        f.study.parameters.len() / 2,
-                        f.optimization.optimized.objective_m,
-                        100.0 * o.optimized.objective_m / f.optimization.optimized.objective_m
-                    ),
-                    (None, None) => format!(
-                        "optimized ({}) in {took:.2} s: {}",
-                        job.plan.name(),
-                        o.outcome.stop.describe()
-                    ),
-                };
+                self.status = beyond.status(&o, job.plan, job.elapsed().as_secs_f64());
                 // A front or a bound is read where it was asked for; an optimization is watched flying.
-                self.memory.tab = if beyond.front.is_some() || beyond.free.is_some() {
-                    Tab::Results
-                } else {
+                self.memory.tab = if beyond.is_empty() {
                     Tab::Playback
+                } else {
+                    Tab::Results
                 };
                 self.results.add_optimization(job.study, o, beyond);
                 self.playback.show_run(self.results.flights.len(), true);
