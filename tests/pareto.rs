@@ -183,7 +183,7 @@ fn flown(study: &Study, params: &[f64]) -> Option<(f64, f64, f64)> {
 }
 
 /// Bad fronts are refused before anything flies: an unknown margin, a 6-DOF limit in 3 DOF, too few points,
-/// --points without --pareto, another fidelity.
+/// --points without --pareto, another fidelity; a front from an optimum that breaks a limit fails saying so.
 #[test]
 fn bad_fronts_are_refused() {
     let dir = scratch("pareto-bad");
@@ -214,6 +214,21 @@ fn bad_fronts_are_refused() {
         all.extend(args);
         assert_bad_input(&gyrolab(&all), &[says]);
     }
+    assert!(!dir.join("o").join("result.json").exists());
+    // The 6-DOF jump's optimum breaks limits: no front starts there (a failed run, exit 1, saying which).
+    let o = gyrolab(&[
+        "--headless",
+        "optimize",
+        "presets/jump.toml",
+        "--out",
+        &out,
+        "--dynamics",
+        "6dof",
+        "--pareto",
+        "rotor_floor",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("the optimum breaks"), "{}", stderr(&o));
     assert!(!dir.join("o").join("result.json").exists());
 }
 

@@ -214,6 +214,19 @@ impl Study {
         // The safest end, then each level between the ends from both sides.
         let solves = 1 + 2 * (count - 2);
         let first = point(None, &study.evaluate(optimum)?, None)?;
+        let broken: Vec<&str> = first
+            .evaluation
+            .margins
+            .iter()
+            .filter(|m| !m.holds())
+            .map(|m| m.limit.key())
+            .collect();
+        if !broken.is_empty() {
+            return Err(Error::run(format!(
+                "the optimum breaks {}: a front starts from a procedure that holds every limit",
+                broken.join(", ")
+            )));
+        }
         let floor = SAFEST_HEIGHT_SHARE * first.evaluation.objective_m;
         let safest = solve(Trade::Maximize(limit, floor), optimum, sink)?;
         let last = point(None, &safest.optimized, Some(&safest))?;
