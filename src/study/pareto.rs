@@ -34,9 +34,6 @@ pub enum Trade {
 /// The safest end of a front climbs through X at least at this share of the optimum's height.
 pub const SAFEST_HEIGHT_SHARE: f64 = 0.1;
 
-/// The height at X that counts as one unit against the objective, as the touchdown's margin weighs it [m].
-const HEIGHT_SCALE: f64 = 0.1;
-
 impl Trade {
     /// The value the optimizer sees in place of a flight's whose margins are those of `in_force`, in order.
     pub fn apply(self, in_force: &[Limit], mut value: Value) -> Value {
@@ -49,7 +46,8 @@ impl Trade {
             // H(X) in the margin's units, so that the optimizer weighs a millimetre under the ground as it would
             // the limit's own smallest violation.
             Trade::Maximize(limit, floor) => {
-                let in_units = limit.scale() / HEIGHT_SCALE;
+                // A height at X weighs as the touchdown's margin, a wheel height, does.
+                let in_units = limit.scale() / Limit::Touchdown.scale();
                 let height = value.objective;
                 value.objective = value.margins[i];
                 value.margins[i] = (height - floor) * in_units;
